@@ -1,0 +1,143 @@
+//! Plants that event-driven dHDP learns to control, behind one [`Plant`] trait.
+//!
+//! A plant is a discrete-time system `x(k+1) = f(x(k), u(k))` with its equilibrium at the
+//! origin (`f(0, 0) = 0`, paper Assumption 1). It owns its state, so that a physics plant can
+//! keep its simulation world between steps; [`Plant::reset`] puts it in an exact state.
+//! Stepping never allocates.
+
+mod linear;
+
+pub use linear::Linear;
+
+use std::fmt;
+
+/// The quadratic cost `r = xᵀ Q x + uᵀ R u` of paper eq. 7, with both matrices row-major.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Cost {
+    /// `Q`, `m × m`, row-major.
+    pub q: Vec<f64>,
+    /// `R`, `n × n`, row-major.
+    pub r: Vec<f64>,
+}
+
+impl Cost {
+    /// A diagonal cost: `Q = diag(q)`, `R = diag(r)`.
+    pub fn diagonal(q: &[f64], r: &[f64]) -> Self {
+        fn diag(d: &[f64]) -> Vec<f64> {
+            let n = d.len();
+            let mut m = vec![0.0; n * n];
+            for (i, v) in d.iter().enumerate() {
+                m[i * n + i] = *v;
+            }
+            m
+        }
+        Self {
+            q: diag(q),
+            r: diag(r),
+        }
+    }
+}
+
+/// Why a plant refused a state or a control.
+#[derive(Clone, Debug, PartialEq)]
+pub enum PlantError {
+    /// A state of the wrong length.
+    StateDim { expected: usize, got: usize },
+    /// A state with a NaN or an infinity.
+    NonFinite,
+}
+
+impl fmt::Display for PlantError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            PlantError::StateDim { expected, got } => {
+                write!(f, "state has {got} components, the plant has {expected}")
+            }
+            PlantError::NonFinite => write!(f, "state is not finite"),
+        }
+    }
+}
+
+impl std::error::Error for PlantError {}
+
+/// One physical parameter of a plant, for listings and results files.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Parameter {
+    /// Name, e.g. `"pole_mass"`.
+    pub name: &'static str,
+    /// Value in SI units.
+    pub value: f64,
+    /// Unit, e.g. `"kg"`; empty for dimensionless.
+    pub unit: &'static str,
+}
+
+/// A discrete-time plant `x(k+1) = f(x(k), u(k))` (paper eq. 1).
+pub trait Plant: Send {
+    /// Short name used on the command line and in results files (`"linear"`).
+    fn name(&self) -> &'static str;
+
+    /// One-line description for listings.
+    fn description(&self) -> &'static str;
+
+    /// Dimension `m` of the state.
+    fn state_dim(&self) -> usize {
+        self.state_names().len()
+    }
+
+    /// Dimension `n` of the control.
+    fn control_dim(&self) -> usize;
+
+    /// Names of the state components, in order (CSV headers, docs).
+    fn state_names(&self) -> &'static [&'static str];
+
+    /// Puts the plant in exactly the state `x`.
+    fn reset(&mut self, x: &[f64]) -> Result<(), PlantError>;
+
+    /// The current state `x(k)`.
+    fn state(&self) -> &[f64];
+
+    /// Advances one step under the control `u` (length [`Plant::control_dim`]).
+    ///
+    /// Must not allocate: it runs inside the learning loop.
+    fn step(&mut self, u: &[f64]);
+
+    /// Whether the current state is a failure that ends a trial (the cart-pole falls).
+    /// Plants without failure never fail.
+    fn failed(&self) -> bool {
+        false
+    }
+
+    /// The plant's default cost `Q`, `R`.
+    fn default_cost(&self) -> Cost;
+
+    /// The plant's default initial state `x(0)`.
+    fn default_x0(&self) -> Vec<f64>;
+
+    /// The plant's physical parameters, for listings and results files.
+    fn parameters(&self) -> Vec<Parameter>;
+}
+
+/// Names of every plant [`by_name`] knows, in listing order.
+pub const NAMES: &[&str] = &["linear"];
+
+/// A fresh plant by its command-line name, or `None` for an unknown name.
+pub fn by_name(name: &str) -> Option<Box<dyn Plant>> {
+    match name {
+        "linear" => Some(Box::new(Linear::paper())),
+        _ => None,
+    }
+}
+
+/// Checks that `x` fits a plant of state dimension `m` and is finite.
+pub fn check_state(x: &[f64], m: usize) -> Result<(), PlantError> {
+    if x.len() != m {
+        return Err(PlantError::StateDim {
+            expected: m,
+            got: x.len(),
+        });
+    }
+    if x.iter().any(|v| !v.is_finite()) {
+        return Err(PlantError::NonFinite);
+    }
+    Ok(())
+}

@@ -1,0 +1,462 @@
+//! The event-driven dHDP agent: one step of SPEC §3 (paper eqs. 2, 7, 14, 17, 18, 25, 26).
+
+use crate::math::{dot, norm_sq, quad_form, symmetric_eigen_range};
+use crate::networks::{Actor, Critic, Weights};
+use crate::trigger::{actor_lipschitz, Trigger};
+use edhdp_plants::Cost;
+use serde::{Deserialize, Serialize};
+use std::fmt;
+
+/// A learning-rate schedule shared by the critic and the actor (SPEC §8).
+///
+/// At step `k` of a trial the rate is `max(floor, initial - decrement · ⌊k / every⌋)`; with
+/// `decrement = 0` (the default) it is the constant initial rate, as in the paper. Si & Wang 2001
+/// used an initial 0.3 with `decrement = 0.05`, `every = 5`, `floor = 0.005`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RateSchedule {
+    /// How much the rate falls every `every` steps. Default 0 (constant).
+    pub decrement: f64,
+    /// Steps between decrements. Default 5.
+    pub every: usize,
+    /// The rate never falls below this. Default 0.
+    pub floor: f64,
+}
+
+impl Default for RateSchedule {
+    fn default() -> Self {
+        Self {
+            decrement: 0.0,
+            every: 5,
+            floor: 0.0,
+        }
+    }
+}
+
+impl RateSchedule {
+    /// The rate at step `k` for an initial rate `initial`.
+    #[inline]
+    pub fn rate(&self, initial: f64, k: usize) -> f64 {
+        if self.decrement == 0.0 {
+            return initial;
+        }
+        let drops = (k / self.every.max(1)) as f64;
+        (initial - self.decrement * drops).max(self.floor)
+    }
+}
+
+/// Everything that shapes the agent. Defaults reproduce the paper (§IV).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AgentConfig {
+    /// `β ≥ 0`, the scale of the event threshold (eq. 25); `0` is time-driven dHDP. Default 0.
+    pub beta: f64,
+    /// `N_hc`, hidden units of the critic. Default 6.
+    pub critic_hidden: usize,
+    /// `N_ha`, hidden units of the actor. Default 6.
+    pub actor_hidden: usize,
+    /// Initial weights are uniform in `[-init_range, init_range]`. Default 0.4.
+    pub init_range: f64,
+    /// `l_c`, the critic's (initial) learning rate (eq. 14). Default 0.1.
+    pub l_c: f64,
+    /// `l_a`, the actor's (initial) learning rate (eq. 17). Default 0.1.
+    pub l_a: f64,
+    /// How both learning rates fall over a trial. Default: constant.
+    pub rate_schedule: RateSchedule,
+    /// `α`, the discount in the critic's TD error `α V(k) + r(k-1) - V(k-1)`. Default 1.
+    pub alpha: f64,
+    /// `N_c`, internal critic training cycles per update. Default 1.
+    pub critic_cycles: usize,
+    /// `N_a`, internal actor training cycles per update. Default 1.
+    pub actor_cycles: usize,
+    /// `T_c`: critic cycles stop once `½ e_c² < T_c`. Default 0 (run all `N_c`).
+    pub critic_tolerance: f64,
+    /// `T_a`: actor cycles stop once `½ V² < T_a`. Default 0 (run all `N_a`).
+    pub actor_tolerance: f64,
+}
+
+impl Default for AgentConfig {
+    fn default() -> Self {
+        Self {
+            beta: 0.0,
+            critic_hidden: 6,
+            actor_hidden: 6,
+            init_range: 0.4,
+            l_c: 0.1,
+            l_a: 0.1,
+            rate_schedule: RateSchedule::default(),
+            alpha: 1.0,
+            critic_cycles: 1,
+            actor_cycles: 1,
+            critic_tolerance: 0.0,
+            actor_tolerance: 0.0,
+        }
+    }
+}
+
+impl AgentConfig {
+    /// Checks every field; the error names the field and what is wrong with it.
+    pub fn check(&self) -> Result<(), String> {
+        let nonneg = |name: &str, v: f64| -> Result<(), String> {
+            if !v.is_finite() || v < 0.0 {
+                Err(format!("{name} must be a finite number >= 0, got {v}"))
+            } else {
+                Ok(())
+            }
+        };
+        nonneg("beta", self.beta)?;
+        nonneg("init_range", self.init_range)?;
+        nonneg("l_c", self.l_c)?;
+        nonneg("l_a", self.l_a)?;
+        nonneg("alpha", self.alpha)?;
+        nonneg("critic_tolerance", self.critic_tolerance)?;
+        nonneg("actor_tolerance", self.actor_tolerance)?;
+        nonneg("rate_schedule.decrement", self.rate_schedule.decrement)?;
+        nonneg("rate_schedule.floor", self.rate_schedule.floor)?;
+        if self.rate_schedule.every == 0 {
+            return Err("rate_schedule.every must be >= 1".into());
+        }
+        for (name, v) in [
+            ("critic_hidden", self.critic_hidden),
+            ("actor_hidden", self.actor_hidden),
+            ("critic_cycles", self.critic_cycles),
+            ("actor_cycles", self.actor_cycles),
+        ] {
+            if v == 0 || v > 10_000 {
+                return Err(format!("{name} must be between 1 and 10000, got {v}"));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Why an agent could not be built.
+#[derive(Clone, Debug, PartialEq)]
+pub enum AgentError {
+    /// A configuration field is out of range.
+    Config(String),
+    /// The weights do not fit the plant or the configuration.
+    Weights(String),
+    /// `Q` or `R` is not usable in eq. 25.
+    Cost(String),
+}
+
+impl fmt::Display for AgentError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            AgentError::Config(s) => write!(f, "{s}"),
+            AgentError::Weights(s) => write!(f, "weights: {s}"),
+            AgentError::Cost(s) => write!(f, "cost: {s}"),
+        }
+    }
+}
+
+impl std::error::Error for AgentError {}
+
+/// What one step did.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StepInfo {
+    /// Whether the step was an event (the actor ran, eq. 2).
+    pub event: bool,
+    /// Whether the weights were updated (an event with `k > 0`).
+    pub updated: bool,
+    /// The threshold `T(k)` of eq. 25 (0 when `β = 0` or `k = 0`).
+    pub threshold: f64,
+    /// `V(k)` with the weights before this step's update, when the step was an event.
+    pub value: Option<f64>,
+}
+
+/// Running counts kept by the agent.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Counters {
+    /// Steps at which the actor ran.
+    pub events: u64,
+    /// Steps at which the weights were updated.
+    pub updates: u64,
+    /// Updates at which eq. 26 failed for the critic or the actor.
+    pub lr_violations: u64,
+    /// `Σ_j ‖ω_a(j+1) - ω_a(j)‖² + ‖ω_c(j+1) - ω_c(j)‖²`, the numerator of eq. 39.
+    pub weight_variation: f64,
+}
+
+/// The event-driven dHDP agent: both networks, the trigger, and the memory of the last steps.
+///
+/// [`Agent::step`] never allocates.
+#[derive(Clone, Debug)]
+pub struct Agent {
+    critic: Critic,
+    actor: Actor,
+    trigger: Trigger,
+    config: AgentConfig,
+    q: Vec<f64>,
+    r: Vec<f64>,
+    m: usize,
+    /// Step index within the current trial.
+    k: usize,
+    /// `x(δ)`, the state at the last event.
+    x_event: Vec<f64>,
+    /// `u(k)`: the control of the last event, held (zero-order hold).
+    u: Vec<f64>,
+    x_prev: Vec<f64>,
+    u_prev: Vec<f64>,
+    /// `V(k-1)` with the weights step `k-1` held, when `k-1` was an event.
+    v_prev: Option<f64>,
+    /// `‖ω_a‖_F²`, refreshed after every update.
+    actor_norm_sq: f64,
+    counters: Counters,
+    // Scratch, sized once.
+    phi_a: Vec<f64>,
+    phi_c: Vec<f64>,
+    phi_scratch: Vec<f64>,
+    grad: Vec<f64>,
+    u_scratch: Vec<f64>,
+    critic_before: Vec<f64>,
+    actor_before: Vec<f64>,
+}
+
+impl Agent {
+    /// An agent for a plant with state dimension `m` and control dimension `n`.
+    pub fn new(
+        config: &AgentConfig,
+        cost: &Cost,
+        weights: &Weights,
+        m: usize,
+        n: usize,
+    ) -> Result<Self, AgentError> {
+        config.check().map_err(AgentError::Config)?;
+        let (nhc, nha) = weights.check(m, n).map_err(AgentError::Weights)?;
+        if nhc != config.critic_hidden || nha != config.actor_hidden {
+            return Err(AgentError::Weights(format!(
+                "weights have N_hc = {nhc}, N_ha = {nha}; the configuration asks for {} and {}",
+                config.critic_hidden, config.actor_hidden
+            )));
+        }
+        let (lq, _) = symmetric_eigen_range(&cost.q, m).ok_or_else(|| {
+            AgentError::Cost(format!("Q must be a finite symmetric {m}x{m} matrix"))
+        })?;
+        let (lr_min, lr) = symmetric_eigen_range(&cost.r, n).ok_or_else(|| {
+            AgentError::Cost(format!("R must be a finite symmetric {n}x{n} matrix"))
+        })?;
+        if lq < 0.0 {
+            return Err(AgentError::Cost(format!(
+                "Q must be positive semi-definite, its smallest eigenvalue is {lq}"
+            )));
+        }
+        if lr_min <= 0.0 {
+            return Err(AgentError::Cost(format!(
+                "R must be positive definite, its smallest eigenvalue is {lr_min}"
+            )));
+        }
+        let (critic, actor) = weights
+            .networks()
+            .ok_or_else(|| AgentError::Weights("ragged weight rows".into()))?;
+        let trigger = Trigger::new(config.beta, lq, lr, actor_lipschitz(&actor.input));
+        let actor_norm_sq = norm_sq(actor.output.as_slice());
+        Ok(Self {
+            critic,
+            actor,
+            trigger,
+            config: config.clone(),
+            q: cost.q.clone(),
+            r: cost.r.clone(),
+            m,
+            k: 0,
+            x_event: vec![0.0; m],
+            u: vec![0.0; n],
+            x_prev: vec![0.0; m],
+            u_prev: vec![0.0; n],
+            v_prev: None,
+            actor_norm_sq,
+            counters: Counters::default(),
+            phi_a: vec![0.0; nha],
+            phi_c: vec![0.0; nhc],
+            phi_scratch: vec![0.0; nhc],
+            grad: vec![0.0; n],
+            u_scratch: vec![0.0; n],
+            critic_before: vec![0.0; nhc],
+            actor_before: vec![0.0; nha * n],
+        })
+    }
+
+    /// Starts a new trial: the next step is `k = 0` (an event, no update); the weights and the
+    /// counters are kept.
+    pub fn new_trial(&mut self) {
+        self.k = 0;
+        self.v_prev = None;
+    }
+
+    /// One step at the observed state `x(k)` (SPEC §3, steps 1-3). The control to apply is then
+    /// [`Agent::control`].
+    pub fn step(&mut self, x: &[f64]) -> StepInfo {
+        let k = self.k;
+        let verdict = self.trigger.check(k, x, &self.x_event, self.actor_norm_sq);
+        let mut info = StepInfo {
+            event: verdict.event,
+            updated: false,
+            threshold: verdict.threshold,
+            value: None,
+        };
+        if verdict.event {
+            self.counters.events += 1;
+            self.x_event.copy_from_slice(x);
+            // u(k) = ω_a(k)ᵀ φ_a(x(k)), with the weights before this step's update.
+            self.actor.hidden(x, &mut self.phi_a);
+            self.actor.control_of(&self.phi_a, &mut self.u);
+            self.critic.hidden(x, &self.u, &mut self.phi_c);
+            let v = self.critic.value_of(&self.phi_c);
+            info.value = Some(v);
+            if k > 0 {
+                self.update(x, v);
+                info.updated = true;
+            }
+            self.v_prev = Some(v);
+        } else {
+            self.v_prev = None;
+        }
+        self.x_prev.copy_from_slice(x);
+        self.u_prev.copy_from_slice(&self.u);
+        self.k += 1;
+        info
+    }
+
+    /// The weight update of an event step `k > 0` (eqs. 14, 17, 18), with `φ_a(k)`, `φ_c(k)`
+    /// in scratch and `v = V(k)`.
+    fn update(&mut self, x: &[f64], v: f64) {
+        let m = self.m;
+        let l_c = self.config.rate_schedule.rate(self.config.l_c, self.k);
+        let l_a = self.config.rate_schedule.rate(self.config.l_a, self.k);
+        // V(k-1) with ω_c(k-1): cached if k-1 was an event; otherwise ω_c(k-1) = ω_c(k).
+        let v_prev = match self.v_prev {
+            Some(v) => v,
+            None => {
+                self.critic
+                    .hidden(&self.x_prev, &self.u_prev, &mut self.phi_scratch);
+                self.critic.value_of(&self.phi_scratch)
+            }
+        };
+        let r_prev = quad_form(&self.q, &self.x_prev) + quad_form(&self.r, &self.u_prev);
+
+        // Eq. 26, checked at every update and counted.
+        if l_c * norm_sq(&self.phi_c) >= 1.0 || l_a * norm_sq(&self.phi_a) >= 1.0 {
+            self.counters.lr_violations += 1;
+        }
+
+        self.critic_before.copy_from_slice(&self.critic.output);
+        self.actor_before
+            .copy_from_slice(self.actor.output.as_slice());
+
+        // Actor first: eq. 17 uses ω_c(k) from before the critic update, so the actor cycles
+        // all train against the critic as it was at the start of the step.
+        let mut v_a = v;
+        self.critic.value_gradient_u(&self.phi_c, m, &mut self.grad);
+        for cycle in 0..self.config.actor_cycles {
+            if cycle > 0 {
+                // Re-evaluate u, φ_c, V and ∂V/∂u with the actor's new weights.
+                self.actor.control_of(&self.phi_a, &mut self.u_scratch);
+                self.critic
+                    .hidden(x, &self.u_scratch, &mut self.phi_scratch);
+                v_a = self.critic.value_of(&self.phi_scratch);
+                self.critic
+                    .value_gradient_u(&self.phi_scratch, m, &mut self.grad);
+            }
+            if 0.5 * v_a * v_a < self.config.actor_tolerance {
+                break;
+            }
+            // ω_a ← ω_a - l_a φ_a (ω_cᵀ C) V   (eq. 17)
+            for (l, &h) in self.phi_a.iter().enumerate() {
+                let s = l_a * h * v_a;
+                for (w, g) in self.actor.output.row_mut(l).iter_mut().zip(&self.grad) {
+                    *w -= s * g;
+                }
+            }
+        }
+
+        // Critic: e_c = α V(k) + r(k-1) - V(k-1); ω_c ← ω_c - l_c φ_c e_c   (eq. 14)
+        let mut v_c = v;
+        for cycle in 0..self.config.critic_cycles {
+            if cycle > 0 {
+                v_c = self.critic.value_of(&self.phi_c);
+            }
+            let e_c = self.config.alpha * v_c + r_prev - v_prev;
+            if 0.5 * e_c * e_c < self.config.critic_tolerance {
+                break;
+            }
+            for (w, h) in self.critic.output.iter_mut().zip(&self.phi_c) {
+                *w -= l_c * h * e_c;
+            }
+        }
+
+        let dc: f64 = self
+            .critic
+            .output
+            .iter()
+            .zip(&self.critic_before)
+            .map(|(a, b)| (a - b) * (a - b))
+            .sum();
+        let da: f64 = self
+            .actor
+            .output
+            .as_slice()
+            .iter()
+            .zip(&self.actor_before)
+            .map(|(a, b)| (a - b) * (a - b))
+            .sum();
+        self.counters.weight_variation += dc + da;
+        self.counters.updates += 1;
+        self.actor_norm_sq = norm_sq(self.actor.output.as_slice());
+    }
+
+    /// The control `u(k)` of the last step (held between events).
+    pub fn control(&self) -> &[f64] {
+        &self.u
+    }
+
+    /// The running counts.
+    pub fn counters(&self) -> Counters {
+        self.counters
+    }
+
+    /// `η` of eq. 39: the accumulated squared weight change over `N_hc + N_ha`.
+    pub fn eta(&self) -> f64 {
+        self.counters.weight_variation
+            / (self.critic.hidden_units() + self.actor.hidden_units()) as f64
+    }
+
+    /// The critic.
+    pub fn critic(&self) -> &Critic {
+        &self.critic
+    }
+
+    /// The actor.
+    pub fn actor(&self) -> &Actor {
+        &self.actor
+    }
+
+    /// The trigger.
+    pub fn trigger(&self) -> &Trigger {
+        &self.trigger
+    }
+
+    /// All weights as they are now.
+    pub fn weights(&self) -> Weights {
+        Weights::of(&self.critic, &self.actor)
+    }
+
+    /// `‖ω_c‖²` and `‖ω_a‖_F²` as they are now.
+    pub fn output_norms_sq(&self) -> (f64, f64) {
+        (norm_sq(&self.critic.output), self.actor_norm_sq)
+    }
+
+    /// The cost `r = xᵀ Q x + uᵀ R u` (eq. 7).
+    #[inline]
+    pub fn cost(&self, x: &[f64], u: &[f64]) -> f64 {
+        quad_form(&self.q, x) + quad_form(&self.r, u)
+    }
+
+    /// `V̂(x, u)` with the critic's current weights. Allocates: for traces and tests, not the loop.
+    pub fn critic_value(&self, x: &[f64], u: &[f64]) -> f64 {
+        let mut h = vec![0.0; self.critic.hidden_units()];
+        self.critic.hidden(x, u, &mut h);
+        dot(&self.critic.output, &h)
+    }
+}

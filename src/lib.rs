@@ -1,0 +1,12 @@
+//! Event-driven direct heuristic dynamic programming (dHDP) after Zhao, Si and Sun, with the
+//! harness that measures it on the paper's linear plant and on rapier physics plants.
+//!
+//! Data flows plant → [`runner`] (noise, divergence checks, trials) → [`agent`] (trigger,
+//! networks, updates) → [`metrics`] → [`results`]. The algorithm modules do no I/O.
+
+pub mod agent;
+pub mod math;
+pub mod networks;
+pub mod trigger;
+
+pub use edhdp_plants as plants;

@@ -1,0 +1,3 @@
+//! The `edhdp` command-line program.
+
+fn main() {}

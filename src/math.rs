@@ -1,0 +1,181 @@
+//! Small dense linear algebra for the per-step loop, and the setup-time spectra (via nalgebra).
+
+use nalgebra::DMatrix;
+
+/// A dense row-major matrix. Row `l` is hidden unit `l` wherever it holds network weights (SPEC §1).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Mat {
+    rows: usize,
+    cols: usize,
+    data: Vec<f64>,
+}
+
+impl Mat {
+    /// A `rows × cols` matrix of zeros.
+    pub fn zeros(rows: usize, cols: usize) -> Self {
+        Self {
+            rows,
+            cols,
+            data: vec![0.0; rows * cols],
+        }
+    }
+
+    /// A matrix from its rows; `None` if the rows are ragged.
+    pub fn from_rows(rows: &[Vec<f64>]) -> Option<Self> {
+        let cols = rows.first().map_or(0, Vec::len);
+        if rows.iter().any(|r| r.len() != cols) {
+            return None;
+        }
+        Some(Self {
+            rows: rows.len(),
+            cols,
+            data: rows.concat(),
+        })
+    }
+
+    /// The rows as nested vectors (the results-file layout).
+    pub fn to_rows(&self) -> Vec<Vec<f64>> {
+        self.data
+            .chunks(self.cols.max(1))
+            .map(<[f64]>::to_vec)
+            .collect()
+    }
+
+    /// Number of rows.
+    pub fn rows(&self) -> usize {
+        self.rows
+    }
+
+    /// Number of columns.
+    pub fn cols(&self) -> usize {
+        self.cols
+    }
+
+    /// Row `i`.
+    #[inline]
+    pub fn row(&self, i: usize) -> &[f64] {
+        &self.data[i * self.cols..(i + 1) * self.cols]
+    }
+
+    /// Row `i`, mutable.
+    #[inline]
+    pub fn row_mut(&mut self, i: usize) -> &mut [f64] {
+        &mut self.data[i * self.cols..(i + 1) * self.cols]
+    }
+
+    /// Entry `(i, j)`.
+    #[inline]
+    pub fn get(&self, i: usize, j: usize) -> f64 {
+        self.data[i * self.cols + j]
+    }
+
+    /// All entries, row-major.
+    #[inline]
+    pub fn as_slice(&self) -> &[f64] {
+        &self.data
+    }
+
+    /// All entries, row-major, mutable.
+    #[inline]
+    pub fn as_mut_slice(&mut self) -> &mut [f64] {
+        &mut self.data
+    }
+
+    /// The largest singular value `σ_max` (spectral norm).
+    pub fn spectral_norm(&self) -> f64 {
+        if self.data.is_empty() {
+            return 0.0;
+        }
+        DMatrix::from_row_slice(self.rows, self.cols, &self.data)
+            .singular_values()
+            .max()
+    }
+}
+
+/// The bipolar sigmoid `φ(s) = (1 - e^-s) / (1 + e^-s) = tanh(s/2)` of SPEC §1.
+#[inline]
+pub fn bipolar_sigmoid(s: f64) -> f64 {
+    (0.5 * s).tanh()
+}
+
+/// Dot product.
+#[inline]
+pub fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+/// Squared Euclidean norm.
+#[inline]
+pub fn norm_sq(a: &[f64]) -> f64 {
+    dot(a, a)
+}
+
+/// Squared Euclidean distance `‖a - b‖²`.
+#[inline]
+pub fn dist_sq(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum()
+}
+
+/// The quadratic form `vᵀ M v` for a square row-major `M` of side `v.len()`.
+#[inline]
+pub fn quad_form(m: &[f64], v: &[f64]) -> f64 {
+    let n = v.len();
+    let mut s = 0.0;
+    for i in 0..n {
+        s += v[i] * dot(&m[i * n..(i + 1) * n], v);
+    }
+    s
+}
+
+/// The extreme eigenvalues `(λ_min, λ_max)` of a symmetric row-major matrix of side `n`;
+/// `None` if it is empty, not square or not symmetric (to 1e-12 relative).
+pub fn symmetric_eigen_range(m: &[f64], n: usize) -> Option<(f64, f64)> {
+    if n == 0 || m.len() != n * n || m.iter().any(|v| !v.is_finite()) {
+        return None;
+    }
+    let scale = m.iter().fold(0.0f64, |a, v| a.max(v.abs())).max(1.0);
+    for i in 0..n {
+        for j in 0..i {
+            if (m[i * n + j] - m[j * n + i]).abs() > 1e-12 * scale {
+                return None;
+            }
+        }
+    }
+    let e = DMatrix::from_row_slice(n, n, m).symmetric_eigenvalues();
+    Some((e.min(), e.max()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn bipolar_sigmoid_is_the_papers_form() {
+        // (1 - e^-s)/(1 + e^-s) written out, against the tanh(s/2) used in the loop.
+        for s in [-30.0, -2.5, -0.1, 0.0, 0.3, 1.0, 7.0] {
+            let direct = (1.0 - f64::exp(-s)) / (1.0 + f64::exp(-s));
+            assert!((bipolar_sigmoid(s) - direct).abs() < 1e-15, "s = {s}");
+        }
+    }
+
+    #[test]
+    fn spectral_norm_of_a_diagonal_matrix_is_its_largest_entry() {
+        let m = Mat::from_rows(&[vec![3.0, 0.0], vec![0.0, -5.0], vec![0.0, 0.0]]).unwrap();
+        assert!((m.spectral_norm() - 5.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn eigen_range_rejects_asymmetric_matrices() {
+        assert_eq!(symmetric_eigen_range(&[1.0, 2.0, 0.0, 1.0], 2), None);
+        let (lo, hi) = symmetric_eigen_range(&[2.0, 1.0, 1.0, 2.0], 2).unwrap();
+        assert!((lo - 1.0).abs() < 1e-12 && (hi - 3.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn quad_form_matches_expansion() {
+        let m = [1.0, 2.0, 2.0, 5.0];
+        let v = [0.5, -1.5];
+        let direct = 0.5 * 0.5 * 1.0 + 2.0 * 2.0 * 0.5 * -1.5 + 5.0 * 1.5 * 1.5;
+        assert!((quad_form(&m, &v) - direct).abs() < 1e-15);
+    }
+}

@@ -1,0 +1,201 @@
+//! The critic and actor networks of paper eqs. 10-11: one bipolar-sigmoid hidden layer with fixed
+//! random input weights `τ` and learned linear output weights `ω` (SPEC §1).
+
+use crate::math::{bipolar_sigmoid, dot, Mat};
+use rand::{Rng, RngExt};
+use serde::{Deserialize, Serialize};
+
+/// The critic `V̂ = ω_cᵀ φ(τ_c [x; u])` (eq. 10).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Critic {
+    /// `τ_c`, `N_hc × (m + n)`, fixed.
+    pub input: Mat,
+    /// `ω_c`, length `N_hc`, learned.
+    pub output: Vec<f64>,
+}
+
+impl Critic {
+    /// Number of hidden units `N_hc`.
+    pub fn hidden_units(&self) -> usize {
+        self.output.len()
+    }
+
+    /// The hidden layer `φ_c = φ(τ_c z)` for `z = [x; u]`, written to `hidden`.
+    #[inline]
+    pub fn hidden(&self, x: &[f64], u: &[f64], hidden: &mut [f64]) {
+        let m = x.len();
+        for (l, h) in hidden.iter_mut().enumerate() {
+            let row = self.input.row(l);
+            *h = bipolar_sigmoid(dot(&row[..m], x) + dot(&row[m..], u));
+        }
+    }
+
+    /// The value `V̂ = ω_cᵀ φ_c` of a hidden layer.
+    #[inline]
+    pub fn value_of(&self, hidden: &[f64]) -> f64 {
+        dot(&self.output, hidden)
+    }
+
+    /// `∂V̂/∂u = ω_cᵀ C` with `C_{l,i} = ½ (1 - φ_c,l²) τ_c[l, m+i]` (eq. 18), written to `grad`
+    /// (length `n`); `m` is the state dimension.
+    #[inline]
+    pub fn value_gradient_u(&self, hidden: &[f64], m: usize, grad: &mut [f64]) {
+        grad.fill(0.0);
+        for (l, h) in hidden.iter().enumerate() {
+            let w = self.output[l] * 0.5 * (1.0 - h * h);
+            let tau_u = &self.input.row(l)[m..];
+            for (g, t) in grad.iter_mut().zip(tau_u) {
+                *g += w * t;
+            }
+        }
+    }
+}
+
+/// The actor `û = ω_aᵀ φ(τ_a x)` (eq. 11).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Actor {
+    /// `τ_a`, `N_ha × m`, fixed.
+    pub input: Mat,
+    /// `ω_a`, `N_ha × n`, learned.
+    pub output: Mat,
+}
+
+impl Actor {
+    /// Number of hidden units `N_ha`.
+    pub fn hidden_units(&self) -> usize {
+        self.output.rows()
+    }
+
+    /// The hidden layer `φ_a = φ(τ_a x)`, written to `hidden`.
+    #[inline]
+    pub fn hidden(&self, x: &[f64], hidden: &mut [f64]) {
+        for (l, h) in hidden.iter_mut().enumerate() {
+            *h = bipolar_sigmoid(dot(self.input.row(l), x));
+        }
+    }
+
+    /// The control `û = ω_aᵀ φ_a` of a hidden layer, written to `u`.
+    #[inline]
+    pub fn control_of(&self, hidden: &[f64], u: &mut [f64]) {
+        u.fill(0.0);
+        for (l, h) in hidden.iter().enumerate() {
+            for (ui, w) in u.iter_mut().zip(self.output.row(l)) {
+                *ui += w * h;
+            }
+        }
+    }
+}
+
+/// Every weight of both networks, in the layout of results and `--init` files: row = hidden unit.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Weights {
+    /// `τ_c`, `N_hc` rows of `m + n`.
+    pub critic_input: Vec<Vec<f64>>,
+    /// `ω_c`, `N_hc` values.
+    pub critic_output: Vec<f64>,
+    /// `τ_a`, `N_ha` rows of `m`.
+    pub actor_input: Vec<Vec<f64>>,
+    /// `ω_a`, `N_ha` rows of `n`.
+    pub actor_output: Vec<Vec<f64>>,
+}
+
+impl Weights {
+    /// Weights drawn uniformly in `[-range, range]` (paper: 0.4), in a fixed order:
+    /// `τ_c`, `ω_c`, `τ_a`, `ω_a`, each row by row.
+    pub fn random<R: Rng + ?Sized>(
+        rng: &mut R,
+        m: usize,
+        n: usize,
+        critic_hidden: usize,
+        actor_hidden: usize,
+        range: f64,
+    ) -> Self {
+        let mut draw = |len: usize| -> Vec<f64> {
+            (0..len)
+                .map(|_| {
+                    if range > 0.0 {
+                        rng.random_range(-range..=range)
+                    } else {
+                        0.0
+                    }
+                })
+                .collect()
+        };
+        let mut rows =
+            |count: usize, len: usize| -> Vec<Vec<f64>> { (0..count).map(|_| draw(len)).collect() };
+        let critic_input = rows(critic_hidden, m + n);
+        let critic_output = rows(1, critic_hidden).remove(0);
+        let actor_input = rows(actor_hidden, m);
+        let actor_output = rows(actor_hidden, n);
+        Self {
+            critic_input,
+            critic_output,
+            actor_input,
+            actor_output,
+        }
+    }
+
+    /// Checks the shapes against a plant with state dimension `m` and control dimension `n`
+    /// and that every weight is finite; returns `(N_hc, N_ha)` or what is wrong.
+    pub fn check(&self, m: usize, n: usize) -> Result<(usize, usize), String> {
+        let nhc = self.critic_output.len();
+        let nha = self.actor_input.len();
+        if nhc == 0 {
+            return Err("critic_output is empty (need N_hc >= 1 hidden units)".into());
+        }
+        if nha == 0 {
+            return Err("actor_input is empty (need N_ha >= 1 hidden units)".into());
+        }
+        let shape = |name: &str, rows: &[Vec<f64>], r: usize, c: usize| -> Result<(), String> {
+            if rows.len() != r {
+                return Err(format!("{name} has {} rows, expected {r}", rows.len()));
+            }
+            if let Some((i, row)) = rows.iter().enumerate().find(|(_, row)| row.len() != c) {
+                return Err(format!(
+                    "{name} row {i} has {} entries, expected {c}",
+                    row.len()
+                ));
+            }
+            Ok(())
+        };
+        shape("critic_input", &self.critic_input, nhc, m + n)?;
+        shape("actor_input", &self.actor_input, nha, m)?;
+        shape("actor_output", &self.actor_output, nha, n)?;
+        let all = self
+            .critic_input
+            .iter()
+            .flatten()
+            .chain(&self.critic_output)
+            .chain(self.actor_input.iter().flatten())
+            .chain(self.actor_output.iter().flatten());
+        if all.into_iter().any(|v| !v.is_finite()) {
+            return Err("a weight is not finite".into());
+        }
+        Ok((nhc, nha))
+    }
+
+    /// The networks these weights describe; call [`Weights::check`] first.
+    pub fn networks(&self) -> Option<(Critic, Actor)> {
+        Some((
+            Critic {
+                input: Mat::from_rows(&self.critic_input)?,
+                output: self.critic_output.clone(),
+            },
+            Actor {
+                input: Mat::from_rows(&self.actor_input)?,
+                output: Mat::from_rows(&self.actor_output)?,
+            },
+        ))
+    }
+
+    /// The weights of a pair of networks.
+    pub fn of(critic: &Critic, actor: &Actor) -> Self {
+        Self {
+            critic_input: critic.input.to_rows(),
+            critic_output: critic.output.clone(),
+            actor_input: actor.input.to_rows(),
+            actor_output: actor.output.to_rows(),
+        }
+    }
+}

@@ -1,0 +1,97 @@
+//! The conformance trace of SPEC §3 (`tests/data/linear_paper_trace.json`, copied from the
+//! project's shared vectors), reproduced step by step on the paper's linear plant.
+
+use edhdp::agent::{Agent, AgentConfig};
+use edhdp::networks::Weights;
+use edhdp::plants::{Linear, Plant};
+use serde::Deserialize;
+
+#[derive(Deserialize)]
+struct Row {
+    k: usize,
+    x: Vec<f64>,
+    event: bool,
+    threshold: f64,
+    u: Vec<f64>,
+    #[serde(rename = "V")]
+    v: f64,
+    r: f64,
+    critic_output_after: Vec<f64>,
+    actor_output_after: Vec<Vec<f64>>,
+}
+
+#[derive(Deserialize)]
+struct Trace {
+    initial_weights: Weights,
+    traces: std::collections::BTreeMap<String, Vec<Row>>,
+}
+
+fn trace() -> Trace {
+    let text = include_str!("data/linear_paper_trace.json");
+    serde_json::from_str(text).expect("trace parses")
+}
+
+fn close(a: f64, b: f64, what: &str, k: usize) {
+    let tol = 1e-12 * (1.0 + b.abs());
+    assert!(
+        (a - b).abs() <= tol,
+        "{what} at k = {k}: got {a:e}, trace has {b:e} (diff {:e})",
+        (a - b).abs()
+    );
+}
+
+fn replay(beta: f64, rows: &[Row], weights: &Weights) {
+    let config = AgentConfig {
+        beta,
+        ..AgentConfig::default()
+    };
+    let mut plant = Linear::paper();
+    plant.reset(&plant.default_x0()).unwrap();
+    let mut agent = Agent::new(&config, &plant.default_cost(), weights, 2, 1).unwrap();
+    for row in rows {
+        let x = plant.state().to_vec();
+        assert_eq!(row.x.len(), 2);
+        for i in 0..2 {
+            close(x[i], row.x[i], "x", row.k);
+        }
+        // V(k) with the weights held before this step's update: on non-events the weights
+        // have not changed, so the critic as it is before the step gives it.
+        let v_before = agent.critic_value(&x, agent.control());
+        let info = agent.step(&x);
+        assert_eq!(info.event, row.event, "event at k = {}", row.k);
+        close(info.threshold, row.threshold, "threshold", row.k);
+        let u = agent.control().to_vec();
+        close(u[0], row.u[0], "u", row.k);
+        let v = info.value.unwrap_or(v_before);
+        close(v, row.v, "V", row.k);
+        close(agent.cost(&x, &u), row.r, "r", row.k);
+        let w = agent.weights();
+        for (a, b) in w.critic_output.iter().zip(&row.critic_output_after) {
+            close(*a, *b, "critic_output_after", row.k);
+        }
+        for (a, b) in w.actor_output.iter().zip(&row.actor_output_after) {
+            close(a[0], b[0], "actor_output_after", row.k);
+        }
+        plant.step(&u);
+    }
+}
+
+#[test]
+fn time_driven_trace_is_reproduced() {
+    // β = 0: every one of the 12 steps is an event, 11 updates.
+    let t = trace();
+    let rows = &t.traces["beta=0"];
+    assert_eq!(rows.len(), 12);
+    assert!(rows.iter().all(|r| r.event));
+    replay(0.0, rows, &t.initial_weights);
+}
+
+#[test]
+fn event_driven_trace_is_reproduced() {
+    // β = 0.001 over 60 steps: events are sparse, the control is held between them.
+    let t = trace();
+    let rows = &t.traces["beta=0.001"];
+    assert_eq!(rows.len(), 60);
+    assert!(rows.iter().any(|r| !r.event));
+    replay(0.001, rows, &t.initial_weights);
+}
