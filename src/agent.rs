@@ -47,7 +47,6 @@ impl RateSchedule {
 
 /// Everything that shapes the agent. Defaults reproduce the paper (§IV).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
 pub struct AgentConfig {
     /// `β ≥ 0`, the scale of the event threshold (eq. 25); `0` is time-driven dHDP. Default 0.
     pub beta: f64,

@@ -5,8 +5,16 @@
 //! networks, updates) → [`metrics`] → [`results`]. The algorithm modules do no I/O.
 
 pub mod agent;
+pub mod cli;
+pub mod config;
+pub mod error;
 pub mod math;
+pub mod metrics;
 pub mod networks;
+pub mod noise;
+pub mod results;
+pub mod runner;
+pub mod trace;
 pub mod trigger;
 
 pub use edhdp_plants as plants;

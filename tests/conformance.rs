@@ -51,8 +51,8 @@ fn replay(beta: f64, rows: &[Row], weights: &Weights) {
     for row in rows {
         let x = plant.state().to_vec();
         assert_eq!(row.x.len(), 2);
-        for i in 0..2 {
-            close(x[i], row.x[i], "x", row.k);
+        for (a, b) in x.iter().zip(&row.x) {
+            close(*a, *b, "x", row.k);
         }
         // V(k) with the weights held before this step's update: on non-events the weights
         // have not changed, so the critic as it is before the step gives it.

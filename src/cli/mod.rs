@@ -1,0 +1,113 @@
+//! The command-line program: argument parsing, dispatch to one module per command, exit codes.
+
+mod bench;
+mod plants;
+mod table;
+
+use crate::error::{Error, EXIT_OK, EXIT_USAGE};
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+/// Event-driven dHDP benchmarks on the paper's linear plant and on physics plants.
+#[derive(Debug, Parser)]
+#[command(name = "edhdp", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Run one configuration over several seeds; print a summary and write a JSON results file.
+    Bench(Box<bench::BenchArgs>),
+    /// List the plants with their state, control and parameters.
+    Plants,
+}
+
+/// Parses `args` (program name first), runs the command, and returns the exit status; errors
+/// are printed as one line on stderr.
+pub fn main_with_args<I, T>(args: I) -> ExitCode
+where
+    I: IntoIterator<Item = T>,
+    T: Into<std::ffi::OsString> + Clone,
+{
+    let cli = match Cli::try_parse_from(args) {
+        Ok(cli) => cli,
+        Err(e) => {
+            use clap::error::ErrorKind;
+            if matches!(
+                e.kind(),
+                ErrorKind::DisplayHelp
+                    | ErrorKind::DisplayVersion
+                    | ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand
+            ) {
+                let _ = e.print();
+                return ExitCode::from(
+                    if e.kind() == ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand {
+                        EXIT_USAGE
+                    } else {
+                        EXIT_OK
+                    },
+                );
+            }
+            // clap's message is several lines; its first names the argument and the problem.
+            let text = e.render().to_string();
+            let line = text
+                .lines()
+                .find(|l| !l.trim().is_empty())
+                .unwrap_or("invalid arguments");
+            eprintln!("{}", line.trim());
+            return ExitCode::from(EXIT_USAGE);
+        }
+    };
+    match run(cli) {
+        Ok(()) => ExitCode::from(EXIT_OK),
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(e.exit_code())
+        }
+    }
+}
+
+fn run(cli: Cli) -> Result<(), Error> {
+    match cli.command {
+        Command::Bench(args) => bench::run(*args),
+        Command::Plants => plants::run(),
+    }
+}
+
+/// Writes `text` to stdout. A closed pipe (`edhdp … | head`) is not an error: the reader has
+/// what it wanted, and the results file is written regardless.
+fn emit(text: &str) {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    let _ = out.write_all(text.as_bytes()).and_then(|()| out.flush());
+}
+
+/// A comma-separated list of numbers, for `--x0`, `--q`, `--r`.
+fn parse_list(flag: &str, s: &str) -> Result<Vec<f64>, Error> {
+    s.split(',')
+        .map(|p| {
+            p.trim()
+                .parse::<f64>()
+                .ok()
+                .filter(|v| v.is_finite())
+                .ok_or_else(|| {
+                    Error::usage(format!(
+                        "{flag}: '{}' is not a finite number (expected a comma-separated list)",
+                        p.trim()
+                    ))
+                })
+        })
+        .collect()
+}
+
+/// The plant named on the command line.
+fn plant(name: &str) -> Result<Box<dyn crate::plants::Plant>, Error> {
+    crate::plants::by_name(name).ok_or_else(|| {
+        Error::usage(format!(
+            "--plant: unknown plant '{name}' (known: {})",
+            crate::plants::NAMES.join(", ")
+        ))
+    })
+}

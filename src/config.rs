@@ -1,0 +1,165 @@
+//! The configuration of a benchmark: everything needed to rerun it, with documented defaults.
+
+use crate::agent::AgentConfig;
+use crate::math::symmetric_eigen_range;
+use crate::noise::NoiseSpec;
+use edhdp_plants::{Cost, Plant};
+use serde::{Deserialize, Serialize};
+
+/// A benchmark configuration; a results file records it in full.
+///
+/// [`Config::for_plant`] gives the defaults: the paper's agent (§IV) and the plant's own cost
+/// and initial state.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Config {
+    /// The plant's command-line name.
+    pub plant: String,
+    /// The agent: β, network sizes, learning rates, α, internal cycles.
+    #[serde(flatten)]
+    pub agent: AgentConfig,
+    /// Steps per run `K`. Default 1000.
+    pub steps: usize,
+    /// Number of independent runs (seeds `seed, seed + 1, …`). Default 10.
+    pub seeds: usize,
+    /// The first seed. Default 0.
+    pub seed: u64,
+    /// `Q`, `m × m`, row by row. Default: the plant's.
+    pub q: Vec<Vec<f64>>,
+    /// `R`, `n × n`, row by row. Default: the plant's.
+    pub r: Vec<Vec<f64>>,
+    /// The initial state `x(0)`. Default: the plant's.
+    pub x0: Vec<f64>,
+    /// Noise sources. Default none.
+    pub noise: Vec<NoiseSpec>,
+    /// A run diverges when `‖x‖` or a weight norm exceeds this, or anything is not finite.
+    /// Default 1e6.
+    pub divergence_limit: f64,
+    /// The file the initial weights were read from, when not drawn at random.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub init_file: Option<String>,
+}
+
+/// Default steps per run.
+pub const DEFAULT_STEPS: usize = 1000;
+/// Default number of seeds.
+pub const DEFAULT_SEEDS: usize = 10;
+/// Default divergence limit.
+pub const DEFAULT_DIVERGENCE_LIMIT: f64 = 1e6;
+/// Most steps a run may have (a results file must stay readable).
+pub const MAX_STEPS: usize = 100_000_000;
+/// Most seeds a bench may have.
+pub const MAX_SEEDS: usize = 100_000;
+
+impl Config {
+    /// The defaults for `plant`.
+    pub fn for_plant(plant: &dyn Plant) -> Self {
+        let cost = plant.default_cost();
+        Self {
+            plant: plant.name().to_string(),
+            agent: AgentConfig::default(),
+            steps: DEFAULT_STEPS,
+            seeds: DEFAULT_SEEDS,
+            seed: 0,
+            q: rows(&cost.q, plant.state_dim()),
+            r: rows(&cost.r, plant.control_dim()),
+            x0: plant.default_x0(),
+            noise: Vec::new(),
+            divergence_limit: DEFAULT_DIVERGENCE_LIMIT,
+            init_file: None,
+        }
+    }
+
+    /// The cost `Q`, `R` as the plants crate holds it.
+    pub fn cost(&self) -> Cost {
+        Cost {
+            q: self.q.concat(),
+            r: self.r.concat(),
+        }
+    }
+
+    /// Checks the configuration against `plant`; the error names the field.
+    pub fn check(&self, plant: &dyn Plant) -> Result<(), String> {
+        let (m, n) = (plant.state_dim(), plant.control_dim());
+        self.agent.check()?;
+        if self.steps == 0 || self.steps > MAX_STEPS {
+            return Err(format!(
+                "steps must be between 1 and {MAX_STEPS}, got {}",
+                self.steps
+            ));
+        }
+        if self.seeds == 0 || self.seeds > MAX_SEEDS {
+            return Err(format!(
+                "seeds must be between 1 and {MAX_SEEDS}, got {}",
+                self.seeds
+            ));
+        }
+        if self.seed.checked_add(self.seeds as u64).is_none() {
+            return Err(format!(
+                "seed {} + {} seeds overflows a 64-bit seed",
+                self.seed, self.seeds
+            ));
+        }
+        square("q", &self.q, m)?;
+        square("r", &self.r, n)?;
+        let cost = self.cost();
+        match symmetric_eigen_range(&cost.q, m) {
+            Some((lo, _)) if lo >= 0.0 => {}
+            _ => return Err("q must be symmetric positive semi-definite".into()),
+        }
+        match symmetric_eigen_range(&cost.r, n) {
+            Some((lo, _)) if lo > 0.0 => {}
+            _ => return Err("r must be symmetric positive definite".into()),
+        }
+        if self.x0.len() != m || self.x0.iter().any(|v| !v.is_finite()) {
+            return Err(format!(
+                "x0 must be {m} finite numbers for plant {}, got {:?}",
+                plant.name(),
+                self.x0
+            ));
+        }
+        for spec in &self.noise {
+            spec.check(m, n)
+                .map_err(|e| format!("noise '{spec}': {e}"))?;
+        }
+        if self.divergence_limit.is_nan() || self.divergence_limit <= 0.0 {
+            return Err(format!(
+                "divergence_limit must be > 0, got {}",
+                self.divergence_limit
+            ));
+        }
+        Ok(())
+    }
+}
+
+fn rows(flat: &[f64], n: usize) -> Vec<Vec<f64>> {
+    flat.chunks(n.max(1)).map(<[f64]>::to_vec).collect()
+}
+
+fn square(name: &str, m: &[Vec<f64>], n: usize) -> Result<(), String> {
+    if m.len() != n || m.iter().any(|r| r.len() != n) {
+        return Err(format!("{name} must be {n}x{n}"));
+    }
+    if m.iter().flatten().any(|v| !v.is_finite()) {
+        return Err(format!("{name} has a value that is not finite"));
+    }
+    Ok(())
+}
+
+/// A `k × k` matrix from `k` values (its diagonal) or `k²` values (row by row); `None` otherwise.
+pub fn matrix_from_values(values: &[f64], k: usize) -> Option<Vec<Vec<f64>>> {
+    if values.len() == k {
+        Some(
+            (0..k)
+                .map(|i| {
+                    (0..k)
+                        .map(|j| if i == j { values[i] } else { 0.0 })
+                        .collect()
+                })
+                .collect(),
+        )
+    } else if values.len() == k * k {
+        Some(rows(values, k))
+    } else {
+        None
+    }
+}

@@ -1,0 +1,76 @@
+//! The errors of the command-line program; each message names the argument or file at fault.
+
+use std::fmt;
+use std::path::{Path, PathBuf};
+
+/// Exit status of a successful command.
+pub const EXIT_OK: u8 = 0;
+/// Exit status of a runtime failure (an output file could not be written).
+pub const EXIT_FAILURE: u8 = 1;
+/// Exit status of bad input: an argument out of range, an unknown plant, an input file that is
+/// missing or malformed.
+pub const EXIT_USAGE: u8 = 2;
+
+/// An error of the command-line program.
+#[derive(Debug)]
+pub enum Error {
+    /// A bad command-line argument; the message starts with the argument's name.
+    Usage(String),
+    /// A file whose content is unusable.
+    Input {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong with it.
+        msg: String,
+    },
+    /// An output file that could not be written.
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// What the system said.
+        source: std::io::Error,
+    },
+}
+
+impl Error {
+    /// A bad argument.
+    pub fn usage(msg: impl Into<String>) -> Self {
+        Error::Usage(msg.into())
+    }
+
+    /// An input file that is missing, unreadable or unusable.
+    pub fn input(path: &Path, msg: impl Into<String>) -> Self {
+        Error::Input {
+            path: path.to_path_buf(),
+            msg: msg.into(),
+        }
+    }
+
+    /// An output file that could not be written.
+    pub fn io(path: &Path, source: std::io::Error) -> Self {
+        Error::Io {
+            path: path.to_path_buf(),
+            source,
+        }
+    }
+
+    /// The process exit status for this error.
+    pub fn exit_code(&self) -> u8 {
+        match self {
+            Error::Usage(_) | Error::Input { .. } => EXIT_USAGE,
+            Error::Io { .. } => EXIT_FAILURE,
+        }
+    }
+}
+
+impl fmt::Display for Error {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Error::Usage(msg) => write!(f, "{msg}"),
+            Error::Input { path, msg } => write!(f, "{}: {msg}", path.display()),
+            Error::Io { path, source } => write!(f, "{}: {source}", path.display()),
+        }
+    }
+}
+
+impl std::error::Error for Error {}

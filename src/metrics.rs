@@ -1,0 +1,159 @@
+//! What a run measured (SPEC §7), and summaries of a metric over seeds.
+
+use serde::{Deserialize, Serialize};
+
+/// Why a run was stopped as diverged.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Divergence {
+    /// The step `k` at which it was detected (the state `x(k+1)` or the update of step `k`).
+    pub step: usize,
+    /// What was detected, e.g. `"state norm 1.2e6 exceeds the limit 1e6"`.
+    pub cause: String,
+}
+
+/// The metrics of one run. Everything is finite; a diverged run's metrics cover the steps
+/// before the divergence.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RunMetrics {
+    /// Steps taken (equal to the configured steps unless the run diverged).
+    pub steps: usize,
+    /// Steps at which the actor ran (eq. 2).
+    pub events: u64,
+    /// Steps at which the weights were updated (events after the first step).
+    pub updates: u64,
+    /// `events / steps`.
+    pub event_ratio: f64,
+    /// `J = Σ_k r(k)` with `r = xᵀQx + uᵀRu` on the plant's true state and the controller's `u`.
+    pub cost: f64,
+    /// `‖x‖` at the end of the run.
+    pub final_state_norm: f64,
+    /// The largest `‖x(k)‖` over the run, `x(0)` included.
+    pub max_state_norm: f64,
+    /// `η` of eq. 39 at the end of the run.
+    pub eta: f64,
+    /// Updates at which the learning-rate condition of eq. 26 failed.
+    pub lr_violations: u64,
+    /// Whether the run diverged.
+    pub diverged: bool,
+    /// Where and why it diverged.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub divergence: Option<Divergence>,
+}
+
+/// Mean, median and spread of one metric over runs.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Summary {
+    /// Runs summarised.
+    pub n: usize,
+    /// Arithmetic mean.
+    pub mean: f64,
+    /// Median (mean of the two middle values for an even count).
+    pub median: f64,
+    /// Sample standard deviation (`n - 1` in the denominator; 0 for one run).
+    pub std: f64,
+    /// Smallest value.
+    pub min: f64,
+    /// Largest value.
+    pub max: f64,
+}
+
+impl Summary {
+    /// The summary of `values`; `None` when empty or when any value is not finite.
+    pub fn of(values: &[f64]) -> Option<Self> {
+        if values.is_empty() || values.iter().any(|v| !v.is_finite()) {
+            return None;
+        }
+        let n = values.len();
+        let mut sorted = values.to_vec();
+        sorted.sort_by(f64::total_cmp);
+        let mean = values.iter().sum::<f64>() / n as f64;
+        let median = if n % 2 == 1 {
+            sorted[n / 2]
+        } else {
+            0.5 * (sorted[n / 2 - 1] + sorted[n / 2])
+        };
+        let std = if n > 1 {
+            (values.iter().map(|v| (v - mean) * (v - mean)).sum::<f64>() / (n - 1) as f64).sqrt()
+        } else {
+            0.0
+        };
+        Some(Self {
+            n,
+            mean,
+            median,
+            std,
+            min: sorted[0],
+            max: sorted[n - 1],
+        })
+    }
+}
+
+/// The summaries of every metric over the runs of a bench.
+///
+/// Metric summaries cover the runs that did not diverge (a diverged run's metrics are partial);
+/// they are absent when every run diverged.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Aggregate {
+    /// Number of runs.
+    pub runs: usize,
+    /// Number of runs that diverged.
+    pub diverged: usize,
+    /// `diverged / runs`.
+    pub diverged_rate: f64,
+    /// Summaries, keyed by metric name, over the runs that did not diverge.
+    pub metrics: std::collections::BTreeMap<String, Summary>,
+}
+
+impl Aggregate {
+    /// The aggregate of `runs`.
+    pub fn of(runs: &[&RunMetrics]) -> Self {
+        let ok: Vec<&RunMetrics> = runs.iter().copied().filter(|r| !r.diverged).collect();
+        let mut metrics = std::collections::BTreeMap::new();
+        type Getter = fn(&RunMetrics) -> f64;
+        let fields: [(&str, Getter); 8] = [
+            ("events", |r| r.events as f64),
+            ("updates", |r| r.updates as f64),
+            ("event_ratio", |r| r.event_ratio),
+            ("cost", |r| r.cost),
+            ("final_state_norm", |r| r.final_state_norm),
+            ("max_state_norm", |r| r.max_state_norm),
+            ("eta", |r| r.eta),
+            ("lr_violations", |r| r.lr_violations as f64),
+        ];
+        for (name, get) in fields {
+            let values: Vec<f64> = ok.iter().map(|r| get(r)).collect();
+            if let Some(s) = Summary::of(&values) {
+                metrics.insert(name.to_string(), s);
+            }
+        }
+        let diverged = runs.len() - ok.len();
+        Self {
+            runs: runs.len(),
+            diverged,
+            diverged_rate: if runs.is_empty() {
+                0.0
+            } else {
+                diverged as f64 / runs.len() as f64
+            },
+            metrics,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn summary_of_known_values() {
+        let s = Summary::of(&[4.0, 1.0, 3.0, 2.0]).unwrap();
+        assert_eq!(
+            (s.n, s.mean, s.median, s.min, s.max),
+            (4, 2.5, 2.5, 1.0, 4.0)
+        );
+        assert!((s.std - (5.0f64 / 3.0).sqrt()).abs() < 1e-15);
+        assert_eq!(Summary::of(&[7.0]).unwrap().std, 0.0);
+        assert!(Summary::of(&[]).is_none());
+        assert!(Summary::of(&[1.0, f64::NAN]).is_none());
+    }
+}

@@ -1,0 +1,370 @@
+//! Seeded noise on the process, the sensor or the actuator, in a window of steps (SPEC §6).
+
+use rand::rngs::Xoshiro256PlusPlus;
+use rand::SeedableRng;
+use rand_distr::{Distribution as _, Normal, Uniform};
+use serde::{Deserialize, Serialize};
+use std::fmt;
+use std::str::FromStr;
+
+/// Where noise enters the loop.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Site {
+    /// Added to the plant's next state `x(k+1)` (the paper's Fig. 4 "noise into the system").
+    Process,
+    /// Added to the state the controller sees; the plant is untouched.
+    Sensor,
+    /// Added to the control before it reaches the plant.
+    Actuator,
+}
+
+/// The law of one noise sample `ρ`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase", tag = "law")]
+pub enum Law {
+    /// `ρ ~ N(mean, std²)`.
+    Gaussian { mean: f64, std: f64 },
+    /// `ρ ~ U[low, high]`.
+    Uniform { low: f64, high: f64 },
+}
+
+/// One noise source: `v ← v + ρ` (additive) or `v ← v (1 + ρ)` (multiplicative) for the chosen
+/// components of the chosen signal, at steps `start ≤ k < end`.
+///
+/// Written on the command line as `SITE[.INDEX]:KIND:A,B[@START..END]` with `KIND` one of
+/// `gauss` (A = mean, B = std), `uniform` (A = low, B = high), `mul-gauss`, `mul-uniform`;
+/// e.g. `process:gauss:0.1,1@100..300` (the paper's Fig. 4) or `sensor.2:mul-uniform:-0.05,0.05`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct NoiseSpec {
+    /// Where the noise enters.
+    pub site: Site,
+    /// The one component it touches (0-based); every component when absent.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub component: Option<usize>,
+    /// The law of each sample.
+    #[serde(flatten)]
+    pub law: Law,
+    /// `v (1 + ρ)` instead of `v + ρ`.
+    #[serde(default)]
+    pub multiplicative: bool,
+    /// First step with noise.
+    #[serde(default)]
+    pub start: usize,
+    /// First step without noise again; never stops when absent.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub end: Option<usize>,
+}
+
+impl NoiseSpec {
+    /// Whether the noise is on at step `k`.
+    #[inline]
+    pub fn active(&self, k: usize) -> bool {
+        k >= self.start && self.end.is_none_or(|e| k < e)
+    }
+
+    /// Checks the numbers and that the component exists for a plant with state dimension `m`
+    /// and control dimension `n`.
+    pub fn check(&self, m: usize, n: usize) -> Result<(), String> {
+        match self.law {
+            Law::Gaussian { mean, std } => {
+                if !mean.is_finite() || !std.is_finite() || std < 0.0 {
+                    return Err(format!(
+                        "gaussian noise needs a finite mean and a finite std >= 0, got mean {mean}, std {std}"
+                    ));
+                }
+            }
+            Law::Uniform { low, high } => {
+                if !low.is_finite() || !high.is_finite() || low > high {
+                    return Err(format!(
+                        "uniform noise needs finite low <= high, got {low}, {high}"
+                    ));
+                }
+            }
+        }
+        let dim = match self.site {
+            Site::Process | Site::Sensor => m,
+            Site::Actuator => n,
+        };
+        if let Some(c) = self.component {
+            if c >= dim {
+                return Err(format!(
+                    "noise component {c} does not exist: the {} signal has {dim} components",
+                    self.site_name()
+                ));
+            }
+        }
+        if let Some(e) = self.end {
+            if e <= self.start {
+                return Err(format!("noise window {}..{e} is empty", self.start));
+            }
+        }
+        Ok(())
+    }
+
+    fn site_name(&self) -> &'static str {
+        match self.site {
+            Site::Process => "process",
+            Site::Sensor => "sensor",
+            Site::Actuator => "actuator",
+        }
+    }
+}
+
+impl fmt::Display for NoiseSpec {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}", self.site_name())?;
+        if let Some(c) = self.component {
+            write!(f, ".{c}")?;
+        }
+        let mul = if self.multiplicative { "mul-" } else { "" };
+        match self.law {
+            Law::Gaussian { mean, std } => write!(f, ":{mul}gauss:{mean},{std}")?,
+            Law::Uniform { low, high } => write!(f, ":{mul}uniform:{low},{high}")?,
+        }
+        match (self.start, self.end) {
+            (0, None) => Ok(()),
+            (s, None) => write!(f, "@{s}.."),
+            (s, Some(e)) => write!(f, "@{s}..{e}"),
+        }
+    }
+}
+
+impl FromStr for NoiseSpec {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, String> {
+        let usage =
+            "expected SITE[.INDEX]:KIND:A,B[@START..END], e.g. process:gauss:0.1,1@100..300";
+        let (body, window) = match s.split_once('@') {
+            Some((b, w)) => (b, Some(w)),
+            None => (s, None),
+        };
+        let mut parts = body.split(':');
+        let (Some(site), Some(kind), Some(params), None) =
+            (parts.next(), parts.next(), parts.next(), parts.next())
+        else {
+            return Err(format!("noise '{s}': {usage}"));
+        };
+        let (site, component) = match site.split_once('.') {
+            Some((name, idx)) => (
+                name,
+                Some(idx.parse::<usize>().map_err(|_| {
+                    format!("noise '{s}': component '{idx}' is not a non-negative integer")
+                })?),
+            ),
+            None => (site, None),
+        };
+        let site = match site {
+            "process" => Site::Process,
+            "sensor" => Site::Sensor,
+            "actuator" => Site::Actuator,
+            other => {
+                return Err(format!(
+                    "noise '{s}': unknown site '{other}' (process, sensor, actuator)"
+                ))
+            }
+        };
+        let (multiplicative, kind) = match kind.strip_prefix("mul-") {
+            Some(k) => (true, k),
+            None => (false, kind),
+        };
+        let nums: Vec<f64> = params
+            .split(',')
+            .map(|p| p.trim().parse::<f64>())
+            .collect::<Result<_, _>>()
+            .map_err(|_| format!("noise '{s}': parameters '{params}' are not two numbers"))?;
+        let [a, b] = nums[..] else {
+            return Err(format!(
+                "noise '{s}': parameters '{params}' are not two numbers"
+            ));
+        };
+        let law = match kind {
+            "gauss" => Law::Gaussian { mean: a, std: b },
+            "uniform" => Law::Uniform { low: a, high: b },
+            other => {
+                return Err(format!(
+                    "noise '{s}': unknown kind '{other}' (gauss, uniform, mul-gauss, mul-uniform)"
+                ))
+            }
+        };
+        let (start, end) = match window {
+            None => (0, None),
+            Some(w) => {
+                let (a, b) = w
+                    .split_once("..")
+                    .ok_or_else(|| format!("noise '{s}': window '{w}' is not START..END"))?;
+                let start = a
+                    .parse::<usize>()
+                    .map_err(|_| format!("noise '{s}': window start '{a}' is not a step"))?;
+                let end = if b.is_empty() {
+                    None
+                } else {
+                    Some(
+                        b.parse::<usize>()
+                            .map_err(|_| format!("noise '{s}': window end '{b}' is not a step"))?,
+                    )
+                };
+                (start, end)
+            }
+        };
+        let spec = NoiseSpec {
+            site,
+            component,
+            law,
+            multiplicative,
+            start,
+            end,
+        };
+        // Component bounds need the plant; the rest is checked now.
+        spec.check(usize::MAX, usize::MAX)
+            .map_err(|e| format!("noise '{s}': {e}"))?;
+        Ok(spec)
+    }
+}
+
+/// A sampler ready to draw.
+#[derive(Clone, Debug)]
+enum Sampler {
+    Gaussian(Normal<f64>),
+    Uniform(Uniform<f64>),
+    Constant(f64),
+}
+
+impl Sampler {
+    fn new(law: &Law) -> Self {
+        match *law {
+            Law::Gaussian { mean, std } => match Normal::new(mean, std) {
+                Ok(n) if std > 0.0 => Sampler::Gaussian(n),
+                _ => Sampler::Constant(mean),
+            },
+            Law::Uniform { low, high } => match Uniform::new_inclusive(low, high) {
+                Ok(u) if high > low => Sampler::Uniform(u),
+                _ => Sampler::Constant(low),
+            },
+        }
+    }
+
+    #[inline]
+    fn sample(&self, rng: &mut Xoshiro256PlusPlus) -> f64 {
+        match self {
+            Sampler::Gaussian(n) => n.sample(rng),
+            Sampler::Uniform(u) => u.sample(rng),
+            Sampler::Constant(c) => *c,
+        }
+    }
+}
+
+/// Draws the noise of a run from its own seeded stream; applying it never allocates.
+#[derive(Clone, Debug)]
+pub struct Noise {
+    sources: Vec<(NoiseSpec, Sampler)>,
+    rng: Xoshiro256PlusPlus,
+}
+
+impl Noise {
+    /// Noise from `specs`, drawn from a stream seeded by `seed`.
+    pub fn new(specs: &[NoiseSpec], seed: u64) -> Self {
+        Self {
+            sources: specs
+                .iter()
+                .map(|s| (s.clone(), Sampler::new(&s.law)))
+                .collect(),
+            rng: Xoshiro256PlusPlus::seed_from_u64(seed),
+        }
+    }
+
+    /// Whether any source acts on `site`.
+    pub fn has(&self, site: Site) -> bool {
+        self.sources.iter().any(|(s, _)| s.site == site)
+    }
+
+    /// Applies every source of `site` that is on at step `k` to `v`, in the order given;
+    /// returns whether any did.
+    #[inline]
+    pub fn apply(&mut self, site: Site, k: usize, v: &mut [f64]) -> bool {
+        let mut any = false;
+        for (spec, sampler) in &self.sources {
+            if spec.site != site || !spec.active(k) {
+                continue;
+            }
+            any = true;
+            let range = match spec.component {
+                Some(c) => c..c + 1,
+                None => 0..v.len(),
+            };
+            for x in &mut v[range] {
+                let rho = sampler.sample(&mut self.rng);
+                if spec.multiplicative {
+                    *x *= 1.0 + rho;
+                } else {
+                    *x += rho;
+                }
+            }
+        }
+        any
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn parses_the_papers_fig4_protocol() {
+        let s: NoiseSpec = "process:gauss:0.1,1@100..300".parse().unwrap();
+        assert_eq!(s.site, Site::Process);
+        assert_eq!(
+            s.law,
+            Law::Gaussian {
+                mean: 0.1,
+                std: 1.0
+            }
+        );
+        assert!(!s.active(99) && s.active(100) && s.active(299) && !s.active(300));
+        assert_eq!(s.to_string(), "process:gauss:0.1,1@100..300");
+    }
+
+    #[test]
+    fn parses_multiplicative_sensor_noise_on_one_component() {
+        let s: NoiseSpec = "sensor.2:mul-uniform:-0.05,0.05".parse().unwrap();
+        assert_eq!(s.component, Some(2));
+        assert!(s.multiplicative);
+        assert!(s.check(4, 1).is_ok());
+        assert!(s.check(2, 1).is_err());
+        assert_eq!(s.to_string(), "sensor.2:mul-uniform:-0.05,0.05");
+    }
+
+    #[test]
+    fn rejects_malformed_specs() {
+        for bad in [
+            "",
+            "process",
+            "motor:gauss:0,1",
+            "process:gauss:0",
+            "process:gauss:0,-1",
+            "process:gauss:0,nan",
+            "process:uniform:1,0",
+            "process:cauchy:0,1",
+            "process:gauss:0,1@5..5",
+            "process:gauss:0,1@x..",
+            "sensor.a:gauss:0,1",
+        ] {
+            assert!(bad.parse::<NoiseSpec>().is_err(), "{bad:?} parsed");
+        }
+    }
+
+    #[test]
+    fn same_seed_same_noise() {
+        let specs = vec!["actuator:uniform:-1,1".parse().unwrap()];
+        let draw = |seed| {
+            let mut n = Noise::new(&specs, seed);
+            let mut v = [0.0; 3];
+            n.apply(Site::Actuator, 0, &mut v);
+            v
+        };
+        assert_eq!(draw(7), draw(7));
+        assert_ne!(draw(7), draw(8));
+    }
+}

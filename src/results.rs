@@ -1,0 +1,230 @@
+//! Results files: the JSON schema of a bench, written atomically and never with a NaN.
+
+use crate::config::Config;
+use crate::error::Error;
+use crate::metrics::{Aggregate, RunMetrics};
+use crate::networks::Weights;
+use crate::runner::RunOutcome;
+use edhdp_plants::Plant;
+use serde::{Deserialize, Serialize};
+use std::io::Write;
+use std::path::Path;
+
+/// The version of the results schema; it changes whenever a field changes meaning or goes away.
+pub const SCHEMA_VERSION: u32 = 1;
+
+/// The program that wrote a results file.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Generator {
+    /// `"edhdp"`.
+    pub name: String,
+    /// The crate version.
+    pub version: String,
+}
+
+impl Generator {
+    /// This program.
+    pub fn this() -> Self {
+        Self {
+            name: env!("CARGO_PKG_NAME").into(),
+            version: env!("CARGO_PKG_VERSION").into(),
+        }
+    }
+}
+
+/// One physical parameter of the plant.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ParameterRecord {
+    /// Name.
+    pub name: String,
+    /// Value in SI units.
+    pub value: f64,
+    /// Unit; empty for dimensionless.
+    pub unit: String,
+}
+
+/// The plant a results file was measured on.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PlantRecord {
+    /// Command-line name.
+    pub name: String,
+    /// Names of the state components.
+    pub state_names: Vec<String>,
+    /// Control dimension.
+    pub control_dim: usize,
+    /// Physical parameters.
+    pub parameters: Vec<ParameterRecord>,
+}
+
+impl PlantRecord {
+    /// The record of `plant`.
+    pub fn of(plant: &dyn Plant) -> Self {
+        Self {
+            name: plant.name().into(),
+            state_names: plant.state_names().iter().map(|s| s.to_string()).collect(),
+            control_dim: plant.control_dim(),
+            parameters: plant
+                .parameters()
+                .into_iter()
+                .map(|p| ParameterRecord {
+                    name: p.name.into(),
+                    value: p.value,
+                    unit: p.unit.into(),
+                })
+                .collect(),
+        }
+    }
+}
+
+/// One run of a bench.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RunRecord {
+    /// The run's seed.
+    pub seed: u64,
+    /// The weights the run started from; `--init` reads this same object.
+    pub initial_weights: Weights,
+    /// The plant's state at the end.
+    pub final_state: Vec<f64>,
+    /// The metrics.
+    pub metrics: RunMetrics,
+}
+
+impl From<RunOutcome> for RunRecord {
+    fn from(o: RunOutcome) -> Self {
+        Self {
+            seed: o.seed,
+            initial_weights: o.initial_weights,
+            final_state: o.final_state,
+            metrics: o.metrics,
+        }
+    }
+}
+
+/// A bench results file (`docs/results.md` documents every field).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct BenchResults {
+    /// [`SCHEMA_VERSION`].
+    pub schema_version: u32,
+    /// `"bench"`.
+    pub kind: String,
+    /// The program that wrote the file.
+    pub generator: Generator,
+    /// The plant.
+    pub plant: PlantRecord,
+    /// Everything needed to rerun the bench.
+    pub config: Config,
+    /// One record per seed, in seed order.
+    pub runs: Vec<RunRecord>,
+    /// Summaries over the runs.
+    pub aggregate: Aggregate,
+}
+
+impl BenchResults {
+    /// The results of `runs` of `config` on `plant`.
+    pub fn new(plant: &dyn Plant, config: &Config, runs: Vec<RunRecord>) -> Self {
+        let aggregate = Aggregate::of(&runs.iter().map(|r| &r.metrics).collect::<Vec<_>>());
+        Self {
+            schema_version: SCHEMA_VERSION,
+            kind: "bench".into(),
+            generator: Generator::this(),
+            plant: PlantRecord::of(plant),
+            config: config.clone(),
+            runs,
+            aggregate,
+        }
+    }
+}
+
+/// The JSON path of the first `null` in `v` (where serde_json put a NaN or an infinity).
+fn find_null(v: &serde_json::Value, path: &mut String) -> bool {
+    match v {
+        serde_json::Value::Null => true,
+        serde_json::Value::Array(items) => items.iter().enumerate().any(|(i, item)| {
+            let len = path.len();
+            path.push_str(&format!("[{i}]"));
+            let found = find_null(item, path);
+            if !found {
+                path.truncate(len);
+            }
+            found
+        }),
+        serde_json::Value::Object(map) => map.iter().any(|(k, item)| {
+            let len = path.len();
+            path.push('.');
+            path.push_str(k);
+            let found = find_null(item, path);
+            if !found {
+                path.truncate(len);
+            }
+            found
+        }),
+        _ => false,
+    }
+}
+
+/// Writes `value` as pretty JSON to `path`, atomically: to a temporary file in the same
+/// folder, then renamed over `path`. Refuses a value holding a NaN or an infinity (which JSON
+/// cannot carry), naming the field. Creates missing parent folders.
+pub fn write_json<T: Serialize>(path: &Path, value: &T) -> Result<(), Error> {
+    let v = serde_json::to_value(value).map_err(|e| Error::input(path, e.to_string()))?;
+    let mut at = String::new();
+    if find_null(&v, &mut at) {
+        return Err(Error::input(
+            path,
+            format!("refusing to write a non-finite number at {at}"),
+        ));
+    }
+    let mut text =
+        serde_json::to_string_pretty(&v).map_err(|e| Error::input(path, e.to_string()))?;
+    text.push('\n');
+    write_atomic(path, text.as_bytes())
+}
+
+/// Writes `bytes` to `path` through a temporary file in the same folder and a rename, so that
+/// `path` is either untouched or complete.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), Error> {
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+        _ => std::path::PathBuf::from("."),
+    };
+    std::fs::create_dir_all(&dir).map_err(|e| Error::io(path, e))?;
+    let name = path
+        .file_name()
+        .ok_or_else(|| Error::input(path, "not a file name"))?;
+    let tmp = dir.join(format!(
+        ".{}.{}.tmp",
+        name.to_string_lossy(),
+        std::process::id()
+    ));
+    let result = (|| {
+        let mut f = std::fs::File::create(&tmp)?;
+        f.write_all(bytes)?;
+        f.sync_all()?;
+        std::fs::rename(&tmp, path)
+    })();
+    if let Err(e) = result {
+        let _ = std::fs::remove_file(&tmp);
+        return Err(Error::io(path, e));
+    }
+    Ok(())
+}
+
+/// Reads a bench results file, checking its schema version first.
+pub fn read_bench(path: &Path) -> Result<BenchResults, Error> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| Error::input(path, format!("cannot read: {e}")))?;
+    let v: serde_json::Value =
+        serde_json::from_str(&text).map_err(|e| Error::input(path, format!("not JSON: {e}")))?;
+    match v.get("schema_version").and_then(serde_json::Value::as_u64) {
+        Some(n) if n == u64::from(SCHEMA_VERSION) => {}
+        Some(n) => {
+            return Err(Error::input(
+                path,
+                format!("schema_version {n}, this program reads {SCHEMA_VERSION}"),
+            ))
+        }
+        None => return Err(Error::input(path, "no schema_version: not a results file")),
+    }
+    serde_json::from_value(v)
+        .map_err(|e| Error::input(path, format!("not a bench results file: {e}")))
+}

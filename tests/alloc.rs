@@ -1,0 +1,61 @@
+//! The step loop does not allocate: a counting global allocator sees the same number of
+//! allocations for a run of 10 steps and a run of 5,000 steps.
+
+use edhdp::config::Config;
+use edhdp::plants::by_name;
+use edhdp::runner::{run, Silent};
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+struct Counting;
+
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+fn allocations(plant: &str, beta: f64, steps: usize, noise: &[&str]) -> usize {
+    let mut p = by_name(plant).unwrap();
+    let mut c = Config::for_plant(p.as_ref());
+    c.agent.beta = beta;
+    c.steps = steps;
+    c.noise = noise.iter().map(|s| s.parse().unwrap()).collect();
+    let before = ALLOCATIONS.load(Ordering::Relaxed);
+    let o = run(&c, p.as_mut(), 4, None, &mut Silent).unwrap();
+    let after = ALLOCATIONS.load(Ordering::Relaxed);
+    assert!(!o.metrics.diverged, "{plant} beta {beta} diverged");
+    after - before
+}
+
+#[test]
+fn the_step_loop_does_not_allocate() {
+    // One test function: the counter is global, so tests must not run side by side.
+    let noise = [
+        "process:gauss:0,0.01",
+        "sensor:uniform:-0.01,0.01",
+        "actuator:gauss:0,0.01",
+    ];
+    for plant in edhdp::plants::NAMES {
+        for beta in [0.0, 0.01] {
+            for noise in [&[][..], &noise[..]] {
+                let short = allocations(plant, beta, 10, noise);
+                let long = allocations(plant, beta, 5000, noise);
+                assert_eq!(short, long, "{plant} beta {beta} noise {noise:?}");
+            }
+        }
+    }
+}

@@ -1,0 +1,268 @@
+//! The command-line program end to end: results files, determinism, `--init`, `--trace`,
+//! and one-line errors with exit status 2 for bad input.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn edhdp(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_edhdp"))
+        .args(args)
+        .env_remove("RUST_BACKTRACE")
+        .output()
+        .expect("the binary runs")
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("edhdp-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir.join(name)
+}
+
+fn json(path: &Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
+fn bench(out: &Path, extra: &[&str]) -> Output {
+    let mut args = vec!["bench", "--plant", "linear", "--out", out.to_str().unwrap()];
+    args.extend_from_slice(extra);
+    let o = edhdp(&args);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    o
+}
+
+#[test]
+fn bench_writes_the_documented_fields() {
+    let out = tmp("fields.json");
+    let o = bench(&out, &["--beta", "0.01", "--seeds", "3", "--steps", "200"]);
+    assert!(String::from_utf8_lossy(&o.stdout).contains("events"));
+    let v = json(&out);
+    assert_eq!(v["schema_version"], 1);
+    for key in [
+        "plant",
+        "beta",
+        "steps",
+        "seeds",
+        "seed",
+        "q",
+        "r",
+        "l_c",
+        "l_a",
+        "critic_hidden",
+        "actor_hidden",
+        "alpha",
+        "noise",
+        "x0",
+    ] {
+        assert!(v["config"].get(key).is_some(), "config.{key} missing");
+    }
+    let runs = v["runs"].as_array().unwrap();
+    assert_eq!(runs.len(), 3);
+    for (i, run) in runs.iter().enumerate() {
+        assert_eq!(run["seed"], i as u64);
+        for key in [
+            "critic_input",
+            "critic_output",
+            "actor_input",
+            "actor_output",
+        ] {
+            assert!(run["initial_weights"].get(key).is_some());
+        }
+        assert_eq!(run["final_state"].as_array().unwrap().len(), 2);
+        for key in [
+            "events",
+            "updates",
+            "cost",
+            "final_state_norm",
+            "max_state_norm",
+            "eta",
+            "diverged",
+            "lr_violations",
+        ] {
+            assert!(run["metrics"].get(key).is_some(), "metrics.{key} missing");
+        }
+    }
+    for key in ["mean", "median", "std", "min", "max"] {
+        assert!(v["aggregate"]["metrics"]["events"].get(key).is_some());
+    }
+}
+
+#[test]
+fn same_command_same_file_bit_for_bit() {
+    let (a, b) = (tmp("det-a.json"), tmp("det-b.json"));
+    let args = [
+        "--beta",
+        "0.001",
+        "--seeds",
+        "4",
+        "--steps",
+        "300",
+        "--noise",
+        "process:gauss:0.1,1@100..200",
+    ];
+    bench(&a, &args);
+    bench(&b, &args);
+    assert_eq!(std::fs::read(&a).unwrap(), std::fs::read(&b).unwrap());
+}
+
+#[test]
+fn init_file_reproduces_the_weights_given() {
+    let (a, w, b) = (tmp("init-a.json"), tmp("init-w.json"), tmp("init-b.json"));
+    bench(
+        &a,
+        &[
+            "--beta", "0.01", "--seed", "5", "--seeds", "1", "--steps", "300",
+        ],
+    );
+    let first = json(&a)["runs"][0].clone();
+    std::fs::write(
+        &w,
+        serde_json::to_string(&first["initial_weights"]).unwrap(),
+    )
+    .unwrap();
+    bench(
+        &b,
+        &[
+            "--beta",
+            "0.01",
+            "--seed",
+            "11",
+            "--seeds",
+            "2",
+            "--steps",
+            "300",
+            "--init",
+            w.to_str().unwrap(),
+        ],
+    );
+    let v = json(&b);
+    for run in v["runs"].as_array().unwrap() {
+        assert_eq!(run["initial_weights"], first["initial_weights"]);
+        assert_eq!(run["metrics"], first["metrics"]);
+    }
+    assert_eq!(v["config"]["init_file"], w.to_str().unwrap());
+}
+
+#[test]
+fn trace_has_a_row_per_step() {
+    let (out, trace) = (tmp("trace.json"), tmp("trace.csv"));
+    bench(
+        &out,
+        &[
+            "--beta",
+            "0.001",
+            "--seeds",
+            "1",
+            "--steps",
+            "50",
+            "--trace",
+            trace.to_str().unwrap(),
+        ],
+    );
+    let text = std::fs::read_to_string(&trace).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(
+        lines[0],
+        "k,x1,x2,u,event,V,threshold,critic_norm,actor_norm"
+    );
+    assert_eq!(lines.len(), 51);
+    assert!(lines[1].starts_with("0,-1,1,"));
+    let events = lines[1..]
+        .iter()
+        .filter(|l| l.split(',').nth(4) == Some("1"))
+        .count() as u64;
+    assert_eq!(json(&out)["runs"][0]["metrics"]["events"], events);
+}
+
+#[test]
+fn diverged_runs_are_data_and_never_nan() {
+    // Learning rates far beyond eq. 26 make every run diverge; the bench still succeeds and
+    // the file says where each run diverged.
+    let out = tmp("diverged.json");
+    bench(
+        &out,
+        &[
+            "--seeds", "3", "--steps", "3000", "--l-c", "40", "--l-a", "40",
+        ],
+    );
+    let text = std::fs::read_to_string(&out).unwrap();
+    assert!(!text.contains("NaN") && !text.contains("null") && !text.contains("inf"));
+    let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    for run in v["runs"].as_array().unwrap() {
+        assert_eq!(run["metrics"]["diverged"], true);
+        assert!(run["metrics"]["divergence"]["step"].is_u64());
+    }
+    assert_eq!(v["aggregate"]["diverged"], 3);
+}
+
+fn fails(args: &[&str], needle: &str) {
+    let o = edhdp(args);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+    assert_eq!(
+        err.trim_end().lines().count(),
+        1,
+        "{args:?}: not one line: {err}"
+    );
+    assert!(
+        err.contains(needle),
+        "{args:?}: {err:?} does not mention {needle:?}"
+    );
+    assert!(!err.contains("panicked"));
+}
+
+#[test]
+fn bad_arguments_get_one_line_and_exit_2() {
+    let out = tmp("never.json");
+    let o = out.to_str().unwrap();
+    fails(&["bench", "--beta", "-1", "--out", o], "beta");
+    fails(&["bench", "--beta", "nan", "--out", o], "beta");
+    fails(&["bench", "--beta", "inf", "--out", o], "beta");
+    fails(&["bench", "--beta", "abc", "--out", o], "--beta");
+    fails(&["bench", "--steps", "0", "--out", o], "steps");
+    fails(&["bench", "--seeds", "0", "--out", o], "seeds");
+    fails(&["bench", "--plant", "unicycle", "--out", o], "unicycle");
+    fails(&["bench", "--x0", "1,2,3", "--out", o], "x0");
+    fails(&["bench", "--q", "1,x", "--out", o], "--q");
+    fails(&["bench", "--r", "-1", "--out", o], "r must be");
+    fails(
+        &["bench", "--noise", "process:gauss:0", "--out", o],
+        "--noise",
+    );
+    fails(
+        &["bench", "--noise", "actuator.3:gauss:0,1", "--out", o],
+        "component 3",
+    );
+    fails(&["bench", "--l-c", "-0.1", "--out", o], "l_c");
+    fails(&["bench", "--frobnicate"], "frobnicate");
+    assert!(!out.exists());
+}
+
+#[test]
+fn bad_init_files_are_named() {
+    let out = tmp("never2.json");
+    let o = out.to_str().unwrap();
+    let garbage = tmp("garbage.json");
+    std::fs::write(&garbage, "{ not json").unwrap();
+    fails(
+        &["bench", "--init", garbage.to_str().unwrap(), "--out", o],
+        "garbage.json",
+    );
+    // Shapes of a 3-state plant against the 2-state linear plant.
+    let wrong = tmp("wrong-shape.json");
+    std::fs::write(
+        &wrong,
+        r#"{"critic_input": [[0.1, 0.2, 0.3, 0.4]], "critic_output": [0.1],
+            "actor_input": [[0.1, 0.2, 0.3]], "actor_output": [[0.1]]}"#,
+    )
+    .unwrap();
+    fails(
+        &["bench", "--init", wrong.to_str().unwrap(), "--out", o],
+        "critic_input row 0 has 4 entries, expected 3",
+    );
+    let missing = tmp("missing.json");
+    fails(
+        &["bench", "--init", missing.to_str().unwrap(), "--out", o],
+        "missing.json",
+    );
+    assert!(!out.exists());
+}

@@ -1,0 +1,196 @@
+//! The updates of eqs. 14 and 17 against finite differences of the errors they descend, and the
+//! Lipschitz constant of eq. 25 against a direct computation.
+
+use edhdp::agent::{Agent, AgentConfig};
+use edhdp::math::Mat;
+use edhdp::networks::{Actor, Critic, Weights};
+use edhdp::plants::Cost;
+use edhdp::trigger::actor_lipschitz;
+use rand::rngs::Xoshiro256PlusPlus;
+use rand::{RngExt, SeedableRng};
+
+const M: usize = 3;
+const N: usize = 2;
+
+fn weights(seed: u64) -> Weights {
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
+    Weights::random(&mut rng, M, N, 5, 4, 0.9)
+}
+
+fn state(rng: &mut Xoshiro256PlusPlus) -> Vec<f64> {
+    (0..M).map(|_| rng.random_range(-2.0..2.0)).collect()
+}
+
+fn value(critic: &Critic, x: &[f64], u: &[f64]) -> f64 {
+    let mut h = vec![0.0; critic.hidden_units()];
+    critic.hidden(x, u, &mut h);
+    critic.value_of(&h)
+}
+
+fn control(actor: &Actor, x: &[f64]) -> Vec<f64> {
+    let mut h = vec![0.0; actor.hidden_units()];
+    actor.hidden(x, &mut h);
+    let mut u = vec![0.0; N];
+    actor.control_of(&h, &mut u);
+    u
+}
+
+fn cost() -> Cost {
+    Cost {
+        q: vec![1.0, 0.2, 0.0, 0.2, 2.0, 0.0, 0.0, 0.0, 0.5],
+        r: vec![0.3, 0.05, 0.05, 0.1],
+    }
+}
+
+#[test]
+fn value_gradient_in_u_matches_finite_differences() {
+    // ∂V̂/∂u = ω_cᵀ C(k) with C_{l,i} = ½(1 - φ_c,l²) τ_c[l, m+i] (eq. 18), since φ' = ½(1 - φ²).
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(1);
+    for seed in 0..50 {
+        let (critic, _) = weights(seed).networks().unwrap();
+        let x = state(&mut rng);
+        let u: Vec<f64> = (0..N).map(|_| rng.random_range(-3.0..3.0)).collect();
+        let mut h = vec![0.0; critic.hidden_units()];
+        critic.hidden(&x, &u, &mut h);
+        let mut grad = vec![0.0; N];
+        critic.value_gradient_u(&h, M, &mut grad);
+        for i in 0..N {
+            let eps = 1e-6;
+            let (mut up, mut dn) = (u.clone(), u.clone());
+            up[i] += eps;
+            dn[i] -= eps;
+            let fd = (value(&critic, &x, &up) - value(&critic, &x, &dn)) / (2.0 * eps);
+            assert!(
+                (fd - grad[i]).abs() < 1e-9,
+                "seed {seed} u{i}: fd {fd}, analytic {}",
+                grad[i]
+            );
+        }
+    }
+}
+
+/// Runs two steps of an agent from `w` at `x0`, then `x1`, and returns the agent.
+fn two_steps(w: &Weights, x0: &[f64], x1: &[f64]) -> Agent {
+    let config = AgentConfig {
+        critic_hidden: 5,
+        actor_hidden: 4,
+        l_c: 0.05,
+        l_a: 0.07,
+        ..AgentConfig::default()
+    };
+    let mut agent = Agent::new(&config, &cost(), w, M, N).unwrap();
+    agent.step(x0);
+    let info = agent.step(x1);
+    assert!(info.updated);
+    agent
+}
+
+#[test]
+fn critic_update_descends_the_td_error() {
+    // Eq. 14 is a gradient step on E_c = ½ e_c², e_c = V̂(x(k), u(k)) + r(k-1) - V(k-1), with
+    // V(k-1) held fixed (α = 1): Δω_c = -l_c ∂E_c/∂ω_c.
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(2);
+    for seed in 0..30 {
+        let w = weights(seed);
+        let (critic, actor) = w.networks().unwrap();
+        let (x0, x1) = (state(&mut rng), state(&mut rng));
+        let u0 = control(&actor, &x0);
+        let u1 = control(&actor, &x1);
+        let v0 = value(&critic, &x0, &u0);
+        let c = cost();
+        let r0 = edhdp::math::quad_form(&c.q, &x0) + edhdp::math::quad_form(&c.r, &u0);
+        let e_c = |wc: &[f64]| {
+            let cr = Critic {
+                input: critic.input.clone(),
+                output: wc.to_vec(),
+            };
+            0.5 * (value(&cr, &x1, &u1) + r0 - v0).powi(2)
+        };
+        let agent = two_steps(&w, &x0, &x1);
+        let after = agent.weights().critic_output;
+        for l in 0..critic.hidden_units() {
+            let eps = 1e-6;
+            let (mut up, mut dn) = (critic.output.clone(), critic.output.clone());
+            up[l] += eps;
+            dn[l] -= eps;
+            let fd = (e_c(&up) - e_c(&dn)) / (2.0 * eps);
+            let step = after[l] - critic.output[l];
+            assert!(
+                (step + 0.05 * fd).abs() < 1e-8 * (1.0 + fd.abs()),
+                "seed {seed} unit {l}: step {step}, -l_c fd {}",
+                -0.05 * fd
+            );
+        }
+    }
+}
+
+#[test]
+fn actor_update_descends_half_the_squared_value() {
+    // Eq. 17 is a gradient step on E_a = ½ V̂(x(k), û(x(k)))² through û = ω_aᵀ φ_a, with the
+    // critic held at ω_c(k): Δω_a = -l_a ∂E_a/∂ω_a.
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(3);
+    for seed in 0..30 {
+        let w = weights(seed);
+        let (critic, actor) = w.networks().unwrap();
+        let (x0, x1) = (state(&mut rng), state(&mut rng));
+        let e_a = |wa: &Mat| {
+            let a = Actor {
+                input: actor.input.clone(),
+                output: wa.clone(),
+            };
+            0.5 * value(&critic, &x1, &control(&a, &x1)).powi(2)
+        };
+        let agent = two_steps(&w, &x0, &x1);
+        let after = Mat::from_rows(&agent.weights().actor_output).unwrap();
+        for idx in 0..actor.output.as_slice().len() {
+            let eps = 1e-6;
+            let (mut up, mut dn) = (actor.output.clone(), actor.output.clone());
+            up.as_mut_slice()[idx] += eps;
+            dn.as_mut_slice()[idx] -= eps;
+            let fd = (e_a(&up) - e_a(&dn)) / (2.0 * eps);
+            let step = after.as_slice()[idx] - actor.output.as_slice()[idx];
+            assert!(
+                (step + 0.07 * fd).abs() < 1e-9 * (1.0 + fd.abs()),
+                "seed {seed} weight {idx}: step {step}, -l_a fd {}",
+                -0.07 * fd
+            );
+        }
+    }
+}
+
+#[test]
+fn actor_lipschitz_constant_is_half_the_spectral_norm() {
+    // L_a = ½ σ_max(τ_a): σ_max² is the top eigenvalue of τ_aᵀ τ_a, found here by power
+    // iteration; and no pair of states stretches φ(τ_a x) by more than L_a.
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(4);
+    for seed in 0..20 {
+        let (_, actor) = weights(seed).networks().unwrap();
+        let tau = &actor.input;
+        let mut v = vec![1.0; M];
+        let mut lambda = 0.0;
+        for _ in 0..2000 {
+            let tv: Vec<f64> = (0..tau.rows())
+                .map(|l| edhdp::math::dot(tau.row(l), &v))
+                .collect();
+            let mut w = vec![0.0; M];
+            for (l, t) in tv.iter().enumerate() {
+                for (j, wj) in w.iter_mut().enumerate() {
+                    *wj += tau.get(l, j) * t;
+                }
+            }
+            lambda = edhdp::math::norm_sq(&w).sqrt();
+            v = w.iter().map(|x| x / lambda).collect();
+        }
+        let la = actor_lipschitz(tau);
+        assert!((la - 0.5 * lambda.sqrt()).abs() < 1e-10, "seed {seed}");
+        for _ in 0..200 {
+            let (a, b) = (state(&mut rng), state(&mut rng));
+            let (mut ha, mut hb) = (vec![0.0; 4], vec![0.0; 4]);
+            actor.hidden(&a, &mut ha);
+            actor.hidden(&b, &mut hb);
+            let stretch =
+                edhdp::math::dist_sq(&ha, &hb).sqrt() / edhdp::math::dist_sq(&a, &b).sqrt();
+            assert!(stretch <= la * (1.0 + 1e-12));
+        }
+    }
+}

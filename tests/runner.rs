@@ -1,0 +1,135 @@
+//! Closed-loop runs: event counting, determinism, seed independence, divergence as data.
+
+use edhdp::config::Config;
+use edhdp::plants::{by_name, Plant};
+use edhdp::runner::{run, Silent};
+
+fn config(beta: f64, steps: usize) -> (Box<dyn Plant>, Config) {
+    let plant = by_name("linear").unwrap();
+    let mut c = Config::for_plant(plant.as_ref());
+    c.agent.beta = beta;
+    c.steps = steps;
+    (plant, c)
+}
+
+#[test]
+fn time_driven_has_an_event_every_step() {
+    // SPEC §3: with β = 0 over K steps, K events and K - 1 updates.
+    let (mut plant, c) = config(0.0, 40);
+    let o = run(&c, plant.as_mut(), 1, None, &mut Silent).unwrap();
+    assert!(!o.metrics.diverged);
+    assert_eq!((o.metrics.events, o.metrics.updates), (40, 39));
+    assert_eq!(o.metrics.event_ratio, 1.0);
+}
+
+#[test]
+fn same_seed_gives_the_same_bits() {
+    let (mut plant, mut c) = config(0.001, 500);
+    c.noise = vec!["process:gauss:0.1,0.2@100..300".parse().unwrap()];
+    let a = run(&c, plant.as_mut(), 7, None, &mut Silent).unwrap();
+    let b = run(&c, plant.as_mut(), 7, None, &mut Silent).unwrap();
+    assert_eq!(a, b);
+    let d = run(&c, plant.as_mut(), 8, None, &mut Silent).unwrap();
+    assert_ne!(a.initial_weights, d.initial_weights);
+}
+
+#[test]
+fn given_initial_weights_reproduce_the_seeded_run() {
+    // Without noise the seed only draws the weights, so starting from seed 3's weights under
+    // another seed is the same run.
+    let (mut plant, c) = config(0.01, 300);
+    let a = run(&c, plant.as_mut(), 3, None, &mut Silent).unwrap();
+    let b = run(
+        &c,
+        plant.as_mut(),
+        99,
+        Some(&a.initial_weights),
+        &mut Silent,
+    )
+    .unwrap();
+    assert_eq!(a.initial_weights, b.initial_weights);
+    assert_eq!(a.metrics, b.metrics);
+    assert_eq!(a.final_state, b.final_state);
+}
+
+#[test]
+fn a_diverging_run_is_recorded_with_its_step() {
+    // A learning rate far beyond eq. 26 blows the weights up; the run stops, says where,
+    // and every number it reports is finite.
+    let (mut plant, mut c) = config(0.0, 2000);
+    c.agent.l_c = 50.0;
+    c.agent.l_a = 50.0;
+    let o = run(&c, plant.as_mut(), 0, None, &mut Silent).unwrap();
+    assert!(o.metrics.diverged);
+    let d = o.metrics.divergence.clone().unwrap();
+    assert!(d.step < 2000);
+    assert!(o.metrics.lr_violations > 0);
+    assert_eq!(o.metrics.steps, d.step + 1);
+    for v in [
+        o.metrics.cost,
+        o.metrics.eta,
+        o.metrics.final_state_norm,
+        o.metrics.max_state_norm,
+        o.metrics.event_ratio,
+    ] {
+        assert!(v.is_finite());
+    }
+    assert!(o.final_state.iter().all(|v| v.is_finite()));
+}
+
+#[test]
+fn eta_matches_eq_39_over_the_trace_of_weights() {
+    // η(K) = Σ_j ‖ω(j+1) - ω(j)‖² / (N_hc + N_ha), summed here from the weights after each step.
+    use edhdp::agent::{Agent, AgentConfig};
+    use edhdp::runner::initial_weights;
+    let (mut plant, c) = config(0.001, 200);
+    let w0 = initial_weights(&c, 2, 1, 5);
+    let mut agent = Agent::new(
+        &AgentConfig {
+            beta: 0.001,
+            ..c.agent.clone()
+        },
+        &c.cost(),
+        &w0,
+        2,
+        1,
+    )
+    .unwrap();
+    plant.reset(&c.x0).unwrap();
+    let flat = |a: &Agent| {
+        let w = a.weights();
+        let mut v = w.critic_output.clone();
+        v.extend(w.actor_output.concat());
+        v
+    };
+    let mut prev = flat(&agent);
+    let mut sum = 0.0;
+    for _ in 0..200 {
+        let x = plant.state().to_vec();
+        agent.step(&x);
+        let now = flat(&agent);
+        sum += edhdp::math::dist_sq(&now, &prev);
+        prev = now;
+        plant.step(agent.control());
+    }
+    let o = run(&c, plant.as_mut(), 5, None, &mut Silent).unwrap();
+    assert!((o.metrics.eta - sum / 12.0).abs() < 1e-15 * (1.0 + sum));
+    assert!((agent.eta() - sum / 12.0).abs() < 1e-15 * (1.0 + sum));
+}
+
+#[test]
+fn events_fall_as_beta_grows_on_the_papers_plant() {
+    // Fig. 3 of the paper: fewer learning events for larger β (same seed, same weights).
+    let mut last = u64::MAX;
+    for beta in [0.0, 1e-4, 1e-3, 1e-2, 1e-1] {
+        let (mut plant, c) = config(beta, 1000);
+        let o = run(&c, plant.as_mut(), 1, None, &mut Silent).unwrap();
+        assert!(
+            o.metrics.events <= last,
+            "beta {beta}: {} events after {last}",
+            o.metrics.events
+        );
+        last = o.metrics.events;
+    }
+    assert!(last < 100);
+}
