@@ -5,9 +5,16 @@
 //! keep its simulation world between steps; [`Plant::reset`] puts it in an exact state.
 //! Stepping never allocates.
 
+mod cartpole;
+mod integrator;
 mod linear;
+mod multibody;
+mod pendulum;
 
+pub use cartpole::{CartPole, CartPoleModel, CartPoleParams};
+pub use integrator::Integrator;
 pub use linear::Linear;
+pub use pendulum::{Pendulum, PendulumModel, PendulumParams};
 
 use std::fmt;
 
@@ -113,19 +120,42 @@ pub trait Plant: Send {
     /// The plant's default initial state `x(0)`.
     fn default_x0(&self) -> Vec<f64>;
 
+    /// Half-widths of the box around the equilibrium from which a new trial starts after a
+    /// failure (uniformly, per component). Zero for plants that never fail.
+    fn initial_spread(&self) -> Vec<f64> {
+        vec![0.0; self.state_dim()]
+    }
+
     /// The plant's physical parameters, for listings and results files.
     fn parameters(&self) -> Vec<Parameter>;
 }
 
 /// Names of every plant [`by_name`] knows, in listing order.
-pub const NAMES: &[&str] = &["linear"];
+pub const NAMES: &[&str] = &[
+    "linear",
+    "cartpole",
+    "pendulum",
+    "cartpole-analytic",
+    "cartpole-rk4",
+    "pendulum-analytic",
+    "pendulum-rk4",
+];
 
 /// A fresh plant by its command-line name, or `None` for an unknown name.
 pub fn by_name(name: &str) -> Option<Box<dyn Plant>> {
-    match name {
-        "linear" => Some(Box::new(Linear::paper())),
-        _ => None,
-    }
+    use Integrator::{Rk4, SemiImplicitEuler};
+    let cp = CartPoleParams::default;
+    let pd = PendulumParams::default;
+    Some(match name {
+        "linear" => Box::new(Linear::paper()),
+        "cartpole" => Box::new(CartPole::new(cp())),
+        "pendulum" => Box::new(Pendulum::new(pd())),
+        "cartpole-analytic" => Box::new(CartPoleModel::new(cp(), SemiImplicitEuler)),
+        "cartpole-rk4" => Box::new(CartPoleModel::new(cp(), Rk4)),
+        "pendulum-analytic" => Box::new(PendulumModel::new(pd(), SemiImplicitEuler)),
+        "pendulum-rk4" => Box::new(PendulumModel::new(pd(), Rk4)),
+        _ => return None,
+    })
 }
 
 /// Checks that `x` fits a plant of state dimension `m` and is finite.

@@ -1,0 +1,191 @@
+//! The rapier plants against their textbook equations: one step from many seeded random states
+//! and controls, and long rollouts (for the README's accuracy figures).
+
+use edhdp_plants::{by_name, Plant};
+use rand::rngs::Xoshiro256PlusPlus;
+use rand::{RngExt, SeedableRng};
+
+/// The largest per-component difference after one step of `a` and `b` from the same state.
+fn one_step_gap(a: &mut dyn Plant, b: &mut dyn Plant, x: &[f64], u: f64) -> Vec<f64> {
+    a.reset(x).unwrap();
+    b.reset(x).unwrap();
+    a.step(&[u]);
+    b.step(&[u]);
+    a.state()
+        .iter()
+        .zip(b.state())
+        .map(|(p, q)| (p - q).abs())
+        .collect()
+}
+
+fn sample(rng: &mut Xoshiro256PlusPlus, half_widths: &[f64]) -> Vec<f64> {
+    half_widths
+        .iter()
+        .map(|h| rng.random_range(-h..=*h))
+        .collect()
+}
+
+fn worst(rapier: &str, model: &str, box_: &[f64], u_max: f64, draws: usize) -> Vec<f64> {
+    let mut a = by_name(rapier).unwrap();
+    let mut b = by_name(model).unwrap();
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(2026);
+    let mut worst = vec![0.0f64; box_.len()];
+    for _ in 0..draws {
+        let x = sample(&mut rng, box_);
+        let u = rng.random_range(-u_max..=u_max);
+        for (w, g) in worst
+            .iter_mut()
+            .zip(one_step_gap(a.as_mut(), b.as_mut(), &x, u))
+        {
+            *w = w.max(g);
+        }
+    }
+    worst
+}
+
+#[test]
+fn rapier_pendulum_step_is_semi_implicit_euler() {
+    // A single revolute joint from a fixed root: rapier's reduced-coordinate step is
+    // v' = v + dt (m g l sinθ - b v + τ)/(4 m l²/3), θ' = θ + dt v', to rounding.
+    let w = worst("pendulum", "pendulum-analytic", &[3.0, 8.0], 20.0, 2000);
+    assert!(w[0] < 1e-12 && w[1] < 1e-12, "worst gaps {w:?}");
+}
+
+#[test]
+fn rapier_cartpole_step_matches_the_textbook_equations() {
+    // Barto's equations are the exact Lagrangian dynamics of a cart and a uniform rod; rapier
+    // solves the same dynamics in reduced coordinates, but treats the Coriolis (θ̇²) term
+    // semi-implicitly, hence a small gap that grows with θ̇.
+    let w = worst(
+        "cartpole",
+        "cartpole-analytic",
+        &[2.4, 2.0, 0.21, 2.0],
+        20.0,
+        2000,
+    );
+    assert!(w[2] < 1e-5, "theta gap {w:?}");
+    assert!(
+        w[0] < 1e-5 && w[1] < 1e-3 && w[3] < 1e-3,
+        "worst gaps {w:?}"
+    );
+}
+
+#[test]
+fn reset_gives_bit_identical_trajectories() {
+    // Reusing a world after a reset must replay the same trajectory bit for bit.
+    for name in ["cartpole", "pendulum"] {
+        let mut p = by_name(name).unwrap();
+        let x0 = p.default_x0();
+        let run = |p: &mut dyn Plant| {
+            p.reset(&x0).unwrap();
+            let mut out = Vec::new();
+            for k in 0..300 {
+                p.step(&[((k as f64) * 0.1).sin() * 2.0]);
+                out.extend_from_slice(p.state());
+            }
+            out
+        };
+        let first = run(p.as_mut());
+        // Wander elsewhere, then come back.
+        p.reset(&vec![0.3; x0.len()]).unwrap();
+        for _ in 0..50 {
+            p.step(&[5.0]);
+        }
+        let second = run(p.as_mut());
+        assert_eq!(first, second, "{name}");
+        let mut fresh = by_name(name).unwrap();
+        assert_eq!(first, run(fresh.as_mut()), "{name}: fresh world");
+    }
+}
+
+#[test]
+fn free_pendulum_keeps_its_energy() {
+    // Multibody joints hold exactly: without friction or torque, a pendulum swinging from
+    // 90° keeps its amplitude over 10^4 steps (semi-implicit Euler is symplectic).
+    use edhdp_plants::{Pendulum, PendulumParams};
+    let mut p = Pendulum::new(PendulumParams {
+        friction: 0.0,
+        angle_limit: f64::INFINITY,
+        ..PendulumParams::default()
+    });
+    p.reset(&[std::f64::consts::FRAC_PI_2, 0.0]).unwrap();
+    let mut lowest = f64::INFINITY;
+    let mut highest = f64::NEG_INFINITY;
+    for _ in 0..10_000 {
+        p.step(&[0.0]);
+        let theta = p.state()[0];
+        lowest = lowest.min(theta);
+        highest = highest.max(theta);
+    }
+    // It swings through the bottom (θ = π) to the mirror point 3π/2 and back.
+    assert!(
+        highest > 1.5 * std::f64::consts::PI - 0.05,
+        "highest {highest}"
+    );
+    assert!(
+        lowest > std::f64::consts::FRAC_PI_2 - 0.05,
+        "lowest {lowest}"
+    );
+}
+
+/// The largest per-component gap between two plants after `steps` steps of the same
+/// seeded control sequence, over several initial states inside the failure limits.
+fn rollout_gap(a: &str, b: &str, box_: &[f64], steps: usize) -> Vec<f64> {
+    let mut pa = by_name(a).unwrap();
+    let mut pb = by_name(b).unwrap();
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(7);
+    let mut worst = vec![0.0f64; box_.len()];
+    for _ in 0..20 {
+        let x = sample(&mut rng, box_);
+        pa.reset(&x).unwrap();
+        pb.reset(&x).unwrap();
+        for _ in 0..steps {
+            let u = rng.random_range(-2.0..=2.0);
+            pa.step(&[u]);
+            pb.step(&[u]);
+        }
+        for (w, (p, q)) in worst.iter_mut().zip(pa.state().iter().zip(pb.state())) {
+            *w = w.max((p - q).abs());
+        }
+    }
+    worst
+}
+
+#[test]
+fn accuracy_against_rk4() {
+    // Not a bound on rapier but a record of how far a dt = 0.02 s semi-implicit Euler step is
+    // from RK4 (run with --nocapture to see the figures the README quotes).
+    let cp = [0.5, 0.5, 0.1, 0.5];
+    let pd = [0.3, 0.5];
+    for (rapier, analytic, rk4, box_) in [
+        ("cartpole", "cartpole-analytic", "cartpole-rk4", &cp[..]),
+        ("pendulum", "pendulum-analytic", "pendulum-rk4", &pd[..]),
+    ] {
+        let one_sie = worst(rapier, analytic, box_, 10.0, 1000);
+        let one_rk4 = worst(rapier, rk4, box_, 10.0, 1000);
+        let roll_sie = rollout_gap(rapier, analytic, box_, 50);
+        let roll_rk4 = rollout_gap(rapier, rk4, box_, 50);
+        let e = |v: &[f64]| {
+            v.iter()
+                .map(|g| format!("{g:.1e}"))
+                .collect::<Vec<_>>()
+                .join(" ")
+        };
+        println!(
+            "{rapier}: one step vs semi-implicit [{}], vs RK4 [{}]",
+            e(&one_sie),
+            e(&one_rk4)
+        );
+        println!(
+            "{rapier}: 50 steps (1 s) vs semi-implicit [{}], vs RK4 [{}]",
+            e(&roll_sie),
+            e(&roll_rk4)
+        );
+        // Semi-implicit Euler is first order: one step is O(dt²) = O(4e-4) from RK4.
+        assert!(one_rk4.iter().all(|g| *g < 0.05), "{rapier}: {one_rk4:?}");
+        assert!(
+            one_sie.iter().zip(&one_rk4).all(|(s, r)| s <= r),
+            "{rapier}"
+        );
+    }
+}
