@@ -54,6 +54,10 @@ pub struct AgentConfig {
     pub critic_hidden: usize,
     /// `N_ha`, hidden units of the actor. Default 6.
     pub actor_hidden: usize,
+    /// Feed the critic a constant 1 after `[x; u]` (beyond the paper: without it the critic,
+    /// an odd function of `[x; u]`, cannot represent an even cost-to-go). Default false.
+    #[serde(default)]
+    pub critic_bias: bool,
     /// Initial weights are uniform in `[-init_range, init_range]`. Default 0.4.
     pub init_range: f64,
     /// `l_c`, the critic's (initial) learning rate (eq. 14). Default 0.1.
@@ -80,6 +84,7 @@ impl Default for AgentConfig {
             beta: 0.0,
             critic_hidden: 6,
             actor_hidden: 6,
+            critic_bias: false,
             init_range: 0.4,
             l_c: 0.1,
             l_a: 0.1,
@@ -223,11 +228,16 @@ impl Agent {
         n: usize,
     ) -> Result<Self, AgentError> {
         config.check().map_err(AgentError::Config)?;
-        let (nhc, nha) = weights.check(m, n).map_err(AgentError::Weights)?;
-        if nhc != config.critic_hidden || nha != config.actor_hidden {
+        let dims = weights.check(m, n).map_err(AgentError::Weights)?;
+        let (nhc, nha) = (dims.critic_hidden, dims.actor_hidden);
+        if nhc != config.critic_hidden
+            || nha != config.actor_hidden
+            || dims.critic_bias != config.critic_bias
+        {
             return Err(AgentError::Weights(format!(
-                "weights have N_hc = {nhc}, N_ha = {nha}; the configuration asks for {} and {}",
-                config.critic_hidden, config.actor_hidden
+                "weights have N_hc = {nhc}, N_ha = {nha}, critic bias {}; the configuration asks \
+                 for {}, {} and {}",
+                dims.critic_bias, config.critic_hidden, config.actor_hidden, config.critic_bias
             )));
         }
         let (lq, _) = symmetric_eigen_range(&cost.q, m).ok_or_else(|| {
@@ -403,6 +413,38 @@ impl Agent {
         self.counters.weight_variation += dc + da;
         self.counters.updates += 1;
         self.actor_norm_sq = norm_sq(self.actor.output.as_slice());
+    }
+
+    /// Ends a trial in failure (beyond the paper, which has no failure): the last step's
+    /// state-action `(x(k), u(k))` led to a failed state, which has no future cost. The
+    /// critic's TD error is then `e_c = r(k) + penalty - V(k)` with a terminal value 0, and
+    /// since the terminal value is not a network output the critic descends `½ e_c²` through
+    /// `V(k)`: `ω_c ← ω_c + l_c φ_c(k) e_c`. The actor does not learn (there is no control at
+    /// a failed state). Counts as an update, not an event. Call [`Agent::new_trial`] next.
+    pub fn fail(&mut self, penalty: f64) -> StepInfo {
+        let l_c = self.config.rate_schedule.rate(self.config.l_c, self.k);
+        self.critic
+            .hidden(&self.x_prev, &self.u_prev, &mut self.phi_scratch);
+        let v = self.critic.value_of(&self.phi_scratch);
+        let r = quad_form(&self.q, &self.x_prev) + quad_form(&self.r, &self.u_prev);
+        let e_c = r + penalty - v;
+        if l_c * norm_sq(&self.phi_scratch) >= 1.0 {
+            self.counters.lr_violations += 1;
+        }
+        let mut change = 0.0;
+        for (w, h) in self.critic.output.iter_mut().zip(&self.phi_scratch) {
+            let d = l_c * h * e_c;
+            *w += d;
+            change += d * d;
+        }
+        self.counters.weight_variation += change;
+        self.counters.updates += 1;
+        StepInfo {
+            event: false,
+            updated: true,
+            threshold: 0.0,
+            value: Some(v),
+        }
     }
 
     /// The control `u(k)` of the last step (held between events).

@@ -15,13 +15,20 @@ pub struct Divergence {
 /// before the divergence.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct RunMetrics {
-    /// Steps taken (equal to the configured steps unless the run diverged).
+    /// Plant steps taken, over all trials.
     pub steps: usize,
-    /// Steps at which the actor ran (eq. 2).
+    /// Trials taken (1 on a plant that cannot fail).
+    pub trials: usize,
+    /// Steps of the last trial.
+    pub last_trial_steps: usize,
+    /// Whether a trial lasted the configured steps (without diverging).
+    pub success: bool,
+    /// States at which the actor ran (eq. 2).
     pub events: u64,
-    /// Steps at which the weights were updated (events after the first step).
+    /// States at which the weights were updated (events other than a trial's first step).
     pub updates: u64,
-    /// `events / steps`.
+    /// `events` per state the agent saw: every step, plus the failed state ending each failed
+    /// trial.
     pub event_ratio: f64,
     /// `J = Σ_k r(k)` with `r = xᵀQx + uᵀRu` on the plant's true state and the controller's `u`.
     pub cost: f64,
@@ -100,6 +107,10 @@ pub struct Aggregate {
     pub diverged: usize,
     /// `diverged / runs`.
     pub diverged_rate: f64,
+    /// Number of runs that succeeded (a trial lasted the configured steps).
+    pub successes: usize,
+    /// `successes / runs`.
+    pub success_rate: f64,
     /// Summaries, keyed by metric name, over the runs that did not diverge.
     pub metrics: std::collections::BTreeMap<String, Summary>,
 }
@@ -110,7 +121,9 @@ impl Aggregate {
         let ok: Vec<&RunMetrics> = runs.iter().copied().filter(|r| !r.diverged).collect();
         let mut metrics = std::collections::BTreeMap::new();
         type Getter = fn(&RunMetrics) -> f64;
-        let fields: [(&str, Getter); 8] = [
+        let fields: [(&str, Getter); 10] = [
+            ("trials", |r| r.trials as f64),
+            ("steps", |r| r.steps as f64),
             ("events", |r| r.events as f64),
             ("updates", |r| r.updates as f64),
             ("event_ratio", |r| r.event_ratio),
@@ -127,14 +140,20 @@ impl Aggregate {
             }
         }
         let diverged = runs.len() - ok.len();
+        let successes = runs.iter().filter(|r| r.success).count();
+        let rate = |count: usize| {
+            if runs.is_empty() {
+                0.0
+            } else {
+                count as f64 / runs.len() as f64
+            }
+        };
         Self {
             runs: runs.len(),
             diverged,
-            diverged_rate: if runs.is_empty() {
-                0.0
-            } else {
-                diverged as f64 / runs.len() as f64
-            },
+            diverged_rate: rate(diverged),
+            successes,
+            success_rate: rate(successes),
             metrics,
         }
     }

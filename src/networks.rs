@@ -8,7 +8,8 @@ use serde::{Deserialize, Serialize};
 /// The critic `V̂ = ω_cᵀ φ(τ_c [x; u])` (eq. 10).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Critic {
-    /// `τ_c`, `N_hc × (m + n)`, fixed.
+    /// `τ_c`, `N_hc × (m + n)`, or `N_hc × (m + n + 1)` with a bias input (a constant 1 after
+    /// `u`); fixed.
     pub input: Mat,
     /// `ω_c`, length `N_hc`, learned.
     pub output: Vec<f64>,
@@ -20,13 +21,19 @@ impl Critic {
         self.output.len()
     }
 
-    /// The hidden layer `φ_c = φ(τ_c z)` for `z = [x; u]`, written to `hidden`.
+    /// The hidden layer `φ_c = φ(τ_c z)` for `z = [x; u]` (or `[x; u; 1]` with a bias input),
+    /// written to `hidden`.
     #[inline]
     pub fn hidden(&self, x: &[f64], u: &[f64], hidden: &mut [f64]) {
-        let m = x.len();
+        let (m, n) = (x.len(), u.len());
+        let bias = self.input.cols() > m + n;
         for (l, h) in hidden.iter_mut().enumerate() {
             let row = self.input.row(l);
-            *h = bipolar_sigmoid(dot(&row[..m], x) + dot(&row[m..], u));
+            let mut s = dot(&row[..m], x) + dot(&row[m..m + n], u);
+            if bias {
+                s += row[m + n];
+            }
+            *h = bipolar_sigmoid(s);
         }
     }
 
@@ -40,10 +47,11 @@ impl Critic {
     /// (length `n`); `m` is the state dimension.
     #[inline]
     pub fn value_gradient_u(&self, hidden: &[f64], m: usize, grad: &mut [f64]) {
+        let n = grad.len();
         grad.fill(0.0);
         for (l, h) in hidden.iter().enumerate() {
             let w = self.output[l] * 0.5 * (1.0 - h * h);
-            let tau_u = &self.input.row(l)[m..];
+            let tau_u = &self.input.row(l)[m..m + n];
             for (g, t) in grad.iter_mut().zip(tau_u) {
                 *g += w * t;
             }
@@ -86,11 +94,26 @@ impl Actor {
     }
 }
 
+/// The shapes of a pair of networks.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Dims {
+    /// State dimension `m`.
+    pub m: usize,
+    /// Control dimension `n`.
+    pub n: usize,
+    /// `N_hc`.
+    pub critic_hidden: usize,
+    /// `N_ha`.
+    pub actor_hidden: usize,
+    /// Whether the critic has a bias input (a constant 1 after `u`).
+    pub critic_bias: bool,
+}
+
 /// Every weight of both networks, in the layout of results and `--init` files: row = hidden unit.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Weights {
-    /// `τ_c`, `N_hc` rows of `m + n`.
+    /// `τ_c`, `N_hc` rows of `m + n` (`m + n + 1` with a critic bias input).
     pub critic_input: Vec<Vec<f64>>,
     /// `ω_c`, `N_hc` values.
     pub critic_output: Vec<f64>,
@@ -102,15 +125,16 @@ pub struct Weights {
 
 impl Weights {
     /// Weights drawn uniformly in `[-range, range]` (paper: 0.4), in a fixed order:
-    /// `τ_c`, `ω_c`, `τ_a`, `ω_a`, each row by row.
-    pub fn random<R: Rng + ?Sized>(
-        rng: &mut R,
-        m: usize,
-        n: usize,
-        critic_hidden: usize,
-        actor_hidden: usize,
-        range: f64,
-    ) -> Self {
+    /// `τ_c`, `ω_c`, `τ_a`, `ω_a`, each row by row; `τ_c` has an extra last column when
+    /// `critic_bias`.
+    pub fn random<R: Rng + ?Sized>(rng: &mut R, dims: Dims, range: f64) -> Self {
+        let Dims {
+            m,
+            n,
+            critic_hidden,
+            actor_hidden,
+            critic_bias,
+        } = dims;
         let mut draw = |len: usize| -> Vec<f64> {
             (0..len)
                 .map(|_| {
@@ -124,7 +148,7 @@ impl Weights {
         };
         let mut rows =
             |count: usize, len: usize| -> Vec<Vec<f64>> { (0..count).map(|_| draw(len)).collect() };
-        let critic_input = rows(critic_hidden, m + n);
+        let critic_input = rows(critic_hidden, m + n + usize::from(critic_bias));
         let critic_output = rows(1, critic_hidden).remove(0);
         let actor_input = rows(actor_hidden, m);
         let actor_output = rows(actor_hidden, n);
@@ -137,8 +161,9 @@ impl Weights {
     }
 
     /// Checks the shapes against a plant with state dimension `m` and control dimension `n`
-    /// and that every weight is finite; returns `(N_hc, N_ha)` or what is wrong.
-    pub fn check(&self, m: usize, n: usize) -> Result<(usize, usize), String> {
+    /// and that every weight is finite; returns the dimensions (the critic has a bias input
+    /// when its rows have `m + n + 1` entries) or what is wrong.
+    pub fn check(&self, m: usize, n: usize) -> Result<Dims, String> {
         let nhc = self.critic_output.len();
         let nha = self.actor_input.len();
         if nhc == 0 {
@@ -159,7 +184,16 @@ impl Weights {
             }
             Ok(())
         };
-        shape("critic_input", &self.critic_input, nhc, m + n)?;
+        let critic_bias = self
+            .critic_input
+            .first()
+            .is_some_and(|r| r.len() == m + n + 1);
+        shape(
+            "critic_input",
+            &self.critic_input,
+            nhc,
+            m + n + usize::from(critic_bias),
+        )?;
         shape("actor_input", &self.actor_input, nha, m)?;
         shape("actor_output", &self.actor_output, nha, n)?;
         let all = self
@@ -172,7 +206,13 @@ impl Weights {
         if all.into_iter().any(|v| !v.is_finite()) {
             return Err("a weight is not finite".into());
         }
-        Ok((nhc, nha))
+        Ok(Dims {
+            m,
+            n,
+            critic_hidden: nhc,
+            actor_hidden: nha,
+            critic_bias,
+        })
     }
 
     /// The networks these weights describe; call [`Weights::check`] first.

@@ -5,11 +5,11 @@ use crate::agent::{Agent, AgentError, StepInfo};
 use crate::config::Config;
 use crate::math::norm_sq;
 use crate::metrics::{Divergence, RunMetrics};
-use crate::networks::Weights;
+use crate::networks::{Dims, Weights};
 use crate::noise::{Noise, Site};
 use edhdp_plants::{Plant, PlantError};
 use rand::rngs::Xoshiro256PlusPlus;
-use rand::SeedableRng;
+use rand::{RngExt, SeedableRng};
 use std::fmt;
 
 /// The independent random streams of a run, each seeded from the run's seed.
@@ -38,14 +38,27 @@ pub fn stream_seed(seed: u64, stream: Stream) -> u64 {
 /// The initial weights of the run seeded `seed`, drawn as SPEC §1 says.
 pub fn initial_weights(config: &Config, m: usize, n: usize, seed: u64) -> Weights {
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(stream_seed(seed, Stream::Weights));
-    Weights::random(
-        &mut rng,
+    let dims = Dims {
         m,
         n,
-        config.agent.critic_hidden,
-        config.agent.actor_hidden,
-        config.agent.init_range,
-    )
+        critic_hidden: config.agent.critic_hidden,
+        actor_hidden: config.agent.actor_hidden,
+        critic_bias: config.agent.critic_bias,
+    };
+    let mut w = Weights::random(&mut rng, dims, config.agent.init_range);
+    if let Some(scale) = &config.input_scale {
+        for row in &mut w.critic_input {
+            for (t, s) in row.iter_mut().zip(scale) {
+                *t /= s;
+            }
+        }
+        for row in &mut w.actor_input {
+            for (t, s) in row.iter_mut().zip(&scale[..m]) {
+                *t /= s;
+            }
+        }
+    }
+    w
 }
 
 /// Sees every step of a run, after the agent's step and before the plant's.
@@ -99,7 +112,8 @@ impl fmt::Display for RunError {
 impl std::error::Error for RunError {}
 
 /// Runs `config` on `plant` with the seed `seed`, from `init` or from weights drawn with the
-/// seed. The step loop does not allocate.
+/// seed, trial after trial until one lasts `config.steps` steps, `config.max_trials` have
+/// failed, or the run diverges. The step loop does not allocate.
 pub fn run<O: Observer>(
     config: &Config,
     plant: &mut dyn Plant,
@@ -117,6 +131,8 @@ pub fn run<O: Observer>(
     plant.reset(&config.x0).map_err(RunError::Plant)?;
 
     let mut noise = Noise::new(&config.noise, stream_seed(seed, Stream::Noise));
+    let mut resets = Xoshiro256PlusPlus::seed_from_u64(stream_seed(seed, Stream::Resets));
+    let spread = plant.initial_spread();
     let (sensor, actuator, process) = (
         noise.has(Site::Sensor),
         noise.has(Site::Actuator),
@@ -126,93 +142,106 @@ pub fn run<O: Observer>(
     let mut x_seen = vec![0.0; m];
     let mut u_applied = vec![0.0; n];
     let mut x_next = vec![0.0; m];
-    let mut last_good = plant.state().to_vec();
+    let mut x_start = config.x0.clone();
+    let mut last_good = config.x0.clone();
     let mut cost = 0.0;
-    let mut max_state_norm = norm_sq(plant.state()).sqrt();
+    let mut max_state_norm = norm_sq(&config.x0).sqrt();
     let mut divergence = None;
-    let mut steps = 0;
+    // Plant steps over all trials; the index of noise windows and of the observer.
+    let mut k = 0;
+    let mut failures = 0;
+    let mut trials = 0;
+    let mut last_trial_steps = 0;
+    let mut success = false;
     // η as of the last update whose weights passed the checks.
     let mut eta = 0.0;
 
-    for k in 0..config.steps {
-        x_seen.copy_from_slice(plant.state());
-        if sensor {
-            noise.apply(Site::Sensor, k, &mut x_seen);
+    'trials: while trials < config.max_trials {
+        trials += 1;
+        if trials > 1 {
+            for (x, h) in x_start.iter_mut().zip(&spread) {
+                *x = if *h > 0.0 {
+                    resets.random_range(-*h..=*h)
+                } else {
+                    0.0
+                };
+            }
+            plant.reset(&x_start).map_err(RunError::Plant)?;
+            agent.new_trial();
         }
-        let info = agent.step(&x_seen);
-        steps = k + 1;
-        observer.observe(k, &x_seen, &agent, &info);
-        if info.updated {
-            let (c, a) = agent.output_norms_sq();
-            if !c.is_finite() || !a.is_finite() {
+        last_good.copy_from_slice(&x_start);
+        for t in 0..config.steps {
+            x_seen.copy_from_slice(plant.state());
+            if sensor {
+                noise.apply(Site::Sensor, k, &mut x_seen);
+            }
+            let info = agent.step(&x_seen);
+            observer.observe(k, &x_seen, &agent, &info);
+            last_trial_steps = t;
+            if let Some(d) = check_weights(&agent, &info, k, limit, &mut eta) {
+                divergence = Some(d);
+                break 'trials;
+            }
+            let r = agent.cost(plant.state(), agent.control());
+            if !r.is_finite() {
                 divergence = Some(Divergence {
                     step: k,
-                    cause: "weights are not finite".into(),
+                    cause: "cost is not finite".into(),
                 });
-                break;
+                break 'trials;
             }
-            let w = c.max(a).sqrt();
-            if w > limit {
-                divergence = Some(Divergence {
-                    step: k,
-                    cause: format!("weight norm {w:.3e} exceeds the limit {limit:e}"),
-                });
-                break;
-            }
-            eta = agent.eta();
-        }
-        let r = agent.cost(plant.state(), agent.control());
-        if !r.is_finite() {
-            divergence = Some(Divergence {
-                step: k,
-                cause: "cost is not finite".into(),
-            });
-            break;
-        }
-        cost += r;
+            cost += r;
 
-        u_applied.copy_from_slice(agent.control());
-        if actuator {
-            noise.apply(Site::Actuator, k, &mut u_applied);
-        }
-        plant.step(&u_applied);
-        if process {
-            x_next.copy_from_slice(plant.state());
-            if noise.apply(Site::Process, k, &mut x_next) && plant.reset(&x_next).is_err() {
-                divergence = Some(Divergence {
-                    step: k,
-                    cause: "state is not finite".into(),
-                });
-                break;
+            u_applied.copy_from_slice(agent.control());
+            if actuator {
+                noise.apply(Site::Actuator, k, &mut u_applied);
+            }
+            plant.step(&u_applied);
+            k += 1;
+            last_trial_steps = t + 1;
+            if process {
+                x_next.copy_from_slice(plant.state());
+                if noise.apply(Site::Process, k - 1, &mut x_next) && plant.reset(&x_next).is_err() {
+                    divergence = Some(Divergence {
+                        step: k - 1,
+                        cause: "state is not finite".into(),
+                    });
+                    break 'trials;
+                }
+            }
+            if let Some(d) = check_state(plant.state(), k - 1, limit) {
+                divergence = Some(d);
+                break 'trials;
+            }
+            last_good.copy_from_slice(plant.state());
+            max_state_norm = max_state_norm.max(norm_sq(plant.state()).sqrt());
+            if plant.failed() {
+                // The failed state ends the trial; the agent learns that its last step led
+                // there (at the failure cost), then the next trial starts.
+                failures += 1;
+                let info = agent.fail(config.failure_cost);
+                if let Some(d) = check_weights(&agent, &info, k - 1, limit, &mut eta) {
+                    divergence = Some(d);
+                    break 'trials;
+                }
+                continue 'trials;
             }
         }
-        let x = plant.state();
-        if x.iter().any(|v| !v.is_finite()) {
-            divergence = Some(Divergence {
-                step: k,
-                cause: "state is not finite".into(),
-            });
-            break;
-        }
-        let norm = norm_sq(x).sqrt();
-        if norm > limit {
-            divergence = Some(Divergence {
-                step: k,
-                cause: format!("state norm {norm:.3e} exceeds the limit {limit:e}"),
-            });
-            break;
-        }
-        last_good.copy_from_slice(x);
-        max_state_norm = max_state_norm.max(norm);
+        success = true;
+        break;
     }
 
     let counters = agent.counters();
+    let _ = failures;
     let metrics = RunMetrics {
-        steps,
+        steps: k,
+        trials,
+        last_trial_steps,
+        success,
         events: counters.events,
         updates: counters.updates,
-        event_ratio: if steps > 0 {
-            counters.events as f64 / steps as f64
+        event_ratio: if k > 0 {
+            counters.events as f64 / k as f64
         } else {
             0.0
         },
@@ -231,4 +260,53 @@ pub fn run<O: Observer>(
         final_state: last_good,
         metrics,
     })
+}
+
+/// After an update: the weights must be finite and within `limit`; refreshes `eta` if so.
+#[inline]
+fn check_weights(
+    agent: &Agent,
+    info: &StepInfo,
+    k: usize,
+    limit: f64,
+    eta: &mut f64,
+) -> Option<Divergence> {
+    if !info.updated {
+        return None;
+    }
+    let (c, a) = agent.output_norms_sq();
+    if !c.is_finite() || !a.is_finite() {
+        return Some(Divergence {
+            step: k,
+            cause: "weights are not finite".into(),
+        });
+    }
+    let w = c.max(a).sqrt();
+    if w > limit {
+        return Some(Divergence {
+            step: k,
+            cause: format!("weight norm {w:.3e} exceeds the limit {limit:e}"),
+        });
+    }
+    *eta = agent.eta();
+    None
+}
+
+/// The plant's new state `x(k+1)` must be finite and within `limit`.
+#[inline]
+fn check_state(x: &[f64], k: usize, limit: f64) -> Option<Divergence> {
+    if x.iter().any(|v| !v.is_finite()) {
+        return Some(Divergence {
+            step: k,
+            cause: "state is not finite".into(),
+        });
+    }
+    let norm = norm_sq(x).sqrt();
+    if norm > limit {
+        return Some(Divergence {
+            step: k,
+            cause: format!("state norm {norm:.3e} exceeds the limit {limit:e}"),
+        });
+    }
+    None
 }

@@ -247,17 +247,17 @@ fn bad_init_files_are_named() {
         &["bench", "--init", garbage.to_str().unwrap(), "--out", o],
         "garbage.json",
     );
-    // Shapes of a 3-state plant against the 2-state linear plant.
+    // A critic row of 5 inputs: neither [x; u] nor [x; u; 1] of the 2-state linear plant.
     let wrong = tmp("wrong-shape.json");
     std::fs::write(
         &wrong,
-        r#"{"critic_input": [[0.1, 0.2, 0.3, 0.4]], "critic_output": [0.1],
+        r#"{"critic_input": [[0.1, 0.2, 0.3, 0.4, 0.5]], "critic_output": [0.1],
             "actor_input": [[0.1, 0.2, 0.3]], "actor_output": [[0.1]]}"#,
     )
     .unwrap();
     fails(
         &["bench", "--init", wrong.to_str().unwrap(), "--out", o],
-        "critic_input row 0 has 4 entries, expected 3",
+        "critic_input row 0 has 5 entries, expected 3",
     );
     let missing = tmp("missing.json");
     fails(
@@ -265,4 +265,49 @@ fn bad_init_files_are_named() {
         "missing.json",
     );
     assert!(!out.exists());
+}
+
+#[test]
+fn simulate_prints_the_states() {
+    let inputs = tmp("inputs.csv");
+    std::fs::write(&inputs, "1.0\n# a comment\n\n-2\n0.5\n").unwrap();
+    let o = edhdp(&[
+        "simulate",
+        "--plant",
+        "pendulum",
+        "--x0",
+        "0.1,0",
+        "--inputs",
+        inputs.to_str().unwrap(),
+    ]);
+    assert!(o.status.success());
+    let text = String::from_utf8(o.stdout).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(lines[0], "theta,theta_dot");
+    assert_eq!(lines[1], "0.1,0");
+    assert_eq!(lines.len(), 5);
+    let bad = tmp("bad-inputs.csv");
+    std::fs::write(&bad, "1.0\nabc\n").unwrap();
+    fails(
+        &[
+            "simulate",
+            "--plant",
+            "pendulum",
+            "--inputs",
+            bad.to_str().unwrap(),
+        ],
+        "line 2",
+    );
+    fails(
+        &[
+            "simulate",
+            "--plant",
+            "pendulum",
+            "--x0",
+            "1,2,3",
+            "--inputs",
+            inputs.to_str().unwrap(),
+        ],
+        "--x0",
+    );
 }

@@ -14,7 +14,15 @@ const N: usize = 2;
 
 fn weights(seed: u64) -> Weights {
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
-    Weights::random(&mut rng, M, N, 5, 4, 0.9)
+    let bias = seed % 2 == 1;
+    let dims = edhdp::networks::Dims {
+        m: M,
+        n: N,
+        critic_hidden: 5,
+        actor_hidden: 4,
+        critic_bias: bias,
+    };
+    Weights::random(&mut rng, dims, 0.9)
 }
 
 fn state(rng: &mut Xoshiro256PlusPlus) -> Vec<f64> {
@@ -74,6 +82,7 @@ fn two_steps(w: &Weights, x0: &[f64], x1: &[f64]) -> Agent {
     let config = AgentConfig {
         critic_hidden: 5,
         actor_hidden: 4,
+        critic_bias: w.critic_input[0].len() == M + N + 1,
         l_c: 0.05,
         l_a: 0.07,
         ..AgentConfig::default()

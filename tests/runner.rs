@@ -64,7 +64,8 @@ fn a_diverging_run_is_recorded_with_its_step() {
     let d = o.metrics.divergence.clone().unwrap();
     assert!(d.step < 2000);
     assert!(o.metrics.lr_violations > 0);
-    assert_eq!(o.metrics.steps, d.step + 1);
+    assert!(o.metrics.steps <= d.step + 1);
+    assert!(!o.metrics.success);
     for v in [
         o.metrics.cost,
         o.metrics.eta,
@@ -132,4 +133,48 @@ fn events_fall_as_beta_grows_on_the_papers_plant() {
         last = o.metrics.events;
     }
     assert!(last < 100);
+}
+
+#[test]
+fn failed_trials_restart_and_are_counted() {
+    // The paper's agent does not balance the cart-pole: every trial falls, the run uses its
+    // whole trial budget, and its steps are the sum of the trials' lengths.
+    let mut plant = by_name("cartpole").unwrap();
+    let mut c = Config::for_plant(plant.as_ref());
+    c.agent = edhdp::agent::AgentConfig::default();
+    c.input_scale = None;
+    c.max_trials = 7;
+    c.steps = 3000;
+    let o = run(&c, plant.as_mut(), 2, None, &mut Silent).unwrap();
+    assert_eq!(o.metrics.trials, 7);
+    assert!(!o.metrics.success && !o.metrics.diverged);
+    assert!(o.metrics.steps < 7 * 3000 && o.metrics.last_trial_steps < 3000);
+    // Every trial starts with an event without an update; every failure adds an update.
+    assert_eq!(o.metrics.events, o.metrics.steps as u64);
+    assert_eq!(o.metrics.updates, o.metrics.steps as u64 - 7 + 7);
+    let again = run(&c, plant.as_mut(), 2, None, &mut Silent).unwrap();
+    assert_eq!(o, again, "rapier runs are deterministic");
+}
+
+#[test]
+fn the_default_protocol_balances_the_pendulum() {
+    // Seed 0 of the physics protocol learns to hold the pendulum up for a whole trial.
+    let mut plant = by_name("pendulum").unwrap();
+    let c = Config::for_plant(plant.as_ref());
+    let o = run(&c, plant.as_mut(), 0, None, &mut Silent).unwrap();
+    assert!(o.metrics.success, "{:?}", o.metrics);
+    assert_eq!(o.metrics.last_trial_steps, c.steps);
+    assert!(
+        o.final_state.iter().all(|v| v.abs() < 0.05),
+        "{:?}",
+        o.final_state
+    );
+}
+
+#[test]
+fn plants_that_cannot_fail_have_one_trial() {
+    let (mut plant, c) = config(0.01, 500);
+    let o = run(&c, plant.as_mut(), 0, None, &mut Silent).unwrap();
+    assert_eq!((o.metrics.trials, o.metrics.last_trial_steps), (1, 500));
+    assert!(o.metrics.success);
 }

@@ -145,7 +145,7 @@ impl CartPole {
             .local_anchor1(Vector::ZERO)
             .local_anchor2(Vector::new(0.0, -l))
             .build();
-        let mut sim = Articulation::new(
+        let sim = Articulation::new(
             p.gravity,
             p.dt,
             vec![cart, pole],

@@ -122,7 +122,7 @@ impl Articulation {
             .get_mut(self.joint)
             .expect("the chain's joint exists")
             .0;
-        mb.apply_displacements(&back);
+        mb.apply_displacements(back);
         mb.apply_displacements(q);
         mb.generalized_velocity_mut().copy_from_slice(v);
         mb.forward_kinematics(&world.bodies, false);

@@ -18,7 +18,8 @@ use std::path::{Path, PathBuf};
 #[derive(Debug, Args)]
 pub struct BenchArgs {
     /// The plant (see `edhdp plants`).
-    #[arg(long, default_value = "linear")]
+    #[arg(long, default_value = "linear",
+          value_parser = clap::builder::PossibleValuesParser::new(crate::plants::NAMES))]
     pub plant: String,
     /// β >= 0, the scale of the event threshold (eq. 25); 0 is time-driven dHDP.
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
@@ -32,6 +33,12 @@ pub struct BenchArgs {
     /// Steps per run. [default: 1000]
     #[arg(long)]
     pub steps: Option<usize>,
+    /// On a plant that can fail: the most trials per run. [default: 100]
+    #[arg(long)]
+    pub max_trials: Option<usize>,
+    /// On a plant that can fail: extra cost on the step that ends a trial. [default: the plant's]
+    #[arg(long, allow_negative_numbers = true)]
+    pub failure_cost: Option<f64>,
     /// The results file. [default: results/bench-PLANT-betaBETA.json]
     #[arg(long)]
     pub out: Option<PathBuf>,
@@ -78,6 +85,13 @@ pub struct BenchArgs {
     /// Actor hidden units N_ha. [default: 6]
     #[arg(long)]
     pub actor_hidden: Option<usize>,
+    /// Feed the critic a constant bias input (beyond the paper). [default: the plant's]
+    #[arg(long)]
+    pub critic_bias: Option<bool>,
+    /// Typical magnitudes of the state and control components (m + n values): input weights
+    /// are drawn in ±R/scale. [default: the plant's, or all 1]
+    #[arg(long, allow_hyphen_values = true)]
+    pub input_scale: Option<String>,
     /// Initial weights are uniform in [-R, R]. [default: 0.4]
     #[arg(long, allow_negative_numbers = true)]
     pub init_range: Option<f64>,
@@ -108,6 +122,8 @@ impl BenchArgs {
         c.seed = self.seed;
         set(&mut c.seeds, self.seeds);
         set(&mut c.steps, self.steps);
+        set(&mut c.max_trials, self.max_trials);
+        set(&mut c.failure_cost, self.failure_cost);
         set(&mut c.agent.l_c, self.l_c);
         set(&mut c.agent.l_a, self.l_a);
         set(&mut c.agent.rate_schedule.decrement, self.rate_decrement);
@@ -117,11 +133,15 @@ impl BenchArgs {
         set(&mut c.agent.critic_hidden, self.critic_hidden);
         set(&mut c.agent.actor_hidden, self.actor_hidden);
         set(&mut c.agent.init_range, self.init_range);
+        set(&mut c.agent.critic_bias, self.critic_bias);
         set(&mut c.agent.critic_cycles, self.critic_cycles);
         set(&mut c.agent.actor_cycles, self.actor_cycles);
         set(&mut c.agent.critic_tolerance, self.critic_tolerance);
         set(&mut c.agent.actor_tolerance, self.actor_tolerance);
         set(&mut c.divergence_limit, self.divergence_limit);
+        if let Some(s) = &self.input_scale {
+            c.input_scale = Some(parse_list("--input-scale", s)?);
+        }
         if let Some(s) = &self.x0 {
             c.x0 = parse_list("--x0", s)?;
         }
@@ -154,7 +174,9 @@ impl BenchArgs {
             None => None,
             Some(path) => {
                 let w = read_weights(path, m, n)?;
-                let (nhc, nha) = (w.critic_output.len(), w.actor_input.len());
+                let dims = w.check(m, n).map_err(|e| Error::input(path, e))?;
+                let (nhc, nha) = (dims.critic_hidden, dims.actor_hidden);
+                c.agent.critic_bias = dims.critic_bias;
                 for (flag, given, have) in [
                     ("--critic-hidden", self.critic_hidden, nhc),
                     ("--actor-hidden", self.actor_hidden, nha),
@@ -264,12 +286,15 @@ fn summary(config: &Config, outcomes: &[RunOutcome]) -> String {
         config.seed + config.seeds as u64 - 1
     );
     let mut t = Table::new(&[
-        "seed", "events", "updates", "cost", "|x(K)|", "max |x|", "eta", "lr viol", "diverged",
+        "seed", "trials", "steps", "events", "updates", "cost", "|x(K)|", "max |x|", "eta",
+        "lr viol", "success", "diverged",
     ]);
     for o in outcomes {
         let m = &o.metrics;
         t.row(vec![
             o.seed.to_string(),
+            m.trials.to_string(),
+            m.steps.to_string(),
             m.events.to_string(),
             m.updates.to_string(),
             num(m.cost),
@@ -277,6 +302,7 @@ fn summary(config: &Config, outcomes: &[RunOutcome]) -> String {
             num(m.max_state_norm),
             num(m.eta),
             m.lr_violations.to_string(),
+            if m.success { "yes" } else { "no" }.into(),
             match &m.divergence {
                 Some(d) => format!("at step {}: {}", d.step, d.cause),
                 None => "no".into(),
@@ -299,10 +325,11 @@ fn summary(config: &Config, outcomes: &[RunOutcome]) -> String {
     }
     let _ = writeln!(
         s,
-        "over the {} runs that did not diverge ({} of {} diverged):",
+        "success {} of {}; over the {} runs that did not diverge ({} diverged):",
+        agg.successes,
+        agg.runs,
         agg.runs - agg.diverged,
         agg.diverged,
-        agg.runs
     );
     s.push_str(&t.render());
     s

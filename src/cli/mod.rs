@@ -2,6 +2,7 @@
 
 mod bench;
 mod plants;
+mod simulate;
 mod table;
 
 use crate::error::{Error, EXIT_OK, EXIT_USAGE};
@@ -20,6 +21,8 @@ struct Cli {
 enum Command {
     /// Run one configuration over several seeds; print a summary and write a JSON results file.
     Bench(Box<bench::BenchArgs>),
+    /// Run an open-loop input sequence through a plant and print the states as CSV.
+    Simulate(simulate::SimulateArgs),
     /// List the plants with their state, control and parameters.
     Plants,
 }
@@ -72,6 +75,7 @@ where
 fn run(cli: Cli) -> Result<(), Error> {
     match cli.command {
         Command::Bench(args) => bench::run(*args),
+        Command::Simulate(args) => simulate::run(args),
         Command::Plants => plants::run(),
     }
 }
