@@ -7,6 +7,9 @@ use std::path::{Path, PathBuf};
 pub const EXIT_OK: u8 = 0;
 /// Exit status of a runtime failure (an output file could not be written).
 pub const EXIT_FAILURE: u8 = 1;
+/// Exit status of `compare` when the head file differs from the base in a configuration or a
+/// deterministic metric, lacks a cell of the base, or is slower beyond `--time-threshold`.
+pub const EXIT_REGRESSION: u8 = 3;
 /// Exit status of bad input: an argument out of range, an unknown plant, an input file that is
 /// missing or malformed.
 pub const EXIT_USAGE: u8 = 2;

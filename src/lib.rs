@@ -6,14 +6,20 @@
 
 pub mod agent;
 pub mod cli;
+pub mod compare;
 pub mod config;
 pub mod error;
+pub mod export;
 pub mod math;
+pub mod merge;
+pub mod meta;
 pub mod metrics;
 pub mod networks;
 pub mod noise;
 pub mod results;
 pub mod runner;
+pub mod stats;
+pub mod sweep;
 pub mod trace;
 pub mod trigger;
 

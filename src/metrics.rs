@@ -62,11 +62,16 @@ pub struct Summary {
     pub min: f64,
     /// Largest value.
     pub max: f64,
+    /// Interquartile mean: the mean of the middle half.
+    pub iqm: f64,
+    /// A 95 % bootstrap confidence interval for the mean, `[low, high]` (seeded: reproducible).
+    pub ci95: [f64; 2],
 }
 
 impl Summary {
-    /// The summary of `values`; `None` when empty or when any value is not finite.
-    pub fn of(values: &[f64]) -> Option<Self> {
+    /// The summary of `values`, its bootstrap drawn with `seed`; `None` when empty or when any
+    /// value is not finite.
+    pub fn of(values: &[f64], seed: u64) -> Option<Self> {
         if values.is_empty() || values.iter().any(|v| !v.is_finite()) {
             return None;
         }
@@ -84,6 +89,7 @@ impl Summary {
         } else {
             0.0
         };
+        let (lo, hi) = crate::stats::bootstrap_mean_ci(values, seed);
         Some(Self {
             n,
             mean,
@@ -91,6 +97,8 @@ impl Summary {
             std,
             min: sorted[0],
             max: sorted[n - 1],
+            iqm: crate::stats::interquartile_mean(&sorted),
+            ci95: [lo, hi],
         })
     }
 }
@@ -111,6 +119,10 @@ pub struct Aggregate {
     pub successes: usize,
     /// `successes / runs`.
     pub success_rate: f64,
+    /// Wilson 95 % interval of the success rate.
+    pub success_ci95: [f64; 2],
+    /// Wilson 95 % interval of the divergence rate.
+    pub diverged_ci95: [f64; 2],
     /// Summaries, keyed by metric name, over the runs that did not diverge.
     pub metrics: std::collections::BTreeMap<String, Summary>,
 }
@@ -133,9 +145,9 @@ impl Aggregate {
             ("eta", |r| r.eta),
             ("lr_violations", |r| r.lr_violations as f64),
         ];
-        for (name, get) in fields {
+        for (i, (name, get)) in fields.into_iter().enumerate() {
             let values: Vec<f64> = ok.iter().map(|r| get(r)).collect();
-            if let Some(s) = Summary::of(&values) {
+            if let Some(s) = Summary::of(&values, 0x5EED_0000 + i as u64) {
                 metrics.insert(name.to_string(), s);
             }
         }
@@ -148,12 +160,16 @@ impl Aggregate {
                 count as f64 / runs.len() as f64
             }
         };
+        let (sl, sh) = crate::stats::wilson_interval(successes, runs.len());
+        let (dl, dh) = crate::stats::wilson_interval(diverged, runs.len());
         Self {
             runs: runs.len(),
             diverged,
             diverged_rate: rate(diverged),
             successes,
             success_rate: rate(successes),
+            success_ci95: [sl, sh],
+            diverged_ci95: [dl, dh],
             metrics,
         }
     }
@@ -165,14 +181,16 @@ mod tests {
 
     #[test]
     fn summary_of_known_values() {
-        let s = Summary::of(&[4.0, 1.0, 3.0, 2.0]).unwrap();
+        let s = Summary::of(&[4.0, 1.0, 3.0, 2.0], 1).unwrap();
         assert_eq!(
             (s.n, s.mean, s.median, s.min, s.max),
             (4, 2.5, 2.5, 1.0, 4.0)
         );
         assert!((s.std - (5.0f64 / 3.0).sqrt()).abs() < 1e-15);
-        assert_eq!(Summary::of(&[7.0]).unwrap().std, 0.0);
-        assert!(Summary::of(&[]).is_none());
-        assert!(Summary::of(&[1.0, f64::NAN]).is_none());
+        assert_eq!(s.iqm, 2.5);
+        assert!(s.ci95[0] <= s.mean && s.mean <= s.ci95[1]);
+        assert_eq!(Summary::of(&[7.0], 1).unwrap().std, 0.0);
+        assert!(Summary::of(&[], 1).is_none());
+        assert!(Summary::of(&[1.0, f64::NAN], 1).is_none());
     }
 }

@@ -2,6 +2,7 @@
 
 use crate::config::Config;
 use crate::error::Error;
+use crate::meta::Meta;
 use crate::metrics::{Aggregate, RunMetrics};
 use crate::networks::Weights;
 use crate::runner::RunOutcome;
@@ -12,25 +13,6 @@ use std::path::Path;
 
 /// The version of the results schema; it changes whenever a field changes meaning or goes away.
 pub const SCHEMA_VERSION: u32 = 1;
-
-/// The program that wrote a results file.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Generator {
-    /// `"edhdp"`.
-    pub name: String,
-    /// The crate version.
-    pub version: String,
-}
-
-impl Generator {
-    /// This program.
-    pub fn this() -> Self {
-        Self {
-            name: env!("CARGO_PKG_NAME").into(),
-            version: env!("CARGO_PKG_VERSION").into(),
-        }
-    }
-}
 
 /// One physical parameter of the plant.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -43,7 +25,7 @@ pub struct ParameterRecord {
     pub unit: String,
 }
 
-/// The plant a results file was measured on.
+/// The plant a cell was measured on.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct PlantRecord {
     /// Command-line name.
@@ -76,7 +58,7 @@ impl PlantRecord {
     }
 }
 
-/// One run of a bench.
+/// One run: deterministic, given its cell's configuration and its seed.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct RunRecord {
     /// The run's seed.
@@ -100,37 +82,148 @@ impl From<RunOutcome> for RunRecord {
     }
 }
 
-/// A bench results file (`docs/results.md` documents every field).
+/// Wall-clock time of a cell's runs: machine-dependent, never a deterministic metric.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Timing {
+    /// Seconds spent in the runs (summed over runs, whatever the threads).
+    pub seconds: f64,
+    /// Plant steps of the runs.
+    pub steps: u64,
+    /// `seconds / steps`, in nanoseconds (0 without steps).
+    pub ns_per_step: f64,
+}
+
+impl Timing {
+    /// The timing of `steps` steps in `seconds`.
+    pub fn new(seconds: f64, steps: u64) -> Self {
+        Self {
+            seconds,
+            steps,
+            ns_per_step: if steps > 0 {
+                seconds * 1e9 / steps as f64
+            } else {
+                0.0
+            },
+        }
+    }
+
+    /// Two timings added up.
+    pub fn plus(&self, other: &Timing) -> Self {
+        Self::new(self.seconds + other.seconds, self.steps + other.steps)
+    }
+}
+
+/// One cell: a plant and a configuration (β among it) over seeds.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct BenchResults {
-    /// [`SCHEMA_VERSION`].
-    pub schema_version: u32,
-    /// `"bench"`.
-    pub kind: String,
-    /// The program that wrote the file.
-    pub generator: Generator,
+pub struct Cell {
     /// The plant.
     pub plant: PlantRecord,
-    /// Everything needed to rerun the bench.
+    /// Everything needed to rerun the cell.
     pub config: Config,
-    /// One record per seed, in seed order.
+    /// One record per seed, in seed order (in a shard, the shard's seeds only).
     pub runs: Vec<RunRecord>,
     /// Summaries over the runs.
     pub aggregate: Aggregate,
+    /// How long the runs took.
+    pub timing: Timing,
 }
 
-impl BenchResults {
-    /// The results of `runs` of `config` on `plant`.
-    pub fn new(plant: &dyn Plant, config: &Config, runs: Vec<RunRecord>) -> Self {
+impl Cell {
+    /// A cell of `runs` of `config` on `plant`, with the aggregate computed.
+    pub fn new(plant: PlantRecord, config: Config, runs: Vec<RunRecord>, timing: Timing) -> Self {
         let aggregate = Aggregate::of(&runs.iter().map(|r| &r.metrics).collect::<Vec<_>>());
         Self {
-            schema_version: SCHEMA_VERSION,
-            kind: "bench".into(),
-            generator: Generator::this(),
-            plant: PlantRecord::of(plant),
-            config: config.clone(),
+            plant,
+            config,
             runs,
             aggregate,
+            timing,
+        }
+    }
+
+    /// The key that matches cells across files: plant and β.
+    pub fn key(&self) -> CellKey {
+        CellKey {
+            plant: self.config.plant.clone(),
+            beta: self.config.agent.beta,
+        }
+    }
+
+    /// Whether the cell holds a run for every configured seed.
+    pub fn is_complete(&self) -> bool {
+        self.runs.len() == self.config.seeds
+    }
+}
+
+/// What matches cells across files.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CellKey {
+    /// The plant's name.
+    pub plant: String,
+    /// β.
+    pub beta: f64,
+}
+
+impl std::fmt::Display for CellKey {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{} beta={}", self.plant, self.beta)
+    }
+}
+
+/// A slice of a sweep: shard `index` (1-based) of `count`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Shard {
+    /// 1 to `count`.
+    pub index: usize,
+    /// How many shards the sweep is cut into.
+    pub count: usize,
+}
+
+impl std::str::FromStr for Shard {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, String> {
+        let bad = || format!("shard '{s}' is not I/N with 1 <= I <= N (e.g. 2/4)");
+        let (i, n) = s.split_once('/').ok_or_else(bad)?;
+        let index: usize = i.trim().parse().map_err(|_| bad())?;
+        let count: usize = n.trim().parse().map_err(|_| bad())?;
+        if index == 0 || count == 0 || index > count {
+            return Err(bad());
+        }
+        Ok(Self { index, count })
+    }
+}
+
+/// A results file (`docs/results.md` documents every field): a bench is one cell, a sweep
+/// many.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ResultsFile {
+    /// [`SCHEMA_VERSION`].
+    pub schema_version: u32,
+    /// `"bench"` or `"sweep"`.
+    pub kind: String,
+    /// Where and how the file was made.
+    pub meta: Meta,
+    /// The slice of the sweep this file holds, when sharded.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shard: Option<Shard>,
+    /// Whether every cell holds every seed (false in a checkpoint of a sweep in progress).
+    pub complete: bool,
+    /// The cells.
+    pub cells: Vec<Cell>,
+}
+
+impl ResultsFile {
+    /// A file of `kind` holding `cells`.
+    pub fn new(kind: &str, meta: Meta, shard: Option<Shard>, cells: Vec<Cell>) -> Self {
+        let complete = shard.is_none() && cells.iter().all(Cell::is_complete);
+        Self {
+            schema_version: SCHEMA_VERSION,
+            kind: kind.into(),
+            meta,
+            shard,
+            complete,
+            cells,
         }
     }
 }
@@ -209,8 +302,8 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), Error> {
     Ok(())
 }
 
-/// Reads a bench results file, checking its schema version first.
-pub fn read_bench(path: &Path) -> Result<BenchResults, Error> {
+/// Reads a results file, checking its schema version first; every error names the file.
+pub fn read(path: &Path) -> Result<ResultsFile, Error> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| Error::input(path, format!("cannot read: {e}")))?;
     let v: serde_json::Value =
@@ -225,6 +318,5 @@ pub fn read_bench(path: &Path) -> Result<BenchResults, Error> {
         }
         None => return Err(Error::input(path, "no schema_version: not a results file")),
     }
-    serde_json::from_value(v)
-        .map_err(|e| Error::input(path, format!("not a bench results file: {e}")))
+    serde_json::from_value(v).map_err(|e| Error::input(path, format!("not a results file: {e}")))
 }

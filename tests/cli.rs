@@ -22,6 +22,21 @@ fn json(path: &Path) -> serde_json::Value {
     serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
 }
 
+/// The first (a bench's only) cell of a results file.
+fn cell(path: &Path) -> serde_json::Value {
+    json(path)["cells"][0].clone()
+}
+
+/// A results file without its machine-dependent parts (`meta`, and every cell's `timing`).
+fn deterministic(path: &Path) -> serde_json::Value {
+    let mut v = json(path);
+    v.as_object_mut().unwrap().remove("meta");
+    for c in v["cells"].as_array_mut().unwrap() {
+        c.as_object_mut().unwrap().remove("timing");
+    }
+    v
+}
+
 fn bench(out: &Path, extra: &[&str]) -> Output {
     let mut args = vec!["bench", "--plant", "linear", "--out", out.to_str().unwrap()];
     args.extend_from_slice(extra);
@@ -35,8 +50,22 @@ fn bench_writes_the_documented_fields() {
     let out = tmp("fields.json");
     let o = bench(&out, &["--beta", "0.01", "--seeds", "3", "--steps", "200"]);
     assert!(String::from_utf8_lossy(&o.stdout).contains("events"));
-    let v = json(&out);
-    assert_eq!(v["schema_version"], 1);
+    let file = json(&out);
+    assert_eq!(file["schema_version"], 1);
+    assert_eq!(file["kind"], "bench");
+    for key in [
+        "generator",
+        "version",
+        "git_commit",
+        "git_dirty",
+        "rustc",
+        "cpu",
+        "cores",
+        "created_utc",
+    ] {
+        assert!(file["meta"].get(key).is_some(), "meta.{key} missing");
+    }
+    let v = cell(&out);
     for key in [
         "plant",
         "beta",
@@ -101,7 +130,9 @@ fn same_command_same_file_bit_for_bit() {
     ];
     bench(&a, &args);
     bench(&b, &args);
-    assert_eq!(std::fs::read(&a).unwrap(), std::fs::read(&b).unwrap());
+    // Every field but the machine's (meta, timing) is the same, bit for bit.
+    assert_eq!(deterministic(&a), deterministic(&b));
+    assert_ne!(json(&a)["cells"][0]["timing"]["seconds"], 0.0);
 }
 
 #[test]
@@ -113,7 +144,7 @@ fn init_file_reproduces_the_weights_given() {
             "--beta", "0.01", "--seed", "5", "--seeds", "1", "--steps", "300",
         ],
     );
-    let first = json(&a)["runs"][0].clone();
+    let first = cell(&a)["runs"][0].clone();
     std::fs::write(
         &w,
         serde_json::to_string(&first["initial_weights"]).unwrap(),
@@ -134,7 +165,7 @@ fn init_file_reproduces_the_weights_given() {
             w.to_str().unwrap(),
         ],
     );
-    let v = json(&b);
+    let v = cell(&b);
     for run in v["runs"].as_array().unwrap() {
         assert_eq!(run["initial_weights"], first["initial_weights"]);
         assert_eq!(run["metrics"], first["metrics"]);
@@ -170,7 +201,7 @@ fn trace_has_a_row_per_step() {
         .iter()
         .filter(|l| l.split(',').nth(4) == Some("1"))
         .count() as u64;
-    assert_eq!(json(&out)["runs"][0]["metrics"]["events"], events);
+    assert_eq!(cell(&out)["runs"][0]["metrics"]["events"], events);
 }
 
 #[test]
@@ -186,7 +217,7 @@ fn diverged_runs_are_data_and_never_nan() {
     );
     let text = std::fs::read_to_string(&out).unwrap();
     assert!(!text.contains("NaN") && !text.contains("null") && !text.contains("inf"));
-    let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let v = cell(&out);
     for run in v["runs"].as_array().unwrap() {
         assert_eq!(run["metrics"]["diverged"], true);
         assert!(run["metrics"]["divergence"]["step"].is_u64());

@@ -1,8 +1,14 @@
 //! The command-line program: argument parsing, dispatch to one module per command, exit codes.
 
 mod bench;
+mod compare;
+mod execute;
+mod export;
+mod merge;
+mod options;
 mod plants;
 mod simulate;
+mod sweep;
 mod table;
 
 use crate::error::{Error, EXIT_OK, EXIT_USAGE};
@@ -21,6 +27,14 @@ struct Cli {
 enum Command {
     /// Run one configuration over several seeds; print a summary and write a JSON results file.
     Bench(Box<bench::BenchArgs>),
+    /// Run every (plant, β) cell over the same seeds in parallel; one results file.
+    Sweep(Box<sweep::SweepArgs>),
+    /// Combine shard files (or any results over the same cells) into one results file.
+    Merge(merge::MergeArgs),
+    /// Compare two results files: changed configurations and metrics; exit 3 on a regression.
+    Compare(compare::CompareArgs),
+    /// Write a results file in github-action-benchmark's or Bencher's format.
+    Export(export::ExportArgs),
     /// Run an open-loop input sequence through a plant and print the states as CSV.
     Simulate(simulate::SimulateArgs),
     /// List the plants with their state, control and parameters.
@@ -64,7 +78,7 @@ where
         }
     };
     match run(cli) {
-        Ok(()) => ExitCode::from(EXIT_OK),
+        Ok(code) => ExitCode::from(code),
         Err(e) => {
             eprintln!("error: {e}");
             ExitCode::from(e.exit_code())
@@ -72,11 +86,16 @@ where
     }
 }
 
-fn run(cli: Cli) -> Result<(), Error> {
+fn run(cli: Cli) -> Result<u8, Error> {
+    let ok = |r: Result<(), Error>| r.map(|()| EXIT_OK);
     match cli.command {
-        Command::Bench(args) => bench::run(*args),
-        Command::Simulate(args) => simulate::run(args),
-        Command::Plants => plants::run(),
+        Command::Bench(args) => ok(bench::run(*args)),
+        Command::Sweep(args) => ok(sweep::run(*args)),
+        Command::Merge(args) => ok(merge::run(args)),
+        Command::Compare(args) => compare::run(args),
+        Command::Export(args) => ok(export::run(args)),
+        Command::Simulate(args) => ok(simulate::run(args)),
+        Command::Plants => ok(plants::run()),
     }
 }
 

@@ -1,0 +1,151 @@
+//! `edhdp compare`: what changed from one results file to another, for a terminal or a
+//! pull-request comment, with an exit status that CI can act on.
+
+use super::emit;
+use crate::compare::{compare, Change, Comparison};
+use crate::error::{Error, EXIT_OK, EXIT_REGRESSION};
+use crate::results;
+use clap::{Args, ValueEnum};
+use std::fmt::Write as _;
+use std::path::PathBuf;
+
+/// Output formats of `compare`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum Format {
+    /// Aligned text.
+    Terminal,
+    /// A Markdown table, for a pull-request comment.
+    Markdown,
+}
+
+/// Arguments of `compare`.
+#[derive(Debug, Args)]
+pub struct CompareArgs {
+    /// The base results file.
+    pub base: PathBuf,
+    /// The results file to compare with the base.
+    pub head: PathBuf,
+    /// Output format.
+    #[arg(long, value_enum, default_value = "terminal")]
+    pub format: Format,
+    /// Report a cell's time per step only when it changed by more than this many percent
+    /// (timings from different machines are not comparable).
+    #[arg(long, default_value_t = 50.0, allow_negative_numbers = true)]
+    pub time_threshold: f64,
+}
+
+/// Runs the comparison; returns the exit status (0, or [`EXIT_REGRESSION`]).
+pub fn run(args: CompareArgs) -> Result<u8, Error> {
+    if args.time_threshold.is_nan() || args.time_threshold < 0.0 {
+        return Err(Error::usage(format!(
+            "--time-threshold: must be a number of percent >= 0, got {}",
+            args.time_threshold
+        )));
+    }
+    let base = results::read(&args.base)?;
+    let head = results::read(&args.head)?;
+    let c = compare(&base, &head, args.time_threshold);
+    if c.common == 0 {
+        return Err(Error::input(
+            &args.head,
+            format!(
+                "no cell (plant, beta) in common with {}",
+                args.base.display()
+            ),
+        ));
+    }
+    let md = args.format == Format::Markdown;
+    let mut s = String::new();
+    if md {
+        let _ = writeln!(
+            s,
+            "**base** `{}`: {}  ",
+            args.base.display(),
+            base.meta.machine()
+        );
+        let _ = writeln!(
+            s,
+            "**head** `{}`: {}\n",
+            args.head.display(),
+            head.meta.machine()
+        );
+    } else {
+        let _ = writeln!(s, "base {}: {}", args.base.display(), base.meta.machine());
+        let _ = writeln!(s, "head {}: {}", args.head.display(), head.meta.machine());
+    }
+    report(&mut s, &c, md, args.time_threshold);
+    emit(&s);
+    Ok(if c.regressed() {
+        EXIT_REGRESSION
+    } else {
+        EXIT_OK
+    })
+}
+
+fn report(s: &mut String, c: &Comparison, md: bool, threshold: f64) {
+    let section = |s: &mut String, title: &str, rows: &[Change]| {
+        if rows.is_empty() {
+            return;
+        }
+        if md {
+            let _ = writeln!(s, "#### {title}\n");
+            let _ = writeln!(s, "| cell | what | base | head | change |");
+            let _ = writeln!(s, "|---|---|---|---|---|");
+        } else {
+            let _ = writeln!(s, "{title}:");
+        }
+        let mut t = super::table::Table::new(&["cell", "what", "base", "head", "change"]);
+        for ch in rows {
+            let pct = ch.percent.map_or(String::new(), |p| format!("{p:+.2} %"));
+            if md {
+                let _ = writeln!(
+                    s,
+                    "| {} | {} | {} | {} | {pct} |",
+                    ch.cell, ch.what, ch.base, ch.head
+                );
+            } else {
+                t.row(vec![
+                    ch.cell.to_string(),
+                    ch.what.clone(),
+                    ch.base.clone(),
+                    ch.head.clone(),
+                    pct,
+                ]);
+            }
+        }
+        if !md {
+            s.push_str(&t.render());
+        }
+        s.push('\n');
+    };
+    section(
+        s,
+        "Changed (configuration or deterministic metrics)",
+        &c.changes,
+    );
+    section(s, &format!("Slower by more than {threshold} %"), &c.slower);
+    section(s, &format!("Faster by more than {threshold} %"), &c.faster);
+    for k in &c.removed {
+        let _ = writeln!(s, "only in base: {k}");
+    }
+    for k in &c.added {
+        let _ = writeln!(s, "only in head: {k}");
+    }
+    let verdict = if c.regressed() {
+        format!(
+            "{} change(s), {} slower cell(s), {} missing cell(s) in {} common cell(s): regression",
+            c.changes.len(),
+            c.slower.len(),
+            c.removed.len(),
+            c.common
+        )
+    } else {
+        format!("no change in {} common cell(s)", c.common)
+    };
+    let _ = writeln!(
+        s,
+        "{}{verdict}{}",
+        if md { "**" } else { "" },
+        if md { "**" } else { "" }
+    );
+}

@@ -1,0 +1,177 @@
+//! Running the cells of a bench or a sweep: resume from a previous output, parallel jobs, a
+//! progress bar, a checkpoint after every finished cell, and the final results file.
+
+use crate::error::Error;
+use crate::meta::Meta;
+use crate::results::{self, Cell, PlantRecord, ResultsFile, RunRecord, Shard, Timing};
+use crate::sweep::{jobs, run_jobs, CellSpec, Finished, Job};
+use indicatif::{ProgressBar, ProgressStyle};
+use std::io::IsTerminal;
+use std::path::PathBuf;
+use std::sync::Mutex;
+
+/// What to run and where to write it.
+pub struct Plan {
+    /// `"bench"` or `"sweep"`.
+    pub kind: &'static str,
+    /// The cells, in output order.
+    pub cells: Vec<CellSpec>,
+    /// Run only this slice of the jobs.
+    pub shard: Option<Shard>,
+    /// Worker threads; 0 is one per core.
+    pub threads: usize,
+    /// The results file; rewritten after every finished cell.
+    pub out: PathBuf,
+    /// Reuse the finished cells of an existing `out`.
+    pub resume: bool,
+}
+
+/// The runs of one cell as they come in, in seed order.
+struct Slot {
+    /// The seeds this cell runs (in this shard).
+    expected: Vec<usize>,
+    runs: Vec<Option<(RunRecord, Timing)>>,
+    left: usize,
+    /// Reused from the previous output.
+    reused: Option<Cell>,
+}
+
+struct Progress {
+    slots: Vec<Slot>,
+    checkpoint_error: Option<Error>,
+}
+
+/// Runs `plan` and writes its results file; returns it.
+pub fn execute(plan: Plan) -> Result<ResultsFile, Error> {
+    let threads = if plan.threads == 0 {
+        std::thread::available_parallelism().map_or(1, usize::from)
+    } else {
+        plan.threads
+    };
+    let plants: Vec<PlantRecord> = plan
+        .cells
+        .iter()
+        .map(|c| {
+            let p = super::plant(&c.config.plant)?;
+            Ok(PlantRecord::of(p.as_ref()))
+        })
+        .collect::<Result<_, Error>>()?;
+    let all_jobs = jobs(&plan.cells, plan.shard);
+    let mut slots: Vec<Slot> = plan
+        .cells
+        .iter()
+        .map(|_| Slot {
+            expected: Vec::new(),
+            runs: Vec::new(),
+            left: 0,
+            reused: None,
+        })
+        .collect();
+    for job in &all_jobs {
+        slots[job.cell].expected.push(job.seed_index);
+    }
+    if plan.resume && plan.out.exists() {
+        let previous = results::read(&plan.out)?;
+        for (i, slot) in slots.iter_mut().enumerate() {
+            let spec = &plan.cells[i].config;
+            let want: Vec<u64> = slot
+                .expected
+                .iter()
+                .map(|s| spec.seed + *s as u64)
+                .collect();
+            slot.reused = previous
+                .cells
+                .iter()
+                .find(|c| {
+                    &c.config == spec && c.runs.iter().map(|r| r.seed).collect::<Vec<_>>() == want
+                })
+                .cloned();
+        }
+    }
+    let todo: Vec<Job> = all_jobs
+        .iter()
+        .copied()
+        .filter(|j| slots[j.cell].reused.is_none())
+        .collect();
+    for slot in &mut slots {
+        if slot.reused.is_none() {
+            slot.runs = vec![None; slot.expected.len()];
+            slot.left = slot.expected.len();
+        }
+    }
+
+    let bar = if std::io::stderr().is_terminal() {
+        ProgressBar::new(todo.len() as u64)
+    } else {
+        ProgressBar::hidden()
+    };
+    bar.set_style(
+        ProgressStyle::with_template("{bar:40} {pos}/{len} runs, {elapsed} elapsed, ~{eta} left")
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    let meta = Meta::now(threads);
+    let state = Mutex::new(Progress {
+        slots,
+        checkpoint_error: None,
+    });
+    let assemble = |p: &Progress| -> (Vec<Cell>, bool) {
+        let mut cells = Vec::new();
+        let mut complete = true;
+        for (i, slot) in p.slots.iter().enumerate() {
+            if let Some(c) = &slot.reused {
+                cells.push(c.clone());
+            } else if slot.left == 0 {
+                let mut timing = Timing::default();
+                let runs = slot
+                    .runs
+                    .iter()
+                    .flatten()
+                    .map(|(r, t)| {
+                        timing = timing.plus(t);
+                        r.clone()
+                    })
+                    .collect();
+                cells.push(Cell::new(
+                    plants[i].clone(),
+                    plan.cells[i].config.clone(),
+                    runs,
+                    timing,
+                ));
+            } else {
+                complete = false;
+            }
+        }
+        (cells, complete)
+    };
+    let on_done = |f: &Finished| {
+        bar.inc(1);
+        let mut p = state.lock().unwrap_or_else(|e| e.into_inner());
+        let slot = &mut p.slots[f.job.cell];
+        let at = slot
+            .expected
+            .iter()
+            .position(|s| *s == f.job.seed_index)
+            .expect("a job of this cell");
+        slot.runs[at] = Some((f.run.clone(), f.timing.clone()));
+        slot.left -= 1;
+        if slot.left == 0 && p.checkpoint_error.is_none() {
+            let (cells, complete) = assemble(&p);
+            let mut file = ResultsFile::new(plan.kind, meta.clone(), plan.shard, cells);
+            file.complete = complete && plan.shard.is_none();
+            if let Err(e) = results::write_json(&plan.out, &file) {
+                p.checkpoint_error = Some(e);
+            }
+        }
+    };
+    run_jobs(&plan.cells, &todo, threads, &on_done).map_err(|e| Error::usage(e.to_string()))?;
+    bar.finish_and_clear();
+    let p = state.into_inner().unwrap_or_else(|e| e.into_inner());
+    if let Some(e) = p.checkpoint_error {
+        return Err(e);
+    }
+    let (cells, complete) = assemble(&p);
+    let mut file = ResultsFile::new(plan.kind, meta, plan.shard, cells);
+    file.complete = complete && plan.shard.is_none();
+    results::write_json(&plan.out, &file)?;
+    Ok(file)
+}

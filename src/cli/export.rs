@@ -1,0 +1,46 @@
+//! `edhdp export`: a results file in github-action-benchmark's or Bencher's format.
+
+use super::emit;
+use crate::error::Error;
+use crate::results;
+use clap::{Args, ValueEnum};
+use std::path::PathBuf;
+
+/// The formats `export` writes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum Format {
+    /// github-action-benchmark, tool `customSmallerIsBetter`: `[{name, unit, value, range}]`.
+    Github,
+    /// Bencher Metric Format: `{benchmark: {measure: {value, lower_value, upper_value}}}`.
+    Bencher,
+}
+
+/// Arguments of `export`.
+#[derive(Debug, Args)]
+pub struct ExportArgs {
+    /// A results file of `bench`, `sweep` or `merge`.
+    pub file: PathBuf,
+    /// The format.
+    #[arg(long = "export", value_enum)]
+    pub format: Format,
+    /// Write here instead of stdout.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+}
+
+pub fn run(args: ExportArgs) -> Result<(), Error> {
+    let file = results::read(&args.file)?;
+    let value = match args.format {
+        Format::Github => crate::export::github(&file),
+        Format::Bencher => crate::export::bencher(&file),
+    };
+    match &args.out {
+        Some(path) => results::write_json(path, &value),
+        None => {
+            let mut text = serde_json::to_string_pretty(&value).unwrap_or_default();
+            text.push('\n');
+            emit(&text);
+            Ok(())
+        }
+    }
+}

@@ -1,0 +1,37 @@
+//! `edhdp merge`: shard files (or any results over the same cells) into one file.
+
+use super::emit;
+use crate::error::Error;
+use crate::meta::Meta;
+use crate::results;
+use clap::Args;
+use std::path::PathBuf;
+
+/// Arguments of `merge`.
+#[derive(Debug, Args)]
+pub struct MergeArgs {
+    /// The files to merge.
+    #[arg(required = true)]
+    pub files: Vec<PathBuf>,
+    /// The merged file.
+    #[arg(long)]
+    pub out: PathBuf,
+}
+
+pub fn run(args: MergeArgs) -> Result<(), Error> {
+    let files = args
+        .files
+        .iter()
+        .map(|p| Ok((p.display().to_string(), results::read(p)?)))
+        .collect::<Result<Vec<_>, Error>>()?;
+    let threads = files.iter().map(|(_, f)| f.meta.threads).max().unwrap_or(1);
+    let merged = crate::merge::merge(&files, Meta::now(threads)).map_err(Error::usage)?;
+    results::write_json(&args.out, &merged)?;
+    let mut text = super::sweep::table(&merged);
+    if !merged.complete {
+        text.push_str("note: some cells lack seeds (a shard is missing?)\n");
+    }
+    text.push_str(&format!("wrote {}\n", args.out.display()));
+    emit(&text);
+    Ok(())
+}

@@ -1,0 +1,206 @@
+//! The options every run takes (`bench` and `sweep`): seeds, steps, learning, noise, costs.
+
+use super::parse_list;
+use crate::config::{matrix_from_values, Config};
+use crate::error::Error;
+use crate::networks::Weights;
+use crate::noise::NoiseSpec;
+use clap::Args;
+use edhdp_plants::Plant;
+use std::path::{Path, PathBuf};
+
+/// Options shared by `bench` and `sweep`. Unset options take the defaults of
+/// [`Config::for_plant`].
+#[derive(Debug, Args)]
+pub struct RunArgs {
+    /// Number of independent runs, seeded SEED, SEED+1, … [default: 10]
+    #[arg(long)]
+    pub seeds: Option<usize>,
+    /// The first seed.
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Steps per run. [default: 1000]
+    #[arg(long)]
+    pub steps: Option<usize>,
+    /// On a plant that can fail: the most trials per run. [default: 100]
+    #[arg(long)]
+    pub max_trials: Option<usize>,
+    /// On a plant that can fail: extra cost on the step that ends a trial. [default: the plant's]
+    #[arg(long, allow_negative_numbers = true)]
+    pub failure_cost: Option<f64>,
+    /// Initial weights (a JSON object like a results file's `initial_weights`) for every run,
+    /// instead of weights drawn from each seed.
+    #[arg(long)]
+    pub init: Option<PathBuf>,
+    /// Noise source SITE[.INDEX]:KIND:A,B[@START..END], repeatable; e.g. process:gauss:0.1,1@100..300.
+    #[arg(long, allow_hyphen_values = true)]
+    pub noise: Vec<String>,
+    /// Initial state, comma-separated. [default: the plant's]
+    #[arg(long, allow_hyphen_values = true)]
+    pub x0: Option<String>,
+    /// State cost Q: m values (diagonal) or m² values (row by row). [default: the plant's]
+    #[arg(long, allow_hyphen_values = true)]
+    pub q: Option<String>,
+    /// Control cost R: n values (diagonal) or n² values (row by row). [default: the plant's]
+    #[arg(long, allow_hyphen_values = true)]
+    pub r: Option<String>,
+    /// Critic learning rate l_c (eq. 14). [default: 0.1]
+    #[arg(long, allow_negative_numbers = true)]
+    pub l_c: Option<f64>,
+    /// Actor learning rate l_a (eq. 17). [default: 0.1]
+    #[arg(long, allow_negative_numbers = true)]
+    pub l_a: Option<f64>,
+    /// Learning rates fall by this every --rate-every steps of a trial. [default: 0]
+    #[arg(long, allow_negative_numbers = true)]
+    pub rate_decrement: Option<f64>,
+    /// Steps between learning-rate decrements. [default: 5]
+    #[arg(long)]
+    pub rate_every: Option<usize>,
+    /// Learning rates never fall below this. [default: 0]
+    #[arg(long, allow_negative_numbers = true)]
+    pub rate_floor: Option<f64>,
+    /// Discount α in the critic's TD error. [default: 1]
+    #[arg(long, allow_negative_numbers = true)]
+    pub alpha: Option<f64>,
+    /// Critic hidden units N_hc. [default: 6]
+    #[arg(long)]
+    pub critic_hidden: Option<usize>,
+    /// Actor hidden units N_ha. [default: 6]
+    #[arg(long)]
+    pub actor_hidden: Option<usize>,
+    /// Feed the critic a constant bias input (beyond the paper). [default: the plant's]
+    #[arg(long)]
+    pub critic_bias: Option<bool>,
+    /// Typical magnitudes of the state and control components (m + n values): input weights
+    /// are drawn in ±R/scale. [default: the plant's, or all 1]
+    #[arg(long, allow_hyphen_values = true)]
+    pub input_scale: Option<String>,
+    /// Initial weights are uniform in [-R, R]. [default: 0.4]
+    #[arg(long, allow_negative_numbers = true)]
+    pub init_range: Option<f64>,
+    /// Internal critic cycles N_c per update. [default: 1]
+    #[arg(long)]
+    pub critic_cycles: Option<usize>,
+    /// Internal actor cycles N_a per update. [default: 1]
+    #[arg(long)]
+    pub actor_cycles: Option<usize>,
+    /// Critic cycles stop once ½e_c² < T_c. [default: 0]
+    #[arg(long, allow_negative_numbers = true)]
+    pub critic_tolerance: Option<f64>,
+    /// Actor cycles stop once ½V² < T_a. [default: 0]
+    #[arg(long, allow_negative_numbers = true)]
+    pub actor_tolerance: Option<f64>,
+    /// A run diverges when ‖x‖ or a weight norm exceeds this. [default: 1e6]
+    #[arg(long, allow_negative_numbers = true)]
+    pub divergence_limit: Option<f64>,
+}
+
+impl RunArgs {
+    /// The configuration these arguments describe for `plant` and `beta`, checked, and the
+    /// initial weights read from `--init`.
+    pub fn config(&self, plant: &dyn Plant, beta: f64) -> Result<(Config, Option<Weights>), Error> {
+        let (m, n) = (plant.state_dim(), plant.control_dim());
+        let mut c = Config::for_plant(plant);
+        c.agent.beta = beta;
+        c.seed = self.seed;
+        set(&mut c.seeds, self.seeds);
+        set(&mut c.steps, self.steps);
+        set(&mut c.max_trials, self.max_trials);
+        set(&mut c.failure_cost, self.failure_cost);
+        set(&mut c.agent.l_c, self.l_c);
+        set(&mut c.agent.l_a, self.l_a);
+        set(&mut c.agent.rate_schedule.decrement, self.rate_decrement);
+        set(&mut c.agent.rate_schedule.every, self.rate_every);
+        set(&mut c.agent.rate_schedule.floor, self.rate_floor);
+        set(&mut c.agent.alpha, self.alpha);
+        set(&mut c.agent.critic_hidden, self.critic_hidden);
+        set(&mut c.agent.actor_hidden, self.actor_hidden);
+        set(&mut c.agent.init_range, self.init_range);
+        set(&mut c.agent.critic_bias, self.critic_bias);
+        set(&mut c.agent.critic_cycles, self.critic_cycles);
+        set(&mut c.agent.actor_cycles, self.actor_cycles);
+        set(&mut c.agent.critic_tolerance, self.critic_tolerance);
+        set(&mut c.agent.actor_tolerance, self.actor_tolerance);
+        set(&mut c.divergence_limit, self.divergence_limit);
+        if let Some(s) = &self.input_scale {
+            c.input_scale = Some(parse_list("--input-scale", s)?);
+        }
+        if let Some(s) = &self.x0 {
+            c.x0 = parse_list("--x0", s)?;
+        }
+        if let Some(s) = &self.q {
+            c.q = matrix_from_values(&parse_list("--q", s)?, m).ok_or_else(|| {
+                Error::usage(format!(
+                    "--q: give {m} values (diagonal) or {} (row by row)",
+                    m * m
+                ))
+            })?;
+        }
+        if let Some(s) = &self.r {
+            c.r = matrix_from_values(&parse_list("--r", s)?, n).ok_or_else(|| {
+                Error::usage(format!(
+                    "--r: give {n} values (diagonal) or {} (row by row)",
+                    n * n
+                ))
+            })?;
+        }
+        c.noise = self
+            .noise
+            .iter()
+            .map(|s| {
+                s.parse::<NoiseSpec>()
+                    .map_err(|e| Error::usage(format!("--noise: {e}")))
+            })
+            .collect::<Result<_, _>>()?;
+
+        let init = match &self.init {
+            None => None,
+            Some(path) => {
+                let w = read_weights(path, m, n)?;
+                let dims = w.check(m, n).map_err(|e| Error::input(path, e))?;
+                let (nhc, nha) = (dims.critic_hidden, dims.actor_hidden);
+                c.agent.critic_bias = dims.critic_bias;
+                for (flag, given, have) in [
+                    ("--critic-hidden", self.critic_hidden, nhc),
+                    ("--actor-hidden", self.actor_hidden, nha),
+                ] {
+                    if given.is_some_and(|g| g != have) {
+                        return Err(Error::input(
+                            path,
+                            format!(
+                                "has {have} hidden units where {flag} asks for {}",
+                                given.unwrap_or(0)
+                            ),
+                        ));
+                    }
+                }
+                c.agent.critic_hidden = nhc;
+                c.agent.actor_hidden = nha;
+                c.init_file = Some(path.display().to_string());
+                Some(w)
+            }
+        };
+        c.check(plant).map_err(Error::usage)?;
+        Ok((c, init))
+    }
+}
+
+fn set<T>(field: &mut T, value: Option<T>) {
+    if let Some(v) = value {
+        *field = v;
+    }
+}
+
+/// Reads an `--init` file: a weights object with the shapes of a plant with dimensions `m`, `n`.
+pub fn read_weights(path: &Path, m: usize, n: usize) -> Result<Weights, Error> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| Error::input(path, format!("cannot read: {e}")))?;
+    let w: Weights = serde_json::from_str(&text).map_err(|e| {
+        Error::input(
+            path,
+            format!("not a weights object {{critic_input, critic_output, actor_input, actor_output}}: {e}"),
+        )
+    })?;
+    w.check(m, n).map_err(|e| Error::input(path, e))?;
+    Ok(w)
+}

@@ -1,0 +1,140 @@
+//! `edhdp sweep`: every (plant, β) cell over the same seeds, in parallel, into one results file.
+
+use super::execute::{execute, Plan};
+use super::options::RunArgs;
+use super::table::{num, Table};
+use super::{emit, parse_list, plant};
+use crate::error::Error;
+use crate::results::{Cell, ResultsFile, Shard};
+use crate::sweep::CellSpec;
+use clap::Args;
+use std::path::PathBuf;
+
+/// The plants `--plant all` stands for.
+pub const ALL_PLANTS: &[&str] = &["linear", "cartpole", "pendulum"];
+
+/// Arguments of `sweep`.
+#[derive(Debug, Args)]
+pub struct SweepArgs {
+    /// Plants, comma-separated, or `all` (linear, cartpole, pendulum).
+    #[arg(long, default_value = "all")]
+    pub plant: String,
+    /// β values, comma-separated.
+    #[arg(
+        long,
+        default_value = "0,0.0001,0.001,0.01,0.1",
+        allow_hyphen_values = true
+    )]
+    pub betas: String,
+    /// The results file. [default: results/sweep.json]
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Worker threads; 0 is one per core. Results do not depend on it.
+    #[arg(long, default_value_t = 0)]
+    pub threads: usize,
+    /// Run only shard I of N (1 <= I <= N): every N-th (cell, seed) job. Combine the shard
+    /// files with `edhdp merge`.
+    #[arg(long, value_parser = clap::value_parser!(Shard))]
+    pub shard: Option<Shard>,
+    /// Reuse the cells of an existing results file at --out that were run with the same
+    /// configuration (e.g. after the sweep was killed).
+    #[arg(long)]
+    pub resume: bool,
+    #[command(flatten)]
+    pub run: RunArgs,
+}
+
+/// The plant names of `--plant`.
+pub fn plant_list(s: &str) -> Result<Vec<String>, Error> {
+    if s == "all" {
+        return Ok(ALL_PLANTS.iter().map(|p| p.to_string()).collect());
+    }
+    let names: Vec<String> = s.split(',').map(|p| p.trim().to_string()).collect();
+    for n in &names {
+        plant(n)?;
+    }
+    Ok(names)
+}
+
+pub fn run(args: SweepArgs) -> Result<(), Error> {
+    let plants = plant_list(&args.plant)?;
+    let betas = parse_list("--betas", &args.betas)?;
+    let mut cells = Vec::new();
+    for name in &plants {
+        let p = plant(name)?;
+        for &beta in &betas {
+            let (config, init) = args
+                .run
+                .config(p.as_ref(), beta)
+                .map_err(|e| Error::usage(format!("{name}, beta {beta}: {e}")))?;
+            cells.push(CellSpec { config, init });
+        }
+    }
+    let out = args
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("results/sweep.json"));
+    let file = execute(Plan {
+        kind: "sweep",
+        cells,
+        shard: args.shard,
+        threads: args.threads,
+        out: out.clone(),
+        resume: args.resume,
+    })?;
+    let mut text = table(&file);
+    text.push_str(&format!("wrote {}\n", out.display()));
+    emit(&text);
+    Ok(())
+}
+
+/// The table of a sweep: one row per cell, the columns a person reads at a glance.
+pub fn table(file: &ResultsFile) -> String {
+    let mut t = Table::new(&[
+        "plant",
+        "beta",
+        "runs",
+        "events [95% CI]",
+        "event ratio (median)",
+        "cost (median)",
+        "success [Wilson 95%]",
+        "trials [95% CI]",
+        "eta (median)",
+        "diverged",
+    ]);
+    for cell in &file.cells {
+        t.row(row(cell));
+    }
+    let mut s = t.render();
+    if let Some(sh) = file.shard {
+        s.push_str(&format!(
+            "(shard {}/{}: a slice of the seeds)\n",
+            sh.index, sh.count
+        ));
+    }
+    s
+}
+
+fn row(cell: &Cell) -> Vec<String> {
+    let a = &cell.aggregate;
+    let mean_ci = |name: &str| match a.metrics.get(name) {
+        Some(s) => format!("{} [{}, {}]", num(s.mean), num(s.ci95[0]), num(s.ci95[1])),
+        None => "-".into(),
+    };
+    let median = |name: &str| a.metrics.get(name).map_or("-".into(), |s| num(s.median));
+    vec![
+        cell.config.plant.clone(),
+        cell.config.agent.beta.to_string(),
+        a.runs.to_string(),
+        mean_ci("events"),
+        median("event_ratio"),
+        median("cost"),
+        format!(
+            "{}/{} [{:.2}, {:.2}]",
+            a.successes, a.runs, a.success_ci95[0], a.success_ci95[1]
+        ),
+        mean_ci("trials"),
+        median("eta"),
+        a.diverged.to_string(),
+    ]
+}

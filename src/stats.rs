@@ -1,0 +1,107 @@
+//! Statistics over seeds: interquartile mean, a seeded bootstrap confidence interval for the
+//! mean, and the Wilson interval for a rate.
+
+use rand::rngs::Xoshiro256PlusPlus;
+use rand::{RngExt, SeedableRng};
+
+/// Resamples of the bootstrap.
+pub const BOOTSTRAP_RESAMPLES: usize = 2000;
+
+/// The interquartile mean of `sorted` (ascending): the mean of the middle half, with the
+/// boundary observations weighted fractionally so that it is defined for any `n ≥ 1`.
+pub fn interquartile_mean(sorted: &[f64]) -> f64 {
+    let n = sorted.len() as f64;
+    let (lo, hi) = (0.25 * n, 0.75 * n);
+    let mut sum = 0.0;
+    for (i, v) in sorted.iter().enumerate() {
+        // The share of observation i (covering [i, i+1)) inside [lo, hi).
+        let w = ((i + 1) as f64).min(hi) - (i as f64).max(lo);
+        if w > 0.0 {
+            sum += w * v;
+        }
+    }
+    sum / (hi - lo)
+}
+
+/// A 95 % percentile-bootstrap confidence interval for the mean of `values`, from
+/// [`BOOTSTRAP_RESAMPLES`] resamples drawn with the given `seed` (so the interval is
+/// reproducible). A single value gives a zero-width interval.
+pub fn bootstrap_mean_ci(values: &[f64], seed: u64) -> (f64, f64) {
+    let n = values.len();
+    if n <= 1 {
+        let v = values.first().copied().unwrap_or(0.0);
+        return (v, v);
+    }
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
+    let mut means: Vec<f64> = (0..BOOTSTRAP_RESAMPLES)
+        .map(|_| (0..n).map(|_| values[rng.random_range(0..n)]).sum::<f64>() / n as f64)
+        .collect();
+    means.sort_by(f64::total_cmp);
+    let at = |q: f64| {
+        let i = (q * (BOOTSTRAP_RESAMPLES - 1) as f64).round() as usize;
+        means[i]
+    };
+    (at(0.025), at(0.975))
+}
+
+/// The Wilson score interval (95 %) for `successes` out of `n`; `(0, 1)` when `n = 0`.
+pub fn wilson_interval(successes: usize, n: usize) -> (f64, f64) {
+    if n == 0 {
+        return (0.0, 1.0);
+    }
+    let z = 1.959_963_984_540_054_f64;
+    let n = n as f64;
+    let p = successes as f64 / n;
+    let denom = 1.0 + z * z / n;
+    let centre = (p + z * z / (2.0 * n)) / denom;
+    let half = z / denom * (p * (1.0 - p) / n + z * z / (4.0 * n * n)).sqrt();
+    // At 0 or n successes the bound is exactly 0 or 1; rounding would leave 1 - ε.
+    let lo = if successes == 0 {
+        0.0
+    } else {
+        (centre - half).max(0.0)
+    };
+    let hi = if successes as f64 == n {
+        1.0
+    } else {
+        (centre + half).min(1.0)
+    };
+    (lo, hi)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn iqm_of_a_multiple_of_four_is_the_mean_of_the_middle_half() {
+        let v: Vec<f64> = (1..=8).map(f64::from).collect();
+        assert_eq!(interquartile_mean(&v), (3.0 + 4.0 + 5.0 + 6.0) / 4.0);
+        // Outliers do not move it.
+        let w = [1.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 1e9];
+        assert_eq!(interquartile_mean(&w), (4.0 + 5.0 + 6.0 + 7.0) / 4.0);
+        assert_eq!(interquartile_mean(&[2.5]), 2.5);
+    }
+
+    #[test]
+    fn wilson_matches_a_known_value() {
+        // 15 of 20: Wilson 95 % interval (0.5313, 0.8881).
+        let (lo, hi) = wilson_interval(15, 20);
+        assert!(
+            (lo - 0.5313).abs() < 1e-4 && (hi - 0.8881).abs() < 1e-4,
+            "{lo} {hi}"
+        );
+        assert_eq!(wilson_interval(0, 0), (0.0, 1.0));
+        assert_eq!(wilson_interval(0, 10).0, 0.0);
+        assert_eq!(wilson_interval(10, 10).1, 1.0);
+    }
+
+    #[test]
+    fn bootstrap_is_seeded_and_brackets_the_mean() {
+        let v: Vec<f64> = (0..30).map(|i| (i * i % 17) as f64).collect();
+        let mean = v.iter().sum::<f64>() / 30.0;
+        let (lo, hi) = bootstrap_mean_ci(&v, 9);
+        assert!(lo < mean && mean < hi);
+        assert_eq!((lo, hi), bootstrap_mean_ci(&v, 9));
+    }
+}

@@ -1,0 +1,129 @@
+//! Many runs at once: the (cell, seed) jobs of a sweep, optionally one shard of them, run in
+//! parallel with results that do not depend on the number of threads.
+
+use crate::config::Config;
+use crate::networks::Weights;
+use crate::results::{RunRecord, Shard, Timing};
+use crate::runner::{run, RunError, Silent};
+use rayon::prelude::*;
+use std::time::Instant;
+
+/// What a cell runs: a configuration and, optionally, initial weights for every seed.
+#[derive(Clone, Debug)]
+pub struct CellSpec {
+    /// The configuration (plant, β, seeds, …).
+    pub config: Config,
+    /// Initial weights for every run, instead of weights drawn from each seed.
+    pub init: Option<Weights>,
+}
+
+/// One run of a sweep: seed number `seed_index` of cell `cell`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Job {
+    /// Index of the cell.
+    pub cell: usize,
+    /// Index of the seed within the cell (the seed is `config.seed + seed_index`).
+    pub seed_index: usize,
+}
+
+/// Every job of `cells`, cell by cell and seed by seed; with a shard, every `count`-th job
+/// starting at `index - 1`, so that the shards of a sweep partition its jobs.
+pub fn jobs(cells: &[CellSpec], shard: Option<Shard>) -> Vec<Job> {
+    let all = cells.iter().enumerate().flat_map(|(cell, spec)| {
+        (0..spec.config.seeds).map(move |seed_index| Job { cell, seed_index })
+    });
+    match shard {
+        None => all.collect(),
+        Some(s) => all
+            .enumerate()
+            .filter(|(j, _)| j % s.count == s.index - 1)
+            .map(|(_, job)| job)
+            .collect(),
+    }
+}
+
+/// A finished job.
+#[derive(Clone, Debug)]
+pub struct Finished {
+    /// The job.
+    pub job: Job,
+    /// Its run.
+    pub run: RunRecord,
+    /// Its wall-clock time.
+    pub timing: Timing,
+}
+
+/// Runs `jobs` on `threads` worker threads (0: one per core), calling `on_done` as each
+/// finishes (from the worker, in any order), and returns them in job order.
+pub fn run_jobs(
+    cells: &[CellSpec],
+    jobs: &[Job],
+    threads: usize,
+    on_done: &(dyn Fn(&Finished) + Sync),
+) -> Result<Vec<Finished>, RunError> {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .expect("a thread pool");
+    pool.install(|| {
+        jobs.par_iter()
+            .map(|job| {
+                let spec = &cells[job.cell];
+                let config = &spec.config;
+                let mut plant = crate::plants::by_name(&config.plant)
+                    .expect("cell plants are checked before a sweep starts");
+                let seed = config.seed + job.seed_index as u64;
+                let start = Instant::now();
+                let outcome = run(
+                    config,
+                    plant.as_mut(),
+                    seed,
+                    spec.init.as_ref(),
+                    &mut Silent,
+                )?;
+                let seconds = start.elapsed().as_secs_f64();
+                let timing = Timing::new(seconds, outcome.metrics.steps as u64);
+                let done = Finished {
+                    job: *job,
+                    run: outcome.into(),
+                    timing,
+                };
+                on_done(&done);
+                Ok(done)
+            })
+            .collect()
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::plants::by_name;
+
+    fn cells(seeds: &[usize]) -> Vec<CellSpec> {
+        seeds
+            .iter()
+            .map(|&s| {
+                let p = by_name("linear").unwrap();
+                let mut c = Config::for_plant(p.as_ref());
+                c.seeds = s;
+                CellSpec {
+                    config: c,
+                    init: None,
+                }
+            })
+            .collect()
+    }
+
+    #[test]
+    fn shards_partition_the_jobs() {
+        let cells = cells(&[3, 5, 2]);
+        let all = jobs(&cells, None);
+        assert_eq!(all.len(), 10);
+        let mut union: Vec<Job> = (1..=4)
+            .flat_map(|i| jobs(&cells, Some(Shard { index: i, count: 4 })))
+            .collect();
+        union.sort_by_key(|j| (j.cell, j.seed_index));
+        assert_eq!(union, all);
+    }
+}
