@@ -1,6 +1,6 @@
 //! The event-driven dHDP agent: one step of SPEC §3 (paper eqs. 2, 7, 14, 17, 18, 25, 26).
 
-use crate::math::{dot, norm_sq, quad_form, symmetric_eigen_range};
+use crate::math::{dist_sq, dot, norm_sq, quad_form, symmetric_eigen_range};
 use crate::networks::{Actor, Critic, Weights};
 use crate::trigger::{actor_lipschitz, Trigger};
 use edhdp_plants::Cost;
@@ -216,6 +216,7 @@ pub struct Agent {
     u_scratch: Vec<f64>,
     critic_before: Vec<f64>,
     actor_before: Vec<f64>,
+    critic_base: Vec<f64>,
 }
 
 impl Agent {
@@ -284,6 +285,7 @@ impl Agent {
             u_scratch: vec![0.0; n],
             critic_before: vec![0.0; nhc],
             actor_before: vec![0.0; nha * n],
+            critic_base: vec![0.0; nhc],
         })
     }
 
@@ -358,12 +360,19 @@ impl Agent {
         // all train against the critic as it was at the start of the step.
         let mut v_a = v;
         self.critic.value_gradient_u(&self.phi_c, m, &mut self.grad);
+        if self.config.actor_cycles > 1 {
+            self.critic.state_part(x, &mut self.critic_base);
+        }
         for cycle in 0..self.config.actor_cycles {
             if cycle > 0 {
-                // Re-evaluate u, φ_c, V and ∂V/∂u with the actor's new weights.
+                // Re-evaluate u, φ_c, V and ∂V/∂u with the actor's new weights (x is fixed).
                 self.actor.control_of(&self.phi_a, &mut self.u_scratch);
-                self.critic
-                    .hidden(x, &self.u_scratch, &mut self.phi_scratch);
+                self.critic.hidden_from(
+                    &self.critic_base,
+                    m,
+                    &self.u_scratch,
+                    &mut self.phi_scratch,
+                );
                 v_a = self.critic.value_of(&self.phi_scratch);
                 self.critic
                     .value_gradient_u(&self.phi_scratch, m, &mut self.grad);
@@ -372,9 +381,11 @@ impl Agent {
                 break;
             }
             // ω_a ← ω_a - l_a φ_a (ω_cᵀ C) V   (eq. 17)
-            for (l, &h) in self.phi_a.iter().enumerate() {
+            let n = self.grad.len();
+            let rows = self.actor.output.as_mut_slice().chunks_exact_mut(n);
+            for (row, &h) in rows.zip(&self.phi_a) {
                 let s = l_a * h * v_a;
-                for (w, g) in self.actor.output.row_mut(l).iter_mut().zip(&self.grad) {
+                for (w, g) in row.iter_mut().zip(&self.grad) {
                     *w -= s * g;
                 }
             }
@@ -395,21 +406,8 @@ impl Agent {
             }
         }
 
-        let dc: f64 = self
-            .critic
-            .output
-            .iter()
-            .zip(&self.critic_before)
-            .map(|(a, b)| (a - b) * (a - b))
-            .sum();
-        let da: f64 = self
-            .actor
-            .output
-            .as_slice()
-            .iter()
-            .zip(&self.actor_before)
-            .map(|(a, b)| (a - b) * (a - b))
-            .sum();
+        let dc = dist_sq(&self.critic.output, &self.critic_before);
+        let da = dist_sq(self.actor.output.as_slice(), &self.actor_before);
         self.counters.weight_variation += dc + da;
         self.counters.updates += 1;
         self.actor_norm_sq = norm_sq(self.actor.output.as_slice());

@@ -93,9 +93,14 @@ impl Mat {
 }
 
 /// The bipolar sigmoid `φ(s) = (1 - e^-s) / (1 + e^-s) = tanh(s/2)` of SPEC §1.
+///
+/// Computed as the paper writes it, on `|s|` so that `e^-|s|` never overflows, then signed:
+/// one `exp` is less than half the cost of libm's `tanh`, and this is the loop's hot spot
+/// (`docs/performance.md`).
 #[inline]
 pub fn bipolar_sigmoid(s: f64) -> f64 {
-    (0.5 * s).tanh()
+    let e = (-s.abs()).exp();
+    ((1.0 - e) / (1.0 + e)).copysign(s)
 }
 
 /// Dot product.
@@ -150,12 +155,20 @@ mod tests {
     use super::*;
 
     #[test]
-    fn bipolar_sigmoid_is_the_papers_form() {
-        // (1 - e^-s)/(1 + e^-s) written out, against the tanh(s/2) used in the loop.
-        for s in [-30.0, -2.5, -0.1, 0.0, 0.3, 1.0, 7.0] {
-            let direct = (1.0 - f64::exp(-s)) / (1.0 + f64::exp(-s));
-            assert!((bipolar_sigmoid(s) - direct).abs() < 1e-15, "s = {s}");
+    fn bipolar_sigmoid_is_tanh_of_half_the_input() {
+        // (1 - e^-s)/(1 + e^-s) = tanh(s/2), to rounding, odd, and saturating without NaN
+        // where e^-s overflows.
+        for i in -2000..=2000 {
+            let s = i as f64 / 50.0;
+            assert!(
+                (bipolar_sigmoid(s) - (0.5 * s).tanh()).abs() < 4e-16,
+                "s = {s}"
+            );
+            assert_eq!(bipolar_sigmoid(-s), -bipolar_sigmoid(s));
         }
+        assert_eq!(bipolar_sigmoid(-1e6), -1.0);
+        assert_eq!(bipolar_sigmoid(1e300), 1.0);
+        assert_eq!(bipolar_sigmoid(0.0), 0.0);
     }
 
     #[test]

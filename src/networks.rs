@@ -26,12 +26,48 @@ impl Critic {
     #[inline]
     pub fn hidden(&self, x: &[f64], u: &[f64], hidden: &mut [f64]) {
         let (m, n) = (x.len(), u.len());
-        let bias = self.input.cols() > m + n;
-        for (l, h) in hidden.iter_mut().enumerate() {
-            let row = self.input.row(l);
-            let mut s = dot(&row[..m], x) + dot(&row[m..m + n], u);
+        let cols = self.input.cols();
+        let bias = cols > m + n;
+        for (h, row) in hidden
+            .iter_mut()
+            .zip(self.input.as_slice().chunks_exact(cols))
+        {
+            let (row_x, rest) = row.split_at(m);
+            let mut s = dot(row_x, x) + dot(&rest[..n], u);
             if bias {
-                s += row[m + n];
+                s += rest[n];
+            }
+            *h = bipolar_sigmoid(s);
+        }
+    }
+
+    /// The state's share `τ_c[:, ..m] x` of every hidden unit's input, written to `base`:
+    /// [`Critic::hidden_from`] then needs only `u` (the actor's internal cycles change `u` at a
+    /// fixed `x`).
+    #[inline]
+    pub fn state_part(&self, x: &[f64], base: &mut [f64]) {
+        let m = x.len();
+        for (b, row) in base
+            .iter_mut()
+            .zip(self.input.as_slice().chunks_exact(self.input.cols()))
+        {
+            *b = dot(&row[..m], x);
+        }
+    }
+
+    /// The hidden layer for `[x; u]` from [`Critic::state_part`] of an `x` of dimension `m`;
+    /// the same bits as [`Critic::hidden`].
+    #[inline]
+    pub fn hidden_from(&self, base: &[f64], m: usize, u: &[f64], hidden: &mut [f64]) {
+        let n = u.len();
+        let cols = self.input.cols();
+        let bias = cols > m + n;
+        let rows = self.input.as_slice().chunks_exact(cols);
+        for ((h, row), b) in hidden.iter_mut().zip(rows).zip(base) {
+            let rest = &row[m..];
+            let mut s = b + dot(&rest[..n], u);
+            if bias {
+                s += rest[n];
             }
             *h = bipolar_sigmoid(s);
         }
@@ -49,10 +85,10 @@ impl Critic {
     pub fn value_gradient_u(&self, hidden: &[f64], m: usize, grad: &mut [f64]) {
         let n = grad.len();
         grad.fill(0.0);
-        for (l, h) in hidden.iter().enumerate() {
-            let w = self.output[l] * 0.5 * (1.0 - h * h);
-            let tau_u = &self.input.row(l)[m..m + n];
-            for (g, t) in grad.iter_mut().zip(tau_u) {
+        let rows = self.input.as_slice().chunks_exact(self.input.cols());
+        for ((h, row), w) in hidden.iter().zip(rows).zip(&self.output) {
+            let w = w * 0.5 * (1.0 - h * h);
+            for (g, t) in grad.iter_mut().zip(&row[m..m + n]) {
                 *g += w * t;
             }
         }
@@ -77,8 +113,11 @@ impl Actor {
     /// The hidden layer `φ_a = φ(τ_a x)`, written to `hidden`.
     #[inline]
     pub fn hidden(&self, x: &[f64], hidden: &mut [f64]) {
-        for (l, h) in hidden.iter_mut().enumerate() {
-            *h = bipolar_sigmoid(dot(self.input.row(l), x));
+        for (h, row) in hidden
+            .iter_mut()
+            .zip(self.input.as_slice().chunks_exact(x.len()))
+        {
+            *h = bipolar_sigmoid(dot(row, x));
         }
     }
 
@@ -86,8 +125,9 @@ impl Actor {
     #[inline]
     pub fn control_of(&self, hidden: &[f64], u: &mut [f64]) {
         u.fill(0.0);
-        for (l, h) in hidden.iter().enumerate() {
-            for (ui, w) in u.iter_mut().zip(self.output.row(l)) {
+        let rows = self.output.as_slice().chunks_exact(u.len());
+        for (h, row) in hidden.iter().zip(rows) {
+            for (ui, w) in u.iter_mut().zip(row) {
                 *ui += w * h;
             }
         }

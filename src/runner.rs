@@ -113,7 +113,7 @@ impl std::error::Error for RunError {}
 
 /// Runs `config` on `plant` with the seed `seed`, from `init` or from weights drawn with the
 /// seed, trial after trial until one lasts `config.steps` steps, `config.max_trials` have
-/// failed, or the run diverges. The step loop does not allocate.
+/// failed, or the run diverges: [`Episode::new`] then [`Episode::run`].
 pub fn run<O: Observer>(
     config: &Config,
     plant: &mut dyn Plant,
@@ -121,145 +121,205 @@ pub fn run<O: Observer>(
     init: Option<&Weights>,
     observer: &mut O,
 ) -> Result<RunOutcome, RunError> {
-    let (m, n) = (plant.state_dim(), plant.control_dim());
-    let initial_weights = match init {
-        Some(w) => w.clone(),
-        None => initial_weights(config, m, n, seed),
-    };
-    let mut agent = Agent::new(&config.agent, &config.cost(), &initial_weights, m, n)
-        .map_err(RunError::Agent)?;
-    plant.reset(&config.x0).map_err(RunError::Plant)?;
+    Episode::new(config, plant, seed, init)?.run(plant, observer)
+}
 
-    let mut noise = Noise::new(&config.noise, stream_seed(seed, Stream::Noise));
-    let mut resets = Xoshiro256PlusPlus::seed_from_u64(stream_seed(seed, Stream::Resets));
-    let spread = plant.initial_spread();
-    let (sensor, actuator, process) = (
-        noise.has(Site::Sensor),
-        noise.has(Site::Actuator),
-        noise.has(Site::Process),
-    );
-    let limit = config.divergence_limit;
-    let mut x_seen = vec![0.0; m];
-    let mut u_applied = vec![0.0; n];
-    let mut x_next = vec![0.0; m];
-    let mut x_start = config.x0.clone();
-    let mut last_good = config.x0.clone();
-    let mut cost = 0.0;
-    let mut max_state_norm = norm_sq(&config.x0).sqrt();
-    let mut divergence = None;
-    // Plant steps over all trials; the index of noise windows and of the observer.
-    let mut k = 0;
-    let mut failures = 0;
-    let mut trials = 0;
-    let mut last_trial_steps = 0;
-    let mut success = false;
-    // η as of the last update whose weights passed the checks.
-    let mut eta = 0.0;
+/// A run ready to start: weights drawn, agent built, noise seeded, buffers sized. Separating
+/// this set-up from [`Episode::run`] lets benches time the step loop alone.
+pub struct Episode<'c> {
+    config: &'c Config,
+    seed: u64,
+    initial_weights: Weights,
+    agent: Agent,
+    noise: Noise,
+    resets: Xoshiro256PlusPlus,
+    spread: Vec<f64>,
+    x_seen: Vec<f64>,
+    u_applied: Vec<f64>,
+    x_next: Vec<f64>,
+    x_start: Vec<f64>,
+    last_good: Vec<f64>,
+}
 
-    'trials: while trials < config.max_trials {
-        trials += 1;
-        if trials > 1 {
-            for (x, h) in x_start.iter_mut().zip(&spread) {
-                *x = if *h > 0.0 {
-                    resets.random_range(-*h..=*h)
-                } else {
-                    0.0
-                };
-            }
-            plant.reset(&x_start).map_err(RunError::Plant)?;
-            agent.new_trial();
-        }
-        last_good.copy_from_slice(&x_start);
-        for t in 0..config.steps {
-            x_seen.copy_from_slice(plant.state());
-            if sensor {
-                noise.apply(Site::Sensor, k, &mut x_seen);
-            }
-            let info = agent.step(&x_seen);
-            observer.observe(k, &x_seen, &agent, &info);
-            last_trial_steps = t;
-            if let Some(d) = check_weights(&agent, &info, k, limit, &mut eta) {
-                divergence = Some(d);
-                break 'trials;
-            }
-            let r = agent.cost(plant.state(), agent.control());
-            if !r.is_finite() {
-                divergence = Some(Divergence {
-                    step: k,
-                    cause: "cost is not finite".into(),
-                });
-                break 'trials;
-            }
-            cost += r;
+impl<'c> Episode<'c> {
+    /// The run of `config` on a plant like `plant` with the seed `seed`, from `init` or from
+    /// weights drawn with the seed.
+    pub fn new(
+        config: &'c Config,
+        plant: &dyn Plant,
+        seed: u64,
+        init: Option<&Weights>,
+    ) -> Result<Self, RunError> {
+        let (m, n) = (plant.state_dim(), plant.control_dim());
+        let initial_weights = match init {
+            Some(w) => w.clone(),
+            None => initial_weights(config, m, n, seed),
+        };
+        let agent = Agent::new(&config.agent, &config.cost(), &initial_weights, m, n)
+            .map_err(RunError::Agent)?;
+        Ok(Self {
+            config,
+            seed,
+            initial_weights,
+            agent,
+            noise: Noise::new(&config.noise, stream_seed(seed, Stream::Noise)),
+            resets: Xoshiro256PlusPlus::seed_from_u64(stream_seed(seed, Stream::Resets)),
+            spread: plant.initial_spread(),
+            x_seen: vec![0.0; m],
+            u_applied: vec![0.0; n],
+            x_next: vec![0.0; m],
+            x_start: config.x0.clone(),
+            last_good: config.x0.clone(),
+        })
+    }
 
-            u_applied.copy_from_slice(agent.control());
-            if actuator {
-                noise.apply(Site::Actuator, k, &mut u_applied);
-            }
-            plant.step(&u_applied);
-            k += 1;
-            last_trial_steps = t + 1;
-            if process {
-                x_next.copy_from_slice(plant.state());
-                if noise.apply(Site::Process, k - 1, &mut x_next) && plant.reset(&x_next).is_err() {
-                    divergence = Some(Divergence {
-                        step: k - 1,
-                        cause: "state is not finite".into(),
-                    });
-                    break 'trials;
+    /// Runs the episode on `plant`, which starts at `config.x0`. The step loop does not
+    /// allocate.
+    pub fn run<O: Observer>(
+        self,
+        plant: &mut dyn Plant,
+        observer: &mut O,
+    ) -> Result<RunOutcome, RunError> {
+        let Episode {
+            config,
+            seed,
+            initial_weights,
+            mut agent,
+            mut noise,
+            mut resets,
+            spread,
+            mut x_seen,
+            mut u_applied,
+            mut x_next,
+            mut x_start,
+            mut last_good,
+        } = self;
+        plant.reset(&config.x0).map_err(RunError::Plant)?;
+        let (sensor, actuator, process) = (
+            noise.has(Site::Sensor),
+            noise.has(Site::Actuator),
+            noise.has(Site::Process),
+        );
+        let limit = config.divergence_limit;
+        let mut cost = 0.0;
+        let mut max_state_norm = norm_sq(&config.x0).sqrt();
+        let mut divergence = None;
+        // Plant steps over all trials; the index of noise windows and of the observer.
+        let mut k = 0;
+        let mut failures = 0;
+        let mut trials = 0;
+        let mut last_trial_steps = 0;
+        let mut success = false;
+        // η as of the last update whose weights passed the checks.
+        let mut eta = 0.0;
+
+        'trials: while trials < config.max_trials {
+            trials += 1;
+            if trials > 1 {
+                for (x, h) in x_start.iter_mut().zip(&spread) {
+                    *x = if *h > 0.0 {
+                        resets.random_range(-*h..=*h)
+                    } else {
+                        0.0
+                    };
                 }
+                plant.reset(&x_start).map_err(RunError::Plant)?;
+                agent.new_trial();
             }
-            if let Some(d) = check_state(plant.state(), k - 1, limit) {
-                divergence = Some(d);
-                break 'trials;
-            }
-            last_good.copy_from_slice(plant.state());
-            max_state_norm = max_state_norm.max(norm_sq(plant.state()).sqrt());
-            if plant.failed() {
-                // The failed state ends the trial; the agent learns that its last step led
-                // there (at the failure cost), then the next trial starts.
-                failures += 1;
-                let info = agent.fail(config.failure_cost);
-                if let Some(d) = check_weights(&agent, &info, k - 1, limit, &mut eta) {
+            last_good.copy_from_slice(&x_start);
+            for t in 0..config.steps {
+                x_seen.copy_from_slice(plant.state());
+                if sensor {
+                    noise.apply(Site::Sensor, k, &mut x_seen);
+                }
+                let info = agent.step(&x_seen);
+                observer.observe(k, &x_seen, &agent, &info);
+                last_trial_steps = t;
+                if let Some(d) = check_weights(&agent, &info, k, limit, &mut eta) {
                     divergence = Some(d);
                     break 'trials;
                 }
-                continue 'trials;
-            }
-        }
-        success = true;
-        break;
-    }
+                let r = agent.cost(plant.state(), agent.control());
+                if !r.is_finite() {
+                    divergence = Some(Divergence {
+                        step: k,
+                        cause: "cost is not finite".into(),
+                    });
+                    break 'trials;
+                }
+                cost += r;
 
-    let counters = agent.counters();
-    let _ = failures;
-    let metrics = RunMetrics {
-        steps: k,
-        trials,
-        last_trial_steps,
-        success,
-        events: counters.events,
-        updates: counters.updates,
-        event_ratio: if k > 0 {
-            counters.events as f64 / k as f64
-        } else {
-            0.0
-        },
-        cost,
-        final_state_norm: norm_sq(&last_good).sqrt(),
-        max_state_norm,
-        eta,
-        lr_violations: counters.lr_violations,
-        diverged: divergence.is_some(),
-        divergence,
-    };
-    Ok(RunOutcome {
-        seed,
-        initial_weights,
-        final_weights: agent.weights(),
-        final_state: last_good,
-        metrics,
-    })
+                u_applied.copy_from_slice(agent.control());
+                if actuator {
+                    noise.apply(Site::Actuator, k, &mut u_applied);
+                }
+                plant.step(&u_applied);
+                k += 1;
+                last_trial_steps = t + 1;
+                if process {
+                    x_next.copy_from_slice(plant.state());
+                    if noise.apply(Site::Process, k - 1, &mut x_next)
+                        && plant.reset(&x_next).is_err()
+                    {
+                        divergence = Some(Divergence {
+                            step: k - 1,
+                            cause: "state is not finite".into(),
+                        });
+                        break 'trials;
+                    }
+                }
+                if let Some(d) = check_state(plant.state(), k - 1, limit) {
+                    divergence = Some(d);
+                    break 'trials;
+                }
+                last_good.copy_from_slice(plant.state());
+                max_state_norm = max_state_norm.max(norm_sq(plant.state()).sqrt());
+                if plant.failed() {
+                    // The failed state ends the trial; the agent learns that its last step led
+                    // there (at the failure cost), then the next trial starts.
+                    failures += 1;
+                    let info = agent.fail(config.failure_cost);
+                    if let Some(d) = check_weights(&agent, &info, k - 1, limit, &mut eta) {
+                        divergence = Some(d);
+                        break 'trials;
+                    }
+                    continue 'trials;
+                }
+            }
+            success = true;
+            break;
+        }
+
+        let counters = agent.counters();
+        let _ = failures;
+        let metrics = RunMetrics {
+            steps: k,
+            trials,
+            last_trial_steps,
+            success,
+            events: counters.events,
+            updates: counters.updates,
+            event_ratio: if k > 0 {
+                counters.events as f64 / k as f64
+            } else {
+                0.0
+            },
+            cost,
+            final_state_norm: norm_sq(&last_good).sqrt(),
+            max_state_norm,
+            eta,
+            lr_violations: counters.lr_violations,
+            diverged: divergence.is_some(),
+            divergence,
+        };
+        Ok(RunOutcome {
+            seed,
+            initial_weights,
+            final_weights: agent.weights(),
+            final_state: last_good,
+            metrics,
+        })
+    }
 }
 
 /// After an update: the weights must be finite and within `limit`; refreshes `eta` if so.

@@ -22,7 +22,8 @@ pub struct Verdict {
     pub event: bool,
     /// The threshold `T(k)` used; `0` when `β = 0` or `k = 0`, `+∞` when `‖ω_a‖ L_a = 0`.
     pub threshold: f64,
-    /// `‖e(k)‖²`, the squared distance from the state at the last event.
+    /// `‖e(k)‖²`, the squared distance from the state at the last event; 0 when the trigger
+    /// did not need it (`k = 0` or `β = 0`).
     pub error_sq: f64,
 }
 
@@ -64,7 +65,7 @@ impl Trigger {
             return Verdict {
                 event: true,
                 threshold: 0.0,
-                error_sq: if k == 0 { 0.0 } else { dist_sq(x_event, x) },
+                error_sq: 0.0,
             };
         }
         let threshold = self.threshold(actor_output_norm_sq, x);

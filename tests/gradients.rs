@@ -203,3 +203,19 @@ fn actor_lipschitz_constant_is_half_the_spectral_norm() {
         }
     }
 }
+
+#[test]
+fn critic_from_its_state_part_is_bit_identical() {
+    // The actor's cycles evaluate the critic from a precomputed τ_c x: the same bits.
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(5);
+    for seed in 0..20 {
+        let (critic, _) = weights(seed).networks().unwrap();
+        let x = state(&mut rng);
+        let u: Vec<f64> = (0..N).map(|_| rng.random_range(-3.0..3.0)).collect();
+        let (mut a, mut b, mut base) = (vec![0.0; 5], vec![0.0; 5], vec![0.0; 5]);
+        critic.hidden(&x, &u, &mut a);
+        critic.state_part(&x, &mut base);
+        critic.hidden_from(&base, M, &u, &mut b);
+        assert_eq!(a, b, "seed {seed}");
+    }
+}

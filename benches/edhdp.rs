@@ -1,0 +1,273 @@
+//! Criterion benches, one binary with topic groups: the plant step alone, the agent alone (an
+//! event step and a non-event step), and closed loops of every plant across β, with each
+//! episode's step and update counts printed next to its timing. Inputs are seeded.
+//!
+//! `cargo bench` measures; `cargo bench -- --test` runs every bench once, unmeasured.
+
+use criterion::{criterion_group, BatchSize, BenchmarkId, Criterion, Throughput};
+use edhdp::agent::{Agent, AgentConfig};
+use edhdp::config::Config;
+use edhdp::plants::{by_name, Plant};
+use edhdp::runner::{initial_weights, run, Episode, Silent};
+use rand::rngs::Xoshiro256PlusPlus;
+use rand::{RngExt, SeedableRng};
+use std::hint::black_box;
+use std::time::Duration;
+
+const PLANTS: &[&str] = &[
+    "linear",
+    "cartpole",
+    "pendulum",
+    "cartpole-analytic",
+    "pendulum-analytic",
+    "cartpole-rk4",
+    "pendulum-rk4",
+];
+const BETAS: &[f64] = &[0.0, 0.001, 0.01, 0.1, 0.5];
+/// The seed of every closed-loop episode (seed 0 diverges at β = 0 on the linear plant).
+const SEED: u64 = 1;
+
+/// Seeded controls in ±2, the range a learning controller starts in.
+fn controls(n: usize) -> Vec<f64> {
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(1);
+    (0..n).map(|_| rng.random_range(-2.0..2.0)).collect()
+}
+
+/// States the plant visits under seeded controls, restarting at x0 when it fails.
+fn states(name: &str, n: usize) -> Vec<Vec<f64>> {
+    let mut p = by_name(name).unwrap();
+    let x0 = p.default_x0();
+    p.reset(&x0).unwrap();
+    let mut out = Vec::with_capacity(n);
+    for u in controls(n) {
+        out.push(p.state().to_vec());
+        p.step(&[0.1 * u]);
+        if p.failed() {
+            p.reset(&x0).unwrap();
+        }
+    }
+    out
+}
+
+fn plant_step(c: &mut Criterion) {
+    let mut g = c.benchmark_group("plant_step");
+    let us = controls(1024);
+    for name in PLANTS {
+        let mut p = by_name(name).unwrap();
+        let x0 = p.default_x0();
+        p.reset(&x0).unwrap();
+        let mut i = 0;
+        g.bench_function(*name, |b| {
+            b.iter(|| {
+                i = (i + 1) % us.len();
+                if i == 0 {
+                    p.reset(&x0).unwrap();
+                }
+                p.step(black_box(&us[i..i + 1]));
+                black_box(p.state()[0])
+            })
+        });
+    }
+    g.finish();
+}
+
+/// An agent of the paper's configuration for `plant` with threshold scale `beta`.
+fn agent(plant: &dyn Plant, beta: f64) -> Agent {
+    agent_with(
+        plant,
+        AgentConfig {
+            beta,
+            ..AgentConfig::default()
+        },
+    )
+}
+
+/// An agent of configuration `agent` for `plant`, with the plant's cost and seeded weights.
+fn agent_with(plant: &dyn Plant, agent: AgentConfig) -> Agent {
+    let mut config = Config::for_plant(plant);
+    config.agent = agent;
+    let (m, n) = (plant.state_dim(), plant.control_dim());
+    let w = initial_weights(&config, m, n, SEED);
+    Agent::new(&config.agent, &config.cost(), &w, m, n).unwrap()
+}
+
+fn agent_step(c: &mut Criterion) {
+    let mut g = c.benchmark_group("agent_step");
+    for name in ["linear", "cartpole"] {
+        let p = by_name(name).unwrap();
+        let xs = states(name, 1024);
+        // β = 0: every step is an event (actor, critic, both updates).
+        let mut a = agent(p.as_ref(), 0.0);
+        a.step(&xs[0]);
+        let mut i = 0;
+        g.bench_function(BenchmarkId::new("event", name), |b| {
+            b.iter(|| {
+                i = (i + 1) % xs.len();
+                let info = a.step(black_box(&xs[i]));
+                debug_assert!(info.event);
+                black_box(a.control()[0])
+            })
+        });
+        // β huge: after k = 0 no step is an event; only the trigger runs.
+        let mut a = agent(p.as_ref(), 1e12);
+        a.step(&xs[0]);
+        g.bench_function(BenchmarkId::new("non_event", name), |b| {
+            b.iter(|| {
+                i = (i + 1) % xs.len();
+                let info = a.step(black_box(&xs[i]));
+                debug_assert!(!info.event);
+                black_box(a.control()[0])
+            })
+        });
+    }
+    g.finish();
+}
+
+/// The fixed episode of a closed-loop bench: the plant's default configuration, one seed,
+/// at most 2000 steps a trial and 10 trials.
+fn episode(name: &str, beta: f64) -> Config {
+    let p = by_name(name).unwrap();
+    let mut c = Config::for_plant(p.as_ref());
+    c.agent.beta = beta;
+    c.steps = 2000;
+    c.max_trials = 10;
+    c
+}
+
+fn closed_loop(c: &mut Criterion) {
+    let mut g = c.benchmark_group("closed_loop");
+    g.sample_size(10).measurement_time(Duration::from_secs(2));
+    for name in ["linear", "cartpole", "pendulum"] {
+        for &beta in BETAS {
+            let config = episode(name, beta);
+            let mut p = by_name(name).unwrap();
+            let o = run(&config, p.as_mut(), SEED, None, &mut Silent).unwrap();
+            let (steps, updates) = (o.metrics.steps as u64, o.metrics.updates);
+            // The counts are deterministic: they are part of the benchmark's name, so that a
+            // reader sees them next to the time (and throughput, in steps per second).
+            let id = format!("{name}/beta={beta}/steps={steps}/updates={updates}");
+            println!("closed_loop {id}");
+            g.throughput(Throughput::Elements(steps.max(1)));
+            g.bench_function(id, |b| {
+                b.iter_batched(
+                    || {
+                        let p = by_name(name).unwrap();
+                        let e = Episode::new(&config, p.as_ref(), SEED, None).unwrap();
+                        (p, e)
+                    },
+                    |(mut p, e)| e.run(p.as_mut(), &mut Silent).unwrap(),
+                    BatchSize::LargeInput,
+                )
+            });
+        }
+    }
+    g.finish();
+}
+
+/// Steps of one timed batch of the overhead group.
+const BATCH: usize = 200;
+
+/// `BATCH` closed-loop steps from x0 with a fresh copy of `proto`: the agent sees the
+/// plant's state, the plant takes the agent's control; a failed trial restarts at x0. Fresh
+/// copies keep every batch in the healthy regime (a learner left running on the linear plant
+/// at β = 0 can diverge, and NaN arithmetic would be timed instead).
+fn batch(p: &mut dyn Plant, a: &mut Agent, x: &mut [f64], x0: &[f64]) {
+    p.reset(x0).unwrap();
+    for _ in 0..BATCH {
+        x.copy_from_slice(p.state());
+        a.step(x);
+        p.step(a.control());
+        if p.failed() {
+            p.reset(x0).unwrap();
+            a.new_trial();
+        }
+    }
+}
+
+/// What learning costs on top of the plant: per batch of `BATCH` steps, the plant alone, the
+/// plant with the paper's agent (one update cycle; β = 0, every step an event, and β huge, no
+/// event after the first) and, on the physics plants, with the default protocol's agent
+/// (α = 0.95, up to 50 + 100 cycles per update).
+fn overhead(c: &mut Criterion) {
+    let mut g = c.benchmark_group("overhead");
+    g.throughput(Throughput::Elements(BATCH as u64));
+    for name in ["linear", "cartpole", "pendulum"] {
+        let mut p = by_name(name).unwrap();
+        let x0 = p.default_x0();
+        let us = controls(BATCH);
+        g.bench_function(BenchmarkId::new("plant", name), |b| {
+            b.iter(|| {
+                p.reset(&x0).unwrap();
+                for u in &us {
+                    p.step(black_box(std::slice::from_ref(u)));
+                    if p.failed() {
+                        p.reset(&x0).unwrap();
+                    }
+                }
+            })
+        });
+        let mut agents = vec![
+            ("event", agent(p.as_ref(), 0.0)),
+            ("non_event", agent(p.as_ref(), 1e12)),
+        ];
+        if name != "linear" {
+            let protocol = Config::for_plant(p.as_ref()).agent;
+            agents.push(("protocol", agent_with(p.as_ref(), protocol)));
+        }
+        for (what, proto) in agents {
+            let mut x = x0.clone();
+            g.bench_function(BenchmarkId::new(what, name), |b| {
+                b.iter_batched_ref(
+                    || proto.clone(),
+                    |a| batch(p.as_mut(), a, &mut x, &x0),
+                    BatchSize::SmallInput,
+                )
+            });
+        }
+    }
+    g.finish();
+}
+
+/// Criterion's point estimate of the mean time of `group/id` in this run, in ns.
+fn estimate(group: &str, id: &str) -> Option<f64> {
+    let path = format!("target/criterion/{group}/{id}/new/estimates.json");
+    let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(path).ok()?).ok()?;
+    v["mean"]["point_estimate"].as_f64()
+}
+
+/// The ratios `docs/performance.md` quotes, from this run's estimates.
+fn ratios() {
+    let r = |a: &str, b: &str| Some(estimate("overhead", a)? / estimate("overhead", b)?);
+    let mut lines = Vec::new();
+    if let Some(q) = r("non_event/linear", "event/linear") {
+        lines.push(format!(
+            "linear: a non-event step costs {q:.3} of an event step (plant included)"
+        ));
+    }
+    for name in ["cartpole", "pendulum"] {
+        for what in ["event", "non_event", "protocol"] {
+            if let Some(q) = r(&format!("{what}/{name}"), &format!("plant/{name}")) {
+                lines.push(format!(
+                    "{name}: learning ({what}) adds {:+.1} % to the plant's own step",
+                    100.0 * (q - 1.0)
+                ));
+            }
+        }
+    }
+    if !lines.is_empty() {
+        println!("\nratios of this run:");
+        for l in lines {
+            println!("  {l}");
+        }
+    }
+}
+
+criterion_group!(benches, plant_step, agent_step, overhead, closed_loop);
+
+fn main() {
+    benches();
+    Criterion::default().configure_from_args().final_summary();
+    if !std::env::args().any(|a| a == "--test" || a == "--list") {
+        ratios();
+    }
+}
