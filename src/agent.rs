@@ -76,6 +76,10 @@ pub struct AgentConfig {
     pub critic_tolerance: f64,
     /// `T_a`: actor cycles stop once `½ V² < T_a`. Default 0 (run all `N_a`).
     pub actor_tolerance: f64,
+    /// The first this many steps of a run are events whatever β (time-driven learning), as in
+    /// the paper's Fig. 4 protocol (100). Default 0.
+    #[serde(default)]
+    pub time_driven_steps: usize,
 }
 
 impl Default for AgentConfig {
@@ -94,6 +98,7 @@ impl Default for AgentConfig {
             actor_cycles: 1,
             critic_tolerance: 0.0,
             actor_tolerance: 0.0,
+            time_driven_steps: 0,
         }
     }
 }
@@ -197,6 +202,8 @@ pub struct Agent {
     m: usize,
     /// Step index within the current trial.
     k: usize,
+    /// Steps over the whole run.
+    total: usize,
     /// `x(δ)`, the state at the last event.
     x_event: Vec<f64>,
     /// `u(k)`: the control of the last event, held (zero-order hold).
@@ -271,6 +278,7 @@ impl Agent {
             r: cost.r.clone(),
             m,
             k: 0,
+            total: 0,
             x_event: vec![0.0; m],
             u: vec![0.0; n],
             x_prev: vec![0.0; m],
@@ -300,7 +308,10 @@ impl Agent {
     /// [`Agent::control`].
     pub fn step(&mut self, x: &[f64]) -> StepInfo {
         let k = self.k;
-        let verdict = self.trigger.check(k, x, &self.x_event, self.actor_norm_sq);
+        let mut verdict = self.trigger.check(k, x, &self.x_event, self.actor_norm_sq);
+        if self.total < self.config.time_driven_steps {
+            verdict.event = true;
+        }
         let mut info = StepInfo {
             event: verdict.event,
             updated: false,
@@ -327,6 +338,7 @@ impl Agent {
         self.x_prev.copy_from_slice(x);
         self.u_prev.copy_from_slice(&self.u);
         self.k += 1;
+        self.total += 1;
         info
     }
 

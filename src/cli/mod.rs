@@ -7,6 +7,8 @@ mod export;
 mod merge;
 mod options;
 mod plants;
+mod plot;
+mod reproduce;
 mod simulate;
 mod sweep;
 mod table;
@@ -35,6 +37,10 @@ enum Command {
     Compare(compare::CompareArgs),
     /// Write a results file in github-action-benchmark's or Bencher's format.
     Export(export::ExportArgs),
+    /// Regenerate the paper's figures (and more) under results/paper/, as JSON and SVG.
+    Reproduce(reproduce::ReproduceArgs),
+    /// Draw a bench or sweep file: learning events and success versus β, one SVG per plant.
+    Plot(plot::PlotArgs),
     /// Run an open-loop input sequence through a plant and print the states as CSV.
     Simulate(simulate::SimulateArgs),
     /// List the plants with their state, control and parameters.
@@ -94,6 +100,8 @@ fn run(cli: Cli) -> Result<u8, Error> {
         Command::Merge(args) => ok(merge::run(args)),
         Command::Compare(args) => compare::run(args),
         Command::Export(args) => ok(export::run(args)),
+        Command::Reproduce(args) => ok(reproduce::run(args)),
+        Command::Plot(args) => ok(plot::run(args)),
         Command::Simulate(args) => ok(simulate::run(args)),
         Command::Plants => ok(plants::run()),
     }

@@ -1,0 +1,401 @@
+//! `edhdp reproduce`: the paper's Figs. 2-4 on its linear plant and on the physics plants, and
+//! a Table II for event-driven dHDP on the cart-pole, as JSON and SVG under `results/paper/`.
+
+use super::emit;
+use crate::config::Config;
+use crate::error::Error;
+use crate::figures::{
+    eta_curves, events_point, plain_runs, record_runs, state_curves, table_row, CurveFigure,
+    EventsFigure, Table,
+};
+use crate::networks::Weights;
+use crate::noise::NoiseSpec;
+use crate::plot;
+use crate::results::write_json;
+use clap::Args;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+/// Arguments of `reproduce`.
+#[derive(Debug, Args)]
+pub struct ReproduceArgs {
+    /// Where the figures go (one folder per plant).
+    #[arg(long, default_value = "results/paper")]
+    pub out_dir: PathBuf,
+    /// Seeds per β on the linear plant.
+    #[arg(long, default_value_t = 20)]
+    pub seeds: usize,
+    /// Seeds per β on the physics plants (each run learns over up to 1000 trials).
+    #[arg(long, default_value_t = 20)]
+    pub physics_seeds: usize,
+    /// Plants, comma-separated: linear, cartpole, pendulum.
+    #[arg(long, default_value = "linear,cartpole,pendulum")]
+    pub plants: String,
+}
+
+/// β values of the trajectory and drift figures.
+const CURVE_BETAS: &[f64] = &[0.0, 1e-4, 1e-3, 1e-2, 1e-1];
+/// β grid of Fig. 3 on the linear plant: half decades, so the events fall gradually.
+const LINEAR_GRID: &[f64] = &[
+    0.0, 1e-6, 3e-6, 1e-5, 3e-5, 1e-4, 3e-4, 1e-3, 3e-3, 1e-2, 3e-2, 1e-1,
+];
+/// β grid of Fig. 3 on the physics plants.
+const PHYSICS_GRID: &[f64] = &[0.0, 1e-5, 1e-4, 1e-3, 3e-3, 1e-2, 3e-2, 1e-1];
+/// β values of the physics plants' drift figure: with learned weights `‖ω_a‖ L_a` is large,
+/// so the threshold of eq. 25 is small and useful β values are larger than from scratch.
+const DRIFT_BETAS: &[f64] = &[0.0, 0.01, 0.1, 1.0, 10.0, 100.0];
+/// β columns of Table II.
+const TABLE_BETAS: &[f64] = &[0.0, 1e-3, 1e-2];
+
+fn fail(e: crate::runner::RunError) -> Error {
+    Error::usage(e.to_string())
+}
+
+fn save<T: serde::Serialize>(dir: &Path, name: &str, value: &T) -> Result<PathBuf, Error> {
+    let path = dir.join(format!("{name}.json"));
+    write_json(&path, value)?;
+    Ok(path)
+}
+
+fn svg(dir: &Path, name: &str, r: Result<(), String>) -> Result<PathBuf, Error> {
+    let path = dir.join(format!("{name}.svg"));
+    r.map_err(|e| Error::input(&path, format!("cannot draw: {e}")))?;
+    Ok(path)
+}
+
+fn noise(specs: &[&str]) -> Vec<NoiseSpec> {
+    specs
+        .iter()
+        .map(|s| s.parse().expect("the built-in noise specs parse"))
+        .collect()
+}
+
+pub fn run(args: ReproduceArgs) -> Result<(), Error> {
+    if args.seeds == 0 || args.physics_seeds == 0 {
+        return Err(Error::usage(
+            "--seeds and --physics-seeds must be at least 1",
+        ));
+    }
+    let mut report = String::new();
+    for name in args.plants.split(',').map(str::trim) {
+        let dir = args.out_dir.join(name);
+        std::fs::create_dir_all(&dir).map_err(|e| Error::io(&dir, e))?;
+        match name {
+            "linear" => linear(&dir, args.seeds, &mut report)?,
+            "cartpole" | "pendulum" => physics(name, &dir, args.physics_seeds, &mut report)?,
+            other => {
+                return Err(Error::usage(format!(
+                    "--plants: '{other}' is not one of linear, cartpole, pendulum"
+                )))
+            }
+        }
+    }
+    emit(&report);
+    Ok(())
+}
+
+fn linear(dir: &Path, seeds: usize, report: &mut String) -> Result<(), Error> {
+    let p = super::plant("linear")?;
+    let base = Config::for_plant(p.as_ref());
+    let setting = |s: &str| {
+        format!("linear plant, paper settings (N_h = 6, l = 0.1, weights ±0.4, Q = I, R = 0.1, x0 = [-1, 1]), {seeds} seeds; {s}")
+    };
+
+    // Fig. 2: state trajectories.
+    let mut c = base.clone();
+    c.steps = 600;
+    let runs = record_runs(&c, CURVE_BETAS, seeds, &|_, _| None).map_err(fail)?;
+    let fig = CurveFigure {
+        figure: "fig2".into(),
+        plant: "linear".into(),
+        setting: setting("600 steps; median and interquartile range over seeds"),
+        seed: c.seed,
+        curves: CURVE_BETAS
+            .iter()
+            .zip(&runs)
+            .map(|(&b, r)| state_curves(r, b, 2, &[(0, "x1"), (1, "x2")], 600))
+            .collect(),
+    };
+    let j = save(dir, "fig2", &fig)?;
+    let s = svg(
+        dir,
+        "fig2",
+        plot::curves(
+            &fig,
+            &dir.join("fig2.svg"),
+            "Fig. 2, linear plant: state trajectories",
+            &["x1", "x2"],
+            None,
+            false,
+        ),
+    )?;
+    let _ = writeln!(report, "wrote {} and {}", j.display(), s.display());
+
+    // Fig. 3: events versus β.
+    let mut c = base.clone();
+    c.steps = 1000;
+    let runs = plain_runs(&c, LINEAR_GRID, seeds).map_err(fail)?;
+    let fig = EventsFigure {
+        figure: "fig3".into(),
+        plant: "linear".into(),
+        setting: setting("1000 steps"),
+        seed: c.seed,
+        points: LINEAR_GRID
+            .iter()
+            .zip(&runs)
+            .map(|(&b, r)| events_point(b, &r.iter().map(|o| &o.metrics).collect::<Vec<_>>()))
+            .collect(),
+    };
+    let j = save(dir, "fig3", &fig)?;
+    let s = svg(
+        dir,
+        "fig3",
+        plot::events(
+            &fig,
+            &dir.join("fig3.svg"),
+            "Fig. 3, linear plant: learning events versus β",
+        ),
+    )?;
+    let _ = writeln!(report, "wrote {} and {}", j.display(), s.display());
+
+    // Fig. 4: weight drift under the paper's noise, and under a tenth of it.
+    for (name, spec, what) in [
+        (
+            "fig4",
+            "process:gauss:0.1,1@100..300",
+            "the paper's noise N(0.1, 1)",
+        ),
+        (
+            "fig4-small-noise",
+            "process:gauss:0.01,0.1@100..300",
+            "a tenth of the paper's noise, N(0.01, 0.1²)",
+        ),
+    ] {
+        let mut c = base.clone();
+        c.steps = 500;
+        c.agent.time_driven_steps = 100;
+        c.noise = noise(&[spec]);
+        let runs = record_runs(&c, CURVE_BETAS, seeds, &|_, _| None).map_err(fail)?;
+        let fig = CurveFigure {
+            figure: name.into(),
+            plant: "linear".into(),
+            setting: setting(&format!(
+                "500 steps: 0-99 time-driven without noise, {what} added to x(k+1) on steps 100-299, none after"
+            )),
+            seed: c.seed,
+            curves: CURVE_BETAS
+                .iter()
+                .zip(&runs)
+                .map(|(&b, r)| eta_curves(r, b, 500))
+                .collect(),
+        };
+        let j = save(dir, name, &fig)?;
+        let title = format!("Fig. 4, linear plant: weight variation η(k) under {what}");
+        let s = svg(
+            dir,
+            name,
+            plot::curves(
+                &fig,
+                &dir.join(format!("{name}.svg")),
+                &title,
+                &["η (eq. 39)"],
+                None,
+                true,
+            ),
+        )?;
+        let _ = writeln!(report, "wrote {} and {}", j.display(), s.display());
+    }
+    Ok(())
+}
+
+fn physics(name: &str, dir: &Path, seeds: usize, report: &mut String) -> Result<(), Error> {
+    let p = super::plant(name)?;
+    let base = Config::for_plant(p.as_ref());
+    let m = p.state_dim();
+    let dt = p
+        .parameters()
+        .iter()
+        .find(|q| q.name == "dt")
+        .map(|q| q.value);
+    let setting = |s: &str| format!("{name}, the physics protocol (README), {seeds} seeds; {s}");
+
+    // Fig. 3: events and success versus β, learning from scratch.
+    let runs = plain_runs(&base, PHYSICS_GRID, seeds).map_err(fail)?;
+    let fig = EventsFigure {
+        figure: "fig3".into(),
+        plant: name.into(),
+        setting: setting("runs of up to 1000 trials, success = a trial of 5000 steps"),
+        seed: base.seed,
+        points: PHYSICS_GRID
+            .iter()
+            .zip(&runs)
+            .map(|(&b, r)| events_point(b, &r.iter().map(|o| &o.metrics).collect::<Vec<_>>()))
+            .collect(),
+    };
+    let j = save(dir, "fig3", &fig)?;
+    let s = svg(
+        dir,
+        "fig3",
+        plot::events(
+            &fig,
+            &dir.join("fig3.svg"),
+            &format!("Fig. 3, {name}: learning events versus β"),
+        ),
+    )?;
+    let _ = writeln!(report, "wrote {} and {}", j.display(), s.display());
+
+    // The weights each (β, seed) run ended with.
+    let learned = |beta: f64, seed: u64| -> Option<Weights> {
+        let b = PHYSICS_GRID.iter().position(|g| *g == beta)?;
+        runs[b]
+            .iter()
+            .find(|o| o.seed == seed)
+            .map(|o| o.final_weights.clone())
+    };
+
+    // Fig. 2: the learned controller's response from x0, still learning at its β.
+    let curve_betas = &CURVE_BETAS[..4];
+    let mut c = base.clone();
+    c.steps = 250;
+    c.max_trials = 1;
+    let rec = record_runs(&c, curve_betas, seeds, &|b, seed| {
+        learned(curve_betas[b], seed)
+    })
+    .map_err(fail)?;
+    let which: Vec<(usize, &str)> = if name == "cartpole" {
+        vec![(2, "theta"), (0, "x")]
+    } else {
+        vec![(0, "theta"), (1, "theta_dot")]
+    };
+    let labels: Vec<&str> = if name == "cartpole" {
+        vec!["θ (rad)", "x (m)"]
+    } else {
+        vec!["θ (rad)", "θ̇ (rad/s)"]
+    };
+    let fig = CurveFigure {
+        figure: "fig2".into(),
+        plant: name.into(),
+        setting: setting("the weights each run ended with, from x0 for 250 steps (5 s), learning on at the same β; a curve stops where a trial failed"),
+        seed: c.seed,
+        curves: curve_betas
+            .iter()
+            .zip(&rec)
+            .map(|(&b, r)| state_curves(r, b, m, &which, 250))
+            .collect(),
+    };
+    let j = save(dir, "fig2", &fig)?;
+    let s = svg(
+        dir,
+        "fig2",
+        plot::curves(
+            &fig,
+            &dir.join("fig2.svg"),
+            &format!("Fig. 2, {name}: response of the learned controller"),
+            &labels,
+            dt,
+            false,
+        ),
+    )?;
+    let _ = writeln!(report, "wrote {} and {}", j.display(), s.display());
+
+    // Fig. 4: drift under process noise, from the weights learned time-driven.
+    let scale = base.input_scale.clone().unwrap_or_else(|| vec![1.0; m + 1]);
+    let specs: Vec<String> = (0..m)
+        .map(|i| format!("process.{i}:gauss:0,{}@100..300", 0.02 * scale[i]))
+        .collect();
+    let mut c = base.clone();
+    c.steps = 500;
+    c.agent.time_driven_steps = 100;
+    c.noise = noise(&specs.iter().map(String::as_str).collect::<Vec<_>>());
+    let rec = record_runs(&c, DRIFT_BETAS, seeds, &|_, seed| learned(0.0, seed)).map_err(fail)?;
+    let fig = CurveFigure {
+        figure: "fig4".into(),
+        plant: name.into(),
+        setting: setting("from the weights each seed learned time-driven: 0-99 time-driven without noise, Gaussian noise of 2 % of each state component's scale added to x(k+1) on steps 100-299, none after; failed trials restart"),
+        seed: c.seed,
+        curves: DRIFT_BETAS
+            .iter()
+            .zip(&rec)
+            .map(|(&b, r)| eta_curves(r, b, 500))
+            .collect(),
+    };
+    for (b, r) in DRIFT_BETAS.iter().zip(&rec) {
+        let events: u64 = r.iter().map(|x| x.outcome.metrics.events).sum();
+        let steps: usize = r.iter().map(|x| x.outcome.metrics.steps).sum();
+        let _ = writeln!(
+            report,
+            "{name} fig4 beta {b}: {:.3} events per step",
+            events as f64 / steps as f64
+        );
+    }
+    let j = save(dir, "fig4", &fig)?;
+    let s = svg(
+        dir,
+        "fig4",
+        plot::curves(
+            &fig,
+            &dir.join("fig4.svg"),
+            &format!("Fig. 4, {name}: weight variation η(k) under process noise"),
+            &["η (eq. 39)"],
+            None,
+            true,
+        ),
+    )?;
+    let _ = writeln!(report, "wrote {} and {}", j.display(), s.display());
+
+    if name == "cartpole" {
+        table2(dir, &base, seeds, report)?;
+    }
+    Ok(())
+}
+
+fn table2(dir: &Path, base: &Config, seeds: usize, report: &mut String) -> Result<(), Error> {
+    let conditions: [(&str, Vec<&str>); 7] = [
+        ("none", vec![]),
+        (
+            "actuator uniform ±5 % of F_max",
+            vec!["actuator:uniform:-0.5,0.5"],
+        ),
+        (
+            "actuator uniform ±10 % of F_max",
+            vec!["actuator:uniform:-1,1"],
+        ),
+        (
+            "sensor θ(1+ρ), ρ uniform ±5 %",
+            vec!["sensor.2:mul-uniform:-0.05,0.05"],
+        ),
+        (
+            "sensor θ(1+ρ), ρ uniform ±10 %",
+            vec!["sensor.2:mul-uniform:-0.1,0.1"],
+        ),
+        (
+            "sensor θ + Gaussian, variance 0.1 rad²",
+            vec!["sensor.2:gauss:0,0.31622776601683794"],
+        ),
+        (
+            "sensor θ + Gaussian, variance 0.2 rad²",
+            vec!["sensor.2:gauss:0,0.4472135954999579"],
+        ),
+    ];
+    let mut rows = Vec::new();
+    for (condition, specs) in &conditions {
+        let mut c = base.clone();
+        c.noise = noise(specs);
+        let runs = plain_runs(&c, TABLE_BETAS, seeds).map_err(fail)?;
+        rows.push(table_row(condition, &c.noise, TABLE_BETAS, &runs));
+    }
+    let table = Table {
+        table: "table2".into(),
+        plant: "cartpole".into(),
+        setting: format!(
+            "cartpole, the physics protocol, {seeds} seeds; each cell: successes, mean trials of the successful runs, updates per step as a share of time-driven (β = 0) in the same row"
+        ),
+        betas: TABLE_BETAS.to_vec(),
+        rows,
+    };
+    let j = save(dir, "table2", &table)?;
+    let md = dir.join("table2.md");
+    crate::results::write_atomic(&md, table.markdown().as_bytes())?;
+    let _ = writeln!(report, "wrote {} and {}", j.display(), md.display());
+    Ok(())
+}

@@ -1,0 +1,413 @@
+//! The data of the paper's figures (Fig. 2 trajectories, Fig. 3 events versus β, Fig. 4 weight
+//! drift under noise) and of a Table II for event-driven dHDP, over seeds and in parallel.
+
+use crate::agent::{Agent, StepInfo};
+use crate::config::Config;
+use crate::metrics::RunMetrics;
+use crate::networks::Weights;
+use crate::noise::NoiseSpec;
+use crate::runner::{run, Observer, RunError, RunOutcome, Silent};
+use crate::stats::wilson_interval;
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+/// The median and interquartile range of one quantity over seeds, step by step. A step is
+/// present while at least one seed's run is (diverged runs stop early).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Band {
+    /// The quantity's name.
+    pub name: String,
+    /// Median over the seeds still running, per step.
+    pub median: Vec<f64>,
+    /// First quartile, per step.
+    pub q25: Vec<f64>,
+    /// Third quartile, per step.
+    pub q75: Vec<f64>,
+}
+
+fn quantile(sorted: &[f64], q: f64) -> f64 {
+    let pos = q * (sorted.len() - 1) as f64;
+    let (lo, hi) = (pos.floor() as usize, pos.ceil() as usize);
+    sorted[lo] + (sorted[hi] - sorted[lo]) * (pos - lo as f64)
+}
+
+impl Band {
+    /// The band of `series` (one per seed, each finite, possibly of different lengths).
+    pub fn of(name: &str, series: &[Vec<f64>]) -> Self {
+        let len = series.iter().map(Vec::len).max().unwrap_or(0);
+        let mut b = Band {
+            name: name.into(),
+            ..Band::default()
+        };
+        for k in 0..len {
+            let mut v: Vec<f64> = series.iter().filter_map(|s| s.get(k).copied()).collect();
+            v.sort_by(f64::total_cmp);
+            b.median.push(quantile(&v, 0.5));
+            b.q25.push(quantile(&v, 0.25));
+            b.q75.push(quantile(&v, 0.75));
+        }
+        b
+    }
+}
+
+/// The curves of one β: one band per recorded quantity.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Curves {
+    /// β.
+    pub beta: f64,
+    /// Runs (seeds).
+    pub runs: usize,
+    /// Runs that diverged (their curves stop where they diverged).
+    pub diverged: usize,
+    /// One band per quantity.
+    pub bands: Vec<Band>,
+}
+
+/// A figure of curves over steps, one set per β (Fig. 2, Fig. 4).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct CurveFigure {
+    /// E.g. `"fig2"`.
+    pub figure: String,
+    /// The plant.
+    pub plant: String,
+    /// What was run, in words.
+    pub setting: String,
+    /// The seeds used: `seed, seed + 1, …`.
+    pub seed: u64,
+    /// One entry per β.
+    pub curves: Vec<Curves>,
+}
+
+/// One β of an events-versus-β figure (Fig. 3).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct EventsPoint {
+    /// β.
+    pub beta: f64,
+    /// Runs.
+    pub runs: usize,
+    /// Runs that diverged (left out of the quartiles).
+    pub diverged: usize,
+    /// Median events over the runs that did not diverge.
+    pub events_median: f64,
+    /// First quartile of the events.
+    pub events_q25: f64,
+    /// Third quartile of the events.
+    pub events_q75: f64,
+    /// Median event ratio (events per step).
+    pub event_ratio_median: f64,
+    /// Median cost J.
+    pub cost_median: f64,
+    /// Runs that succeeded, and the Wilson 95 % interval of the rate.
+    pub successes: usize,
+    /// Wilson 95 % interval of the success rate.
+    pub success_ci95: [f64; 2],
+}
+
+/// Learning events versus β (Fig. 3).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct EventsFigure {
+    /// `"fig3"`.
+    pub figure: String,
+    /// The plant.
+    pub plant: String,
+    /// What was run, in words.
+    pub setting: String,
+    /// The seeds used.
+    pub seed: u64,
+    /// One point per β, β ascending.
+    pub points: Vec<EventsPoint>,
+}
+
+/// Records, per step, the state the agent saw and η.
+#[derive(Clone, Debug, Default)]
+pub struct Recorder {
+    /// State components, step by step (`m` per step).
+    pub states: Vec<f64>,
+    /// η after each step.
+    pub eta: Vec<f64>,
+}
+
+impl Observer for Recorder {
+    fn observe(&mut self, _: usize, x_seen: &[f64], agent: &Agent, _: &StepInfo) {
+        self.states.extend_from_slice(x_seen);
+        self.eta.push(agent.eta());
+    }
+}
+
+/// A recorded run.
+pub struct Recorded {
+    /// The run.
+    pub outcome: RunOutcome,
+    /// Its record.
+    pub record: Recorder,
+}
+
+impl Recorded {
+    /// Component `i` of the recorded states, up to `steps` and up to the last finite step.
+    pub fn component(&self, i: usize, m: usize, steps: usize) -> Vec<f64> {
+        self.record
+            .states
+            .chunks(m)
+            .take(steps)
+            .map(|x| x[i])
+            .take_while(|v| v.is_finite())
+            .collect()
+    }
+
+    /// η, up to `steps` and up to the last finite value.
+    pub fn eta(&self, steps: usize) -> Vec<f64> {
+        self.record
+            .eta
+            .iter()
+            .take(steps)
+            .copied()
+            .take_while(|v| v.is_finite())
+            .collect()
+    }
+}
+
+/// Runs `config` at every β of `betas` for `seeds` seeds, in parallel, recording every step;
+/// `init(beta_index, seed)` may give initial weights. Results are in (β, seed) order.
+pub fn record_runs(
+    config: &Config,
+    betas: &[f64],
+    seeds: usize,
+    init: &(dyn Fn(usize, u64) -> Option<Weights> + Sync),
+) -> Result<Vec<Vec<Recorded>>, RunError> {
+    let jobs: Vec<(usize, usize)> = (0..betas.len())
+        .flat_map(|b| (0..seeds).map(move |s| (b, s)))
+        .collect();
+    let done: Vec<Recorded> = jobs
+        .par_iter()
+        .map(|&(b, s)| {
+            let mut c = config.clone();
+            c.agent.beta = betas[b];
+            let seed = config.seed + s as u64;
+            let mut plant = crate::plants::by_name(&c.plant).expect("a known plant");
+            let mut record = Recorder::default();
+            let w = init(b, seed);
+            let outcome = run(&c, plant.as_mut(), seed, w.as_ref(), &mut record)?;
+            Ok(Recorded { outcome, record })
+        })
+        .collect::<Result<_, RunError>>()?;
+    let mut out: Vec<Vec<Recorded>> = (0..betas.len()).map(|_| Vec::new()).collect();
+    for ((b, _), r) in jobs.into_iter().zip(done) {
+        out[b].push(r);
+    }
+    Ok(out)
+}
+
+/// Runs `config` at every β for `seeds` seeds without recording; (β, seed) order.
+pub fn plain_runs(
+    config: &Config,
+    betas: &[f64],
+    seeds: usize,
+) -> Result<Vec<Vec<RunOutcome>>, RunError> {
+    let jobs: Vec<(usize, usize)> = (0..betas.len())
+        .flat_map(|b| (0..seeds).map(move |s| (b, s)))
+        .collect();
+    let done: Vec<RunOutcome> = jobs
+        .par_iter()
+        .map(|&(b, s)| {
+            let mut c = config.clone();
+            c.agent.beta = betas[b];
+            let mut plant = crate::plants::by_name(&c.plant).expect("a known plant");
+            run(
+                &c,
+                plant.as_mut(),
+                config.seed + s as u64,
+                None,
+                &mut Silent,
+            )
+        })
+        .collect::<Result<_, RunError>>()?;
+    let mut out: Vec<Vec<RunOutcome>> = (0..betas.len()).map(|_| Vec::new()).collect();
+    for ((b, _), r) in jobs.into_iter().zip(done) {
+        out[b].push(r);
+    }
+    Ok(out)
+}
+
+/// Curves of the state components named `names` (indices `which`), first `steps` steps.
+pub fn state_curves(
+    runs: &[Recorded],
+    beta: f64,
+    m: usize,
+    which: &[(usize, &str)],
+    steps: usize,
+) -> Curves {
+    Curves {
+        beta,
+        runs: runs.len(),
+        diverged: runs.iter().filter(|r| r.outcome.metrics.diverged).count(),
+        bands: which
+            .iter()
+            .map(|&(i, name)| {
+                let series: Vec<Vec<f64>> = runs.iter().map(|r| r.component(i, m, steps)).collect();
+                Band::of(name, &series)
+            })
+            .collect(),
+    }
+}
+
+/// The η curve of `runs`, first `steps` steps.
+pub fn eta_curves(runs: &[Recorded], beta: f64, steps: usize) -> Curves {
+    let series: Vec<Vec<f64>> = runs.iter().map(|r| r.eta(steps)).collect();
+    Curves {
+        beta,
+        runs: runs.len(),
+        diverged: runs.iter().filter(|r| r.outcome.metrics.diverged).count(),
+        bands: vec![Band::of("eta", &series)],
+    }
+}
+
+/// The Fig. 3 point of the runs (their metrics) at one β.
+pub fn events_point(beta: f64, runs: &[&RunMetrics]) -> EventsPoint {
+    let ok: Vec<&&RunMetrics> = runs.iter().filter(|r| !r.diverged).collect();
+    let sorted = |f: &dyn Fn(&RunMetrics) -> f64| {
+        let mut v: Vec<f64> = ok.iter().map(|r| f(r)).collect();
+        v.sort_by(f64::total_cmp);
+        v
+    };
+    let q = |v: &[f64], p: f64| if v.is_empty() { 0.0 } else { quantile(v, p) };
+    let events = sorted(&|r| r.events as f64);
+    let ratio = sorted(&|r| r.event_ratio);
+    let cost = sorted(&|r| r.cost);
+    let successes = runs.iter().filter(|r| r.success).count();
+    let (lo, hi) = wilson_interval(successes, runs.len());
+    EventsPoint {
+        beta,
+        runs: runs.len(),
+        diverged: runs.len() - ok.len(),
+        events_median: q(&events, 0.5),
+        events_q25: q(&events, 0.25),
+        events_q75: q(&events, 0.75),
+        event_ratio_median: q(&ratio, 0.5),
+        cost_median: q(&cost, 0.5),
+        successes,
+        success_ci95: [lo, hi],
+    }
+}
+
+/// One cell of a Table II: a noise condition at one β.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct TableCell {
+    /// β.
+    pub beta: f64,
+    /// Runs.
+    pub runs: usize,
+    /// Runs that succeeded.
+    pub successes: usize,
+    /// Wilson 95 % interval of the success rate.
+    pub success_ci95: [f64; 2],
+    /// Mean trials of the successful runs (0 when none succeeded).
+    pub mean_trials: f64,
+    /// Mean updates per step over all runs, divided by the same at β = 0 in this condition
+    /// (time-driven learning updates at every step).
+    pub updates_vs_time_driven: f64,
+}
+
+/// One row of a Table II: a noise condition.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct TableRow {
+    /// The condition, in words.
+    pub condition: String,
+    /// Its noise sources.
+    pub noise: Vec<NoiseSpec>,
+    /// One cell per β.
+    pub cells: Vec<TableCell>,
+}
+
+/// The row of `runs` (per β, β = 0 first) under `condition`.
+pub fn table_row(
+    condition: &str,
+    noise: &[NoiseSpec],
+    betas: &[f64],
+    runs: &[Vec<RunOutcome>],
+) -> TableRow {
+    let mean_updates = |rs: &[RunOutcome]| {
+        rs.iter()
+            .map(|r| r.metrics.updates as f64 / r.metrics.steps.max(1) as f64)
+            .sum::<f64>()
+            / rs.len().max(1) as f64
+    };
+    let base = mean_updates(&runs[0]);
+    TableRow {
+        condition: condition.into(),
+        noise: noise.to_vec(),
+        cells: betas
+            .iter()
+            .zip(runs)
+            .map(|(&beta, rs)| {
+                let succ: Vec<&RunOutcome> = rs.iter().filter(|r| r.metrics.success).collect();
+                let (lo, hi) = wilson_interval(succ.len(), rs.len());
+                TableCell {
+                    beta,
+                    runs: rs.len(),
+                    successes: succ.len(),
+                    success_ci95: [lo, hi],
+                    mean_trials: if succ.is_empty() {
+                        0.0
+                    } else {
+                        succ.iter().map(|r| r.metrics.trials as f64).sum::<f64>()
+                            / succ.len() as f64
+                    },
+                    updates_vs_time_driven: if base > 0.0 {
+                        mean_updates(rs) / base
+                    } else {
+                        0.0
+                    },
+                }
+            })
+            .collect(),
+    }
+}
+
+/// A Table II in the style of Si & Wang 2001: rows = noise conditions, columns = β.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Table {
+    /// `"table2"`.
+    pub table: String,
+    /// The plant.
+    pub plant: String,
+    /// What was run, in words.
+    pub setting: String,
+    /// The β columns.
+    pub betas: Vec<f64>,
+    /// The rows.
+    pub rows: Vec<TableRow>,
+}
+
+impl Table {
+    /// The table as Markdown.
+    pub fn markdown(&self) -> String {
+        let mut s = String::from("| noise |");
+        for b in &self.betas {
+            s.push_str(&format!(" β = {b} |"));
+        }
+        s.push_str("\n|---|");
+        for _ in &self.betas {
+            s.push_str("---|");
+        }
+        s.push('\n');
+        for row in &self.rows {
+            s.push_str(&format!("| {} |", row.condition));
+            for c in &row.cells {
+                let trials = if c.successes > 0 {
+                    format!("{:.0}", c.mean_trials)
+                } else {
+                    "–".into()
+                };
+                s.push_str(&format!(
+                    " {}/{} ok, {} trials, {:.0} % updates/step |",
+                    c.successes,
+                    c.runs,
+                    trials,
+                    100.0 * c.updates_vs_time_driven
+                ));
+            }
+            s.push('\n');
+        }
+        s
+    }
+}

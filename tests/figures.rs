@@ -1,0 +1,94 @@
+//! `reproduce` and `plot`: the figures' JSON and SVG are written, and the same command writes
+//! the same files (so the committed SVGs are the ones `reproduce` produces).
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn edhdp(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_edhdp"))
+        .args(args)
+        .output()
+        .expect("the binary runs")
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("edhdp-figures-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir.join(name)
+}
+
+fn read(p: &Path) -> String {
+    std::fs::read_to_string(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
+}
+
+#[test]
+fn reproduce_writes_deterministic_figures() {
+    let (a, b) = (tmp("paper-a"), tmp("paper-b"));
+    for dir in [&a, &b] {
+        let o = edhdp(&[
+            "reproduce",
+            "--plants",
+            "linear",
+            "--seeds",
+            "3",
+            "--out-dir",
+            dir.to_str().unwrap(),
+        ]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    }
+    for name in ["fig2", "fig3", "fig4", "fig4-small-noise"] {
+        let (ja, sa) = (
+            a.join(format!("linear/{name}.json")),
+            a.join(format!("linear/{name}.svg")),
+        );
+        let v: serde_json::Value = serde_json::from_str(&read(&ja)).unwrap();
+        assert_eq!(v["plant"], "linear");
+        let svg = read(&sa);
+        assert!(svg.starts_with("<svg") && svg.contains("β = 0"), "{name}");
+        assert_eq!(
+            read(&ja),
+            read(&b.join(format!("linear/{name}.json"))),
+            "{name}.json"
+        );
+        assert_eq!(
+            svg,
+            read(&b.join(format!("linear/{name}.svg"))),
+            "{name}.svg"
+        );
+    }
+    let v: serde_json::Value = serde_json::from_str(&read(&a.join("linear/fig3.json"))).unwrap();
+    let events: Vec<f64> = v["points"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| p["events_median"].as_f64().unwrap())
+        .collect();
+    assert!(events.first().unwrap() > events.last().unwrap());
+}
+
+#[test]
+fn plot_draws_a_sweep_file() {
+    let out = tmp("sweep.json");
+    let o = edhdp(&[
+        "sweep",
+        "--plant",
+        "linear",
+        "--betas",
+        "0,0.001,0.01",
+        "--seeds",
+        "3",
+        "--steps",
+        "300",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success());
+    let o = edhdp(&["plot", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let svg = read(&tmp("sweep-linear-events.svg"));
+    assert!(svg.starts_with("<svg") && svg.contains("learning events"));
+    let bad = tmp("not-results.json");
+    std::fs::write(&bad, "[1, 2]").unwrap();
+    let o = edhdp(&["plot", bad.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+}
