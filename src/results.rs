@@ -304,10 +304,17 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), Error> {
 
 /// Reads a results file, checking its schema version first; every error names the file.
 pub fn read(path: &Path) -> Result<ResultsFile, Error> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| Error::input(path, format!("cannot read: {e}")))?;
+    let bytes = std::fs::read(path).map_err(|e| Error::input(path, format!("cannot read: {e}")))?;
+    parse(path, &bytes)
+}
+
+/// Parses the bytes of a results file read from `path` (named in errors): UTF-8 JSON of this
+/// schema version with every field present.
+pub fn parse(path: &Path, bytes: &[u8]) -> Result<ResultsFile, Error> {
+    let text = std::str::from_utf8(bytes)
+        .map_err(|e| Error::input(path, format!("not UTF-8 text: {e}")))?;
     let v: serde_json::Value =
-        serde_json::from_str(&text).map_err(|e| Error::input(path, format!("not JSON: {e}")))?;
+        serde_json::from_str(text).map_err(|e| Error::input(path, format!("not JSON: {e}")))?;
     match v.get("schema_version").and_then(serde_json::Value::as_u64) {
         Some(n) if n == u64::from(SCHEMA_VERSION) => {}
         Some(n) => {

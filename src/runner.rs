@@ -98,6 +98,8 @@ pub enum RunError {
     Agent(AgentError),
     /// The plant refused the initial state.
     Plant(PlantError),
+    /// The worker threads could not be started.
+    Threads(String),
 }
 
 impl fmt::Display for RunError {
@@ -105,6 +107,7 @@ impl fmt::Display for RunError {
         match self {
             RunError::Agent(e) => write!(f, "{e}"),
             RunError::Plant(e) => write!(f, "x0: {e}"),
+            RunError::Threads(e) => write!(f, "--threads: cannot start the worker threads: {e}"),
         }
     }
 }

@@ -64,7 +64,7 @@ pub fn run_jobs(
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
-        .expect("a thread pool");
+        .map_err(|e| RunError::Threads(e.to_string()))?;
     pool.install(|| {
         jobs.par_iter()
             .map(|job| {

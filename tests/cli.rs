@@ -342,3 +342,124 @@ fn simulate_prints_the_states() {
         "--x0",
     );
 }
+
+#[test]
+fn every_bad_input_gets_one_line_and_its_exit_code() {
+    // The bad inputs of docs/reliability.md, one by one: usage errors and unusable files exit
+    // 2, an output that cannot be written exits 1, and nothing panics.
+    let o = tmp("bad-out.json");
+    let out = o.to_str().unwrap();
+    let absurd = "100000000000";
+    for (args, needle) in [
+        (vec!["bench", "--beta", "-0.5"], "beta"),
+        (vec!["bench", "--noise", "process:gauss:0,-1"], "std"),
+        (vec!["bench", "--noise", "process:gauss:0,inf"], "std"),
+        (vec!["bench", "--l-a", "nan"], "l_a"),
+        (vec!["bench", "--l-c", "inf"], "l_c"),
+        (vec!["bench", "--steps", absurd], "steps"),
+        (vec!["bench", "--seeds", absurd], "seeds"),
+        (vec!["bench", "--seeds", "-3"], "--seeds"),
+        (vec!["bench", "--max-trials", "0"], "max_trials"),
+        (vec!["bench", "--threads", "100000"], "--threads"),
+        (vec!["bench", "--divergence-limit", "0"], "divergence_limit"),
+        (vec!["bench", "--input-scale", "1,2"], "input_scale"),
+        (vec!["sweep", "--plant", "linear,unicycle"], "unicycle"),
+        (
+            vec!["sweep", "--betas", "0,-1", "--plant", "linear"],
+            "beta",
+        ),
+        (vec!["sweep", "--shard", "0/4"], "shard"),
+        (vec!["sweep", "--shard", "5/4"], "shard"),
+        (vec!["sweep", "--shard", "a/b"], "shard"),
+        (
+            vec!["compare", "--time-threshold", "-5", "x.json", "y.json"],
+            "time-threshold",
+        ),
+    ] {
+        let mut a = args.clone();
+        a.extend(["--out", out]);
+        if args[0] == "compare" {
+            a.truncate(args.len());
+        }
+        fails(&a, needle);
+    }
+    assert!(!o.exists());
+
+    // Files that are not results files, for every command that reads one.
+    let good = tmp("bad-good.json");
+    bench(&good, &["--seeds", "1", "--steps", "20"]);
+    let text = std::fs::read_to_string(&good).unwrap();
+    let cases = [
+        (
+            "bad-truncated.json",
+            text[..text.len() / 3].to_string(),
+            "not JSON",
+        ),
+        ("bad-notjson.json", "hello".to_string(), "not JSON"),
+        (
+            "bad-version.json",
+            text.replacen("\"schema_version\": 1", "\"schema_version\": 7", 1),
+            "schema_version 7",
+        ),
+        (
+            "bad-missing.json",
+            text.replacen("\"complete\"", "\"incomplete\"", 1),
+            "complete",
+        ),
+    ];
+    for (name, content, needle) in cases {
+        let p = tmp(name);
+        std::fs::write(&p, content).unwrap();
+        let f = p.to_str().unwrap();
+        let g = good.to_str().unwrap();
+        let merged = tmp("bad-merged.json");
+        fails(&["compare", g, f], needle);
+        fails(&["merge", g, f, "--out", merged.to_str().unwrap()], needle);
+        fails(&["export", f, "--export", "github"], needle);
+        fails(&["plot", f], needle);
+        fails(
+            &["sweep", "--plant", "linear", "--resume", "--out", f],
+            needle,
+        );
+        assert!(!merged.exists());
+    }
+
+    // An existing results file is kept unless --force.
+    fails(
+        &["bench", "--seeds", "1", "--out", good.to_str().unwrap()],
+        "--force",
+    );
+    assert_eq!(std::fs::read_to_string(&good).unwrap(), text);
+    let again = edhdp(&[
+        "bench",
+        "--seeds",
+        "1",
+        "--steps",
+        "20",
+        "--force",
+        "--out",
+        good.to_str().unwrap(),
+    ]);
+    assert!(again.status.success());
+
+    // An output that cannot be written: a folder where a file should be.
+    let blocker = tmp("bad-blocker");
+    std::fs::write(&blocker, "a file").unwrap();
+    let inside = blocker.join("out.json");
+    let o = edhdp(&[
+        "bench",
+        "--seeds",
+        "1",
+        "--steps",
+        "20",
+        "--out",
+        inside.to_str().unwrap(),
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("out.json") && err.trim_end().lines().count() == 1,
+        "{err}"
+    );
+    assert!(!err.contains("panicked"));
+}

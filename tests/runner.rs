@@ -178,3 +178,18 @@ fn plants_that_cannot_fail_have_one_trial() {
     assert_eq!((o.metrics.trials, o.metrics.last_trial_steps), (1, 500));
     assert!(o.metrics.success);
 }
+
+#[test]
+fn a_non_finite_state_is_recorded_as_divergence() {
+    // Two process-noise sources of 1e308 each overflow x(k+1) to infinity at the first step:
+    // the plant refuses the state, and the run says so instead of carrying a NaN on.
+    let (mut plant, mut c) = config(0.0, 100);
+    c.noise = vec![
+        "process:uniform:1e308,1e308".parse().unwrap(),
+        "process:uniform:1e308,1e308".parse().unwrap(),
+    ];
+    let o = run(&c, plant.as_mut(), 0, None, &mut Silent).unwrap();
+    let d = o.metrics.divergence.unwrap();
+    assert_eq!((d.step, d.cause.as_str()), (0, "state is not finite"));
+    assert_eq!(o.final_state, c.x0);
+}

@@ -30,8 +30,11 @@ pub struct BenchArgs {
     #[arg(long)]
     pub trace: Option<PathBuf>,
     /// Worker threads; 0 is one per core. Results do not depend on it.
-    #[arg(long, default_value_t = 0)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 0)]
     pub threads: usize,
+    /// Overwrite the results file if it exists.
+    #[arg(long)]
+    pub force: bool,
     #[command(flatten)]
     pub run: RunArgs,
 }
@@ -48,7 +51,9 @@ pub fn run(args: BenchArgs) -> Result<(), Error> {
         .out
         .clone()
         .unwrap_or_else(|| default_out(&config.plant, config.agent.beta));
+    super::execute::check_out(&out, args.force)?;
     if let Some(path) = &args.trace {
+        super::execute::check_out(path, args.force)?;
         // The first run again, observed step by step: runs are deterministic, so it is the
         // run the results file records.
         let mut trace = Trace::new(plant.state_dim(), plant.control_dim(), config.steps);
@@ -72,6 +77,7 @@ pub fn run(args: BenchArgs) -> Result<(), Error> {
         threads: args.threads,
         out: out.clone(),
         resume: false,
+        force: args.force,
     })?;
     let mut done = summary(&file.cells[0]);
     let _ = writeln!(done, "wrote {}", out.display());

@@ -24,6 +24,22 @@ pub struct Plan {
     pub out: PathBuf,
     /// Reuse the finished cells of an existing `out`.
     pub resume: bool,
+    /// Overwrite an existing `out`.
+    pub force: bool,
+}
+
+/// Most worker threads a command may ask for.
+pub const MAX_THREADS: usize = 1024;
+
+/// Refuses to overwrite an existing results file unless `force`.
+pub fn check_out(out: &std::path::Path, force: bool) -> Result<(), Error> {
+    if out.exists() && !force {
+        return Err(Error::usage(format!(
+            "{} exists: pass --force to overwrite it",
+            out.display()
+        )));
+    }
+    Ok(())
 }
 
 /// The runs of one cell as they come in, in seed order.
@@ -43,6 +59,15 @@ struct Progress {
 
 /// Runs `plan` and writes its results file; returns it.
 pub fn execute(plan: Plan) -> Result<ResultsFile, Error> {
+    if plan.threads > MAX_THREADS {
+        return Err(Error::usage(format!(
+            "--threads: at most {MAX_THREADS}, got {}",
+            plan.threads
+        )));
+    }
+    if !plan.resume {
+        check_out(&plan.out, plan.force)?;
+    }
     let threads = if plan.threads == 0 {
         std::thread::available_parallelism().map_or(1, usize::from)
     } else {

@@ -26,6 +26,9 @@ pub struct ExportArgs {
     /// Write here instead of stdout.
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// Overwrite --out if it exists.
+    #[arg(long)]
+    pub force: bool,
 }
 
 pub fn run(args: ExportArgs) -> Result<(), Error> {
@@ -35,7 +38,10 @@ pub fn run(args: ExportArgs) -> Result<(), Error> {
         Format::Bencher => crate::export::bencher(&file),
     };
     match &args.out {
-        Some(path) => results::write_json(path, &value),
+        Some(path) => {
+            super::execute::check_out(path, args.force)?;
+            results::write_json(path, &value)
+        }
         None => {
             let mut text = serde_json::to_string_pretty(&value).unwrap_or_default();
             text.push('\n');

@@ -16,9 +16,13 @@ pub struct MergeArgs {
     /// The merged file.
     #[arg(long)]
     pub out: PathBuf,
+    /// Overwrite the merged file if it exists.
+    #[arg(long)]
+    pub force: bool,
 }
 
 pub fn run(args: MergeArgs) -> Result<(), Error> {
+    super::execute::check_out(&args.out, args.force)?;
     let files = args
         .files
         .iter()

@@ -14,16 +14,16 @@ use std::path::{Path, PathBuf};
 #[derive(Debug, Args)]
 pub struct RunArgs {
     /// Number of independent runs, seeded SEED, SEED+1, … [default: 10]
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub seeds: Option<usize>,
     /// The first seed.
-    #[arg(long, default_value_t = 0)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 0)]
     pub seed: u64,
     /// Steps per run. [default: 1000]
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub steps: Option<usize>,
     /// On a plant that can fail: the most trials per run. [default: 100]
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub max_trials: Option<usize>,
     /// On a plant that can fail: extra cost on the step that ends a trial. [default: the plant's]
     #[arg(long, allow_negative_numbers = true)]
@@ -54,7 +54,7 @@ pub struct RunArgs {
     #[arg(long, allow_negative_numbers = true)]
     pub rate_decrement: Option<f64>,
     /// Steps between learning-rate decrements. [default: 5]
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub rate_every: Option<usize>,
     /// Learning rates never fall below this. [default: 0]
     #[arg(long, allow_negative_numbers = true)]
@@ -63,10 +63,10 @@ pub struct RunArgs {
     #[arg(long, allow_negative_numbers = true)]
     pub alpha: Option<f64>,
     /// Critic hidden units N_hc. [default: 6]
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub critic_hidden: Option<usize>,
     /// Actor hidden units N_ha. [default: 6]
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub actor_hidden: Option<usize>,
     /// Feed the critic a constant bias input (beyond the paper). [default: the plant's]
     #[arg(long)]
@@ -79,10 +79,10 @@ pub struct RunArgs {
     #[arg(long, allow_negative_numbers = true)]
     pub init_range: Option<f64>,
     /// Internal critic cycles N_c per update. [default: 1]
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub critic_cycles: Option<usize>,
     /// Internal actor cycles N_a per update. [default: 1]
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub actor_cycles: Option<usize>,
     /// Critic cycles stop once ½e_c² < T_c. [default: 0]
     #[arg(long, allow_negative_numbers = true)]

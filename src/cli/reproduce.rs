@@ -23,10 +23,10 @@ pub struct ReproduceArgs {
     #[arg(long, default_value = "results/paper")]
     pub out_dir: PathBuf,
     /// Seeds per β on the linear plant.
-    #[arg(long, default_value_t = 20)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 20)]
     pub seeds: usize,
     /// Seeds per β on the physics plants (each run learns over up to 1000 trials).
-    #[arg(long, default_value_t = 20)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 20)]
     pub physics_seeds: usize,
     /// Plants, comma-separated: linear, cartpole, pendulum.
     #[arg(long, default_value = "linear,cartpole,pendulum")]

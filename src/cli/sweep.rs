@@ -30,7 +30,7 @@ pub struct SweepArgs {
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Worker threads; 0 is one per core. Results do not depend on it.
-    #[arg(long, default_value_t = 0)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 0)]
     pub threads: usize,
     /// Run only shard I of N (1 <= I <= N): every N-th (cell, seed) job. Combine the shard
     /// files with `edhdp merge`.
@@ -40,6 +40,9 @@ pub struct SweepArgs {
     /// configuration (e.g. after the sweep was killed).
     #[arg(long)]
     pub resume: bool,
+    /// Overwrite the results file if it exists (without --resume).
+    #[arg(long)]
+    pub force: bool,
     #[command(flatten)]
     pub run: RunArgs,
 }
@@ -81,6 +84,7 @@ pub fn run(args: SweepArgs) -> Result<(), Error> {
         threads: args.threads,
         out: out.clone(),
         resume: args.resume,
+        force: args.force,
     })?;
     let mut text = table(&file);
     text.push_str(&format!("wrote {}\n", out.display()));
