@@ -166,6 +166,32 @@ impl Recorded {
     }
 }
 
+/// Runs `one(config at β, seed, β index)` for every β of `betas` and `seeds` seeds of
+/// `config`, in parallel; results grouped by β, in seed order.
+fn per_beta<T: Send>(
+    config: &Config,
+    betas: &[f64],
+    seeds: usize,
+    one: &(dyn Fn(&Config, u64, usize) -> Result<T, RunError> + Sync),
+) -> Result<Vec<Vec<T>>, RunError> {
+    let jobs: Vec<(usize, usize)> = (0..betas.len())
+        .flat_map(|b| (0..seeds).map(move |s| (b, s)))
+        .collect();
+    let done: Vec<T> = jobs
+        .par_iter()
+        .map(|&(b, s)| {
+            let mut c = config.clone();
+            c.agent.beta = betas[b];
+            one(&c, config.seed + s as u64, b)
+        })
+        .collect::<Result<_, RunError>>()?;
+    let mut out: Vec<Vec<T>> = (0..betas.len()).map(|_| Vec::new()).collect();
+    for ((b, _), r) in jobs.into_iter().zip(done) {
+        out[b].push(r);
+    }
+    Ok(out)
+}
+
 /// Runs `config` at every β of `betas` for `seeds` seeds, in parallel, recording every step;
 /// `init(beta_index, seed)` may give initial weights. Results are in (β, seed) order.
 pub fn record_runs(
@@ -174,27 +200,13 @@ pub fn record_runs(
     seeds: usize,
     init: &(dyn Fn(usize, u64) -> Option<Weights> + Sync),
 ) -> Result<Vec<Vec<Recorded>>, RunError> {
-    let jobs: Vec<(usize, usize)> = (0..betas.len())
-        .flat_map(|b| (0..seeds).map(move |s| (b, s)))
-        .collect();
-    let done: Vec<Recorded> = jobs
-        .par_iter()
-        .map(|&(b, s)| {
-            let mut c = config.clone();
-            c.agent.beta = betas[b];
-            let seed = config.seed + s as u64;
-            let mut plant = crate::plants::by_name(&c.plant).expect("a known plant");
-            let mut record = Recorder::default();
-            let w = init(b, seed);
-            let outcome = run(&c, plant.as_mut(), seed, w.as_ref(), &mut record)?;
-            Ok(Recorded { outcome, record })
-        })
-        .collect::<Result<_, RunError>>()?;
-    let mut out: Vec<Vec<Recorded>> = (0..betas.len()).map(|_| Vec::new()).collect();
-    for ((b, _), r) in jobs.into_iter().zip(done) {
-        out[b].push(r);
-    }
-    Ok(out)
+    per_beta(config, betas, seeds, &|c, seed, b| {
+        let mut plant = crate::plants::by_name(&c.plant).expect("a known plant");
+        let mut record = Recorder::default();
+        let w = init(b, seed);
+        let outcome = run(c, plant.as_mut(), seed, w.as_ref(), &mut record)?;
+        Ok(Recorded { outcome, record })
+    })
 }
 
 /// Runs `config` at every β for `seeds` seeds without recording; (β, seed) order.
@@ -203,29 +215,10 @@ pub fn plain_runs(
     betas: &[f64],
     seeds: usize,
 ) -> Result<Vec<Vec<RunOutcome>>, RunError> {
-    let jobs: Vec<(usize, usize)> = (0..betas.len())
-        .flat_map(|b| (0..seeds).map(move |s| (b, s)))
-        .collect();
-    let done: Vec<RunOutcome> = jobs
-        .par_iter()
-        .map(|&(b, s)| {
-            let mut c = config.clone();
-            c.agent.beta = betas[b];
-            let mut plant = crate::plants::by_name(&c.plant).expect("a known plant");
-            run(
-                &c,
-                plant.as_mut(),
-                config.seed + s as u64,
-                None,
-                &mut Silent,
-            )
-        })
-        .collect::<Result<_, RunError>>()?;
-    let mut out: Vec<Vec<RunOutcome>> = (0..betas.len()).map(|_| Vec::new()).collect();
-    for ((b, _), r) in jobs.into_iter().zip(done) {
-        out[b].push(r);
-    }
-    Ok(out)
+    per_beta(config, betas, seeds, &|c, seed, _| {
+        let mut plant = crate::plants::by_name(&c.plant).expect("a known plant");
+        run(c, plant.as_mut(), seed, None, &mut Silent)
+    })
 }
 
 /// Curves of the state components named `names` (indices `which`), first `steps` steps.

@@ -1,26 +1,11 @@
 //! The command-line program end to end: results files, determinism, `--init`, `--trace`,
 //! and one-line errors with exit status 2 for bad input.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod common;
+use common::{edhdp, json, tmp};
 
-fn edhdp(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_edhdp"))
-        .args(args)
-        .env_remove("RUST_BACKTRACE")
-        .output()
-        .expect("the binary runs")
-}
-
-fn tmp(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("edhdp-cli-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir.join(name)
-}
-
-fn json(path: &Path) -> serde_json::Value {
-    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
-}
+use std::path::Path;
+use std::process::Output;
 
 /// The first (a bench's only) cell of a results file.
 fn cell(path: &Path) -> serde_json::Value {

@@ -1,21 +1,10 @@
 //! `reproduce` and `plot`: the figures' JSON and SVG are written, and the same command writes
 //! the same files (so the committed SVGs are the ones `reproduce` produces).
 
-use std::path::{Path, PathBuf};
-use std::process::Command;
+mod common;
+use common::{edhdp, tmp};
 
-fn edhdp(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_edhdp"))
-        .args(args)
-        .output()
-        .expect("the binary runs")
-}
-
-fn tmp(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("edhdp-figures-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir.join(name)
-}
+use std::path::Path;
 
 fn read(p: &Path) -> String {
     std::fs::read_to_string(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))

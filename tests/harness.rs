@@ -1,26 +1,11 @@
 //! The benchmark harness end to end: sweeps over threads and shards, merge, resume after a
 //! kill, compare and its exit codes, export formats.
 
-use std::path::{Path, PathBuf};
+mod common;
+use common::{edhdp, json, tmp};
+
+use std::path::Path;
 use std::process::{Command, Output, Stdio};
-
-fn edhdp(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_edhdp"))
-        .args(args)
-        .env_remove("RUST_BACKTRACE")
-        .output()
-        .expect("the binary runs")
-}
-
-fn tmp(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("edhdp-harness-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir.join(name)
-}
-
-fn json(path: &Path) -> serde_json::Value {
-    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
-}
 
 /// The cells without their timings: every deterministic field of a results file.
 fn cells(path: &Path) -> serde_json::Value {

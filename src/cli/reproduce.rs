@@ -57,10 +57,19 @@ fn save<T: serde::Serialize>(dir: &Path, name: &str, value: &T) -> Result<PathBu
     Ok(path)
 }
 
-fn svg(dir: &Path, name: &str, r: Result<(), String>) -> Result<PathBuf, Error> {
-    let path = dir.join(format!("{name}.svg"));
-    r.map_err(|e| Error::input(&path, format!("cannot draw: {e}")))?;
-    Ok(path)
+/// Writes `dir/name.json` and, with `draw`, `dir/name.svg`, and says so in `report`.
+fn figure<T: serde::Serialize>(
+    dir: &Path,
+    name: &str,
+    value: &T,
+    draw: impl FnOnce(&Path) -> Result<(), String>,
+    report: &mut String,
+) -> Result<(), Error> {
+    let json = save(dir, name, value)?;
+    let svg = dir.join(format!("{name}.svg"));
+    draw(&svg).map_err(|e| Error::input(&svg, format!("cannot draw: {e}")))?;
+    let _ = writeln!(report, "wrote {} and {}", json.display(), svg.display());
+    Ok(())
 }
 
 fn noise(specs: &[&str]) -> Vec<NoiseSpec> {
@@ -116,20 +125,22 @@ fn linear(dir: &Path, seeds: usize, report: &mut String) -> Result<(), Error> {
             .map(|(&b, r)| state_curves(r, b, 2, &[(0, "x1"), (1, "x2")], 600))
             .collect(),
     };
-    let j = save(dir, "fig2", &fig)?;
-    let s = svg(
+    figure(
         dir,
         "fig2",
-        plot::curves(
-            &fig,
-            &dir.join("fig2.svg"),
-            "Fig. 2, linear plant: state trajectories",
-            &["x1", "x2"],
-            None,
-            false,
-        ),
+        &fig,
+        |p| {
+            plot::curves(
+                &fig,
+                p,
+                "Fig. 2, linear plant: state trajectories",
+                &["x1", "x2"],
+                None,
+                false,
+            )
+        },
+        report,
     )?;
-    let _ = writeln!(report, "wrote {} and {}", j.display(), s.display());
 
     // Fig. 3: events versus β.
     let mut c = base.clone();
@@ -146,17 +157,13 @@ fn linear(dir: &Path, seeds: usize, report: &mut String) -> Result<(), Error> {
             .map(|(&b, r)| events_point(b, &r.iter().map(|o| &o.metrics).collect::<Vec<_>>()))
             .collect(),
     };
-    let j = save(dir, "fig3", &fig)?;
-    let s = svg(
+    figure(
         dir,
         "fig3",
-        plot::events(
-            &fig,
-            &dir.join("fig3.svg"),
-            "Fig. 3, linear plant: learning events versus β",
-        ),
+        &fig,
+        |p| plot::events(&fig, p, "Fig. 3, linear plant: learning events versus β"),
+        report,
     )?;
-    let _ = writeln!(report, "wrote {} and {}", j.display(), s.display());
 
     // Fig. 4: weight drift under the paper's noise, and under a tenth of it.
     for (name, spec, what) in [
@@ -189,21 +196,14 @@ fn linear(dir: &Path, seeds: usize, report: &mut String) -> Result<(), Error> {
                 .map(|(&b, r)| eta_curves(r, b, 500))
                 .collect(),
         };
-        let j = save(dir, name, &fig)?;
         let title = format!("Fig. 4, linear plant: weight variation η(k) under {what}");
-        let s = svg(
+        figure(
             dir,
             name,
-            plot::curves(
-                &fig,
-                &dir.join(format!("{name}.svg")),
-                &title,
-                &["η (eq. 39)"],
-                None,
-                true,
-            ),
+            &fig,
+            |p| plot::curves(&fig, p, &title, &["η (eq. 39)"], None, true),
+            report,
         )?;
-        let _ = writeln!(report, "wrote {} and {}", j.display(), s.display());
     }
     Ok(())
 }
@@ -232,17 +232,19 @@ fn physics(name: &str, dir: &Path, seeds: usize, report: &mut String) -> Result<
             .map(|(&b, r)| events_point(b, &r.iter().map(|o| &o.metrics).collect::<Vec<_>>()))
             .collect(),
     };
-    let j = save(dir, "fig3", &fig)?;
-    let s = svg(
+    figure(
         dir,
         "fig3",
-        plot::events(
-            &fig,
-            &dir.join("fig3.svg"),
-            &format!("Fig. 3, {name}: learning events versus β"),
-        ),
+        &fig,
+        |p| {
+            plot::events(
+                &fig,
+                p,
+                &format!("Fig. 3, {name}: learning events versus β"),
+            )
+        },
+        report,
     )?;
-    let _ = writeln!(report, "wrote {} and {}", j.display(), s.display());
 
     // The weights each (β, seed) run ended with.
     let learned = |beta: f64, seed: u64| -> Option<Weights> {
@@ -283,20 +285,22 @@ fn physics(name: &str, dir: &Path, seeds: usize, report: &mut String) -> Result<
             .map(|(&b, r)| state_curves(r, b, m, &which, 250))
             .collect(),
     };
-    let j = save(dir, "fig2", &fig)?;
-    let s = svg(
+    figure(
         dir,
         "fig2",
-        plot::curves(
-            &fig,
-            &dir.join("fig2.svg"),
-            &format!("Fig. 2, {name}: response of the learned controller"),
-            &labels,
-            dt,
-            false,
-        ),
+        &fig,
+        |p| {
+            plot::curves(
+                &fig,
+                p,
+                &format!("Fig. 2, {name}: response of the learned controller"),
+                &labels,
+                dt,
+                false,
+            )
+        },
+        report,
     )?;
-    let _ = writeln!(report, "wrote {} and {}", j.display(), s.display());
 
     // Fig. 4: drift under process noise, from the weights learned time-driven.
     let scale = base.input_scale.clone().unwrap_or_else(|| vec![1.0; m + 1]);
@@ -328,20 +332,22 @@ fn physics(name: &str, dir: &Path, seeds: usize, report: &mut String) -> Result<
             events as f64 / steps as f64
         );
     }
-    let j = save(dir, "fig4", &fig)?;
-    let s = svg(
+    figure(
         dir,
         "fig4",
-        plot::curves(
-            &fig,
-            &dir.join("fig4.svg"),
-            &format!("Fig. 4, {name}: weight variation η(k) under process noise"),
-            &["η (eq. 39)"],
-            None,
-            true,
-        ),
+        &fig,
+        |p| {
+            plot::curves(
+                &fig,
+                p,
+                &format!("Fig. 4, {name}: weight variation η(k) under process noise"),
+                &["η (eq. 39)"],
+                None,
+                true,
+            )
+        },
+        report,
     )?;
-    let _ = writeln!(report, "wrote {} and {}", j.display(), s.display());
 
     if name == "cartpole" {
         table2(dir, &base, seeds, report)?;
