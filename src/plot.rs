@@ -2,6 +2,7 @@
 //! SVG `<text>`). Axis labels, units and a legend on every figure; 760 px wide, README width.
 
 use crate::figures::{CurveFigure, EventsFigure};
+use plotters::coord::ranged1d::ValueFormatter;
 use plotters::prelude::*;
 use std::path::Path;
 
@@ -108,33 +109,41 @@ pub fn curves(
             let mut chart = builder
                 .build_cartesian_2d(0f64..x_max, (lo..hi).log_scale())
                 .map_err(err)?;
-            chart
-                .configure_mesh()
-                .x_desc(x_label)
-                .y_desc(y_label)
-                .x_label_formatter(&tick)
-                .y_label_formatter(&tick)
-                .draw()
-                .map_err(err)?;
-            draw_bands(&mut chart, fig, p, scale, true)?;
-            legend(&mut chart, SeriesLabelPosition::UpperRight)?;
+            panel(&mut chart, fig, p, scale, true, x_label, y_label)?;
         } else {
             let mut chart = builder
                 .build_cartesian_2d(0f64..x_max, lo..hi)
                 .map_err(err)?;
-            chart
-                .configure_mesh()
-                .x_desc(x_label)
-                .y_desc(y_label)
-                .x_label_formatter(&tick)
-                .y_label_formatter(&tick)
-                .draw()
-                .map_err(err)?;
-            draw_bands(&mut chart, fig, p, scale, false)?;
-            legend(&mut chart, SeriesLabelPosition::UpperRight)?;
+            panel(&mut chart, fig, p, scale, false, x_label, y_label)?;
         }
     }
     root.present().map_err(err)
+}
+
+/// The mesh, the bands of panel `p` and the legend, on a chart of either y scale.
+fn panel<'a, DB: DrawingBackend + 'a, X, Y>(
+    chart: &mut ChartContext<'a, DB, Cartesian2d<X, Y>>,
+    fig: &CurveFigure,
+    p: usize,
+    scale: f64,
+    log_y: bool,
+    x_label: &str,
+    y_label: &str,
+) -> PlotResult
+where
+    X: Ranged<ValueType = f64> + ValueFormatter<f64>,
+    Y: Ranged<ValueType = f64> + ValueFormatter<f64>,
+{
+    chart
+        .configure_mesh()
+        .x_desc(x_label)
+        .y_desc(y_label)
+        .x_label_formatter(&tick)
+        .y_label_formatter(&tick)
+        .draw()
+        .map_err(err)?;
+    draw_bands(chart, fig, p, scale, log_y)?;
+    legend(chart, SeriesLabelPosition::UpperRight)
 }
 
 fn draw_bands<'a, DB: DrawingBackend + 'a, X, Y>(

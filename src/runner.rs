@@ -271,12 +271,15 @@ impl<'c> Episode<'c> {
                         break 'trials;
                     }
                 }
-                if let Some(d) = check_state(plant.state(), k - 1, limit) {
-                    divergence = Some(d);
-                    break 'trials;
-                }
+                let norm = match check_state(plant.state(), k - 1, limit) {
+                    Ok(norm) => norm,
+                    Err(d) => {
+                        divergence = Some(d);
+                        break 'trials;
+                    }
+                };
                 last_good.copy_from_slice(plant.state());
-                max_state_norm = max_state_norm.max(norm_sq(plant.state()).sqrt());
+                max_state_norm = max_state_norm.max(norm);
                 if plant.failed() {
                     // The failed state ends the trial; the agent learns that its last step led
                     // there (at the failure cost), then the next trial starts.
@@ -355,21 +358,21 @@ fn check_weights(
     None
 }
 
-/// The plant's new state `x(k+1)` must be finite and within `limit`.
+/// The plant's new state `x(k+1)` must be finite and within `limit`; returns its norm.
 #[inline]
-fn check_state(x: &[f64], k: usize, limit: f64) -> Option<Divergence> {
+fn check_state(x: &[f64], k: usize, limit: f64) -> Result<f64, Divergence> {
     if x.iter().any(|v| !v.is_finite()) {
-        return Some(Divergence {
+        return Err(Divergence {
             step: k,
             cause: "state is not finite".into(),
         });
     }
     let norm = norm_sq(x).sqrt();
     if norm > limit {
-        return Some(Divergence {
+        return Err(Divergence {
             step: k,
             cause: format!("state norm {norm:.3e} exceeds the limit {limit:e}"),
         });
     }
-    None
+    Ok(norm)
 }
