@@ -1,6 +1,6 @@
 //! The event-driven dHDP agent: one step of SPEC §3 (paper eqs. 2, 7, 14, 17, 18, 25, 26).
 
-use crate::math::{dist_sq, dot, norm_sq, quad_form, symmetric_eigen_range};
+use crate::math::{dist_sq, dot, norm_sq, quad_form, spectral_norm_in, symmetric_eigen_range};
 use crate::networks::{Actor, Critic, Weights};
 use crate::trigger::{actor_lipschitz, Trigger};
 use edhdp_plants::Cost;
@@ -80,6 +80,21 @@ pub struct AgentConfig {
     /// the paper's Fig. 4 protocol (100). Default 0.
     #[serde(default)]
     pub time_driven_steps: usize,
+    /// Typical magnitudes of `[x; u]` (m + n values): both networks see each input divided by
+    /// its scale, so that every input drives the hidden units alike (beyond the paper; Si &
+    /// Wang 2001 normalised the cart-pole's inputs). The cost and the trigger use the plant's
+    /// units. Default none (the paper: inputs as they are).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub input_scale: Option<Vec<f64>>,
+    /// Learn the input weights `τ_c`, `τ_a` too, by the same gradients as the output weights
+    /// (Si & Wang 2001; SPEC §8.1 in `docs/algorithm.md`). The trigger's `L_a` then follows
+    /// `τ_a`. Default false (the paper: `τ` fixed).
+    #[serde(default)]
+    pub learn_input_weights: bool,
+    /// A guard against a runaway critic (Si & Wang 2001): after an update, when the largest
+    /// `|ω_c|` exceeds this, `ω_c` is divided by that largest magnitude. 0 is off. Default 0.
+    #[serde(default)]
+    pub critic_rescale: f64,
 }
 
 impl Default for AgentConfig {
@@ -99,6 +114,9 @@ impl Default for AgentConfig {
             critic_tolerance: 0.0,
             actor_tolerance: 0.0,
             time_driven_steps: 0,
+            input_scale: None,
+            learn_input_weights: false,
+            critic_rescale: 0.0,
         }
     }
 }
@@ -120,6 +138,14 @@ impl AgentConfig {
         nonneg("alpha", self.alpha)?;
         nonneg("critic_tolerance", self.critic_tolerance)?;
         nonneg("actor_tolerance", self.actor_tolerance)?;
+        nonneg("critic_rescale", self.critic_rescale)?;
+        if let Some(s) = &self.input_scale {
+            if s.iter().any(|v| !v.is_finite() || *v <= 0.0) {
+                return Err(format!(
+                    "input_scale must be positive finite numbers (state, then control), got {s:?}"
+                ));
+            }
+        }
         nonneg("rate_schedule.decrement", self.rate_schedule.decrement)?;
         nonneg("rate_schedule.floor", self.rate_schedule.floor)?;
         if self.rate_schedule.every == 0 {
@@ -224,6 +250,16 @@ pub struct Agent {
     critic_before: Vec<f64>,
     actor_before: Vec<f64>,
     critic_base: Vec<f64>,
+    /// `1 / input_scale` (all 1 without a scale): the networks see `[x; u] ⊙ inv_scale`.
+    inv_scale: Vec<f64>,
+    /// The scaled `x(k)` and `u(k)` of the last event.
+    xn: Vec<f64>,
+    un: Vec<f64>,
+    x_scratch: Vec<f64>,
+    /// Back-propagated sensitivities of the hidden units (learned input weights).
+    back: Vec<f64>,
+    /// `τ_aᵀ τ_a`, for `L_a` when `τ_a` learns.
+    gram: Vec<f64>,
 }
 
 impl Agent {
@@ -268,6 +304,17 @@ impl Agent {
             .networks()
             .ok_or_else(|| AgentError::Weights("ragged weight rows".into()))?;
         let trigger = Trigger::new(config.beta, lq, lr, actor_lipschitz(&actor.input));
+        let inv_scale = match &config.input_scale {
+            None => vec![1.0; m + n],
+            Some(s) if s.len() == m + n => s.iter().map(|v| 1.0 / v).collect(),
+            Some(s) => {
+                return Err(AgentError::Config(format!(
+                    "input_scale has {} values, the plant needs {} (state, then control)",
+                    s.len(),
+                    m + n
+                )))
+            }
+        };
         let actor_norm_sq = norm_sq(actor.output.as_slice());
         Ok(Self {
             critic,
@@ -294,6 +341,12 @@ impl Agent {
             critic_before: vec![0.0; nhc],
             actor_before: vec![0.0; nha * n],
             critic_base: vec![0.0; nhc],
+            back: vec![0.0; nhc.max(nha)],
+            inv_scale,
+            xn: vec![0.0; m],
+            un: vec![0.0; n],
+            x_scratch: vec![0.0; m],
+            gram: vec![0.0; m * m],
         })
     }
 
@@ -321,14 +374,18 @@ impl Agent {
         if verdict.event {
             self.counters.events += 1;
             self.x_event.copy_from_slice(x);
-            // u(k) = ω_a(k)ᵀ φ_a(x(k)), with the weights before this step's update.
-            self.actor.hidden(x, &mut self.phi_a);
+            // u(k) = ω_a(k)ᵀ φ_a(x(k)), with the weights before this step's update; the
+            // networks see [x; u] divided by the input scale.
+            let (inv_x, inv_u) = self.inv_scale.split_at(self.m);
+            scale_into(x, inv_x, &mut self.xn);
+            self.actor.hidden(&self.xn, &mut self.phi_a);
             self.actor.control_of(&self.phi_a, &mut self.u);
-            self.critic.hidden(x, &self.u, &mut self.phi_c);
+            scale_into(&self.u, inv_u, &mut self.un);
+            self.critic.hidden(&self.xn, &self.un, &mut self.phi_c);
             let v = self.critic.value_of(&self.phi_c);
             info.value = Some(v);
             if k > 0 {
-                self.update(x, v);
+                self.update(v);
                 info.updated = true;
             }
             self.v_prev = Some(v);
@@ -342,9 +399,9 @@ impl Agent {
         info
     }
 
-    /// The weight update of an event step `k > 0` (eqs. 14, 17, 18), with `φ_a(k)`, `φ_c(k)`
-    /// in scratch and `v = V(k)`.
-    fn update(&mut self, x: &[f64], v: f64) {
+    /// The weight update of an event step `k > 0` (eqs. 14, 17, 18), with the scaled inputs
+    /// `x(k)`, `u(k)` and `φ_a(k)`, `φ_c(k)` in scratch and `v = V(k)`.
+    fn update(&mut self, v: f64) {
         let m = self.m;
         let l_c = self.config.rate_schedule.rate(self.config.l_c, self.k);
         let l_a = self.config.rate_schedule.rate(self.config.l_a, self.k);
@@ -352,8 +409,11 @@ impl Agent {
         let v_prev = match self.v_prev {
             Some(v) => v,
             None => {
+                let (inv_x, inv_u) = self.inv_scale.split_at(m);
+                scale_into(&self.x_prev, inv_x, &mut self.x_scratch);
+                scale_into(&self.u_prev, inv_u, &mut self.u_scratch);
                 self.critic
-                    .hidden(&self.x_prev, &self.u_prev, &mut self.phi_scratch);
+                    .hidden(&self.x_scratch, &self.u_scratch, &mut self.phi_scratch);
                 self.critic.value_of(&self.phi_scratch)
             }
         };
@@ -370,15 +430,23 @@ impl Agent {
 
         // Actor first: eq. 17 uses ω_c(k) from before the critic update, so the actor cycles
         // all train against the critic as it was at the start of the step.
+        let learn = self.config.learn_input_weights;
         let mut v_a = v;
+        let inv_u = &self.inv_scale[m..];
+        // ∂V/∂u in the plant's units: the critic sees u / scale.
         self.critic.value_gradient_u(&self.phi_c, m, &mut self.grad);
+        scale_in_place(&mut self.grad, inv_u);
         if self.config.actor_cycles > 1 {
-            self.critic.state_part(x, &mut self.critic_base);
+            self.critic.state_part(&self.xn, &mut self.critic_base);
         }
         for cycle in 0..self.config.actor_cycles {
             if cycle > 0 {
                 // Re-evaluate u, φ_c, V and ∂V/∂u with the actor's new weights (x is fixed).
+                if learn {
+                    self.actor.hidden(&self.xn, &mut self.phi_a);
+                }
                 self.actor.control_of(&self.phi_a, &mut self.u_scratch);
+                scale_in_place(&mut self.u_scratch, inv_u);
                 self.critic.hidden_from(
                     &self.critic_base,
                     m,
@@ -388,12 +456,27 @@ impl Agent {
                 v_a = self.critic.value_of(&self.phi_scratch);
                 self.critic
                     .value_gradient_u(&self.phi_scratch, m, &mut self.grad);
+                scale_in_place(&mut self.grad, inv_u);
             }
             if 0.5 * v_a * v_a < self.config.actor_tolerance {
                 break;
             }
-            // ω_a ← ω_a - l_a φ_a (ω_cᵀ C) V   (eq. 17)
             let n = self.grad.len();
+            if learn {
+                // τ_a ← τ_a - l_a V ((ω_a ∂V/∂u) ⊙ ½(1 - φ_a²)) xᵀ   (SPEC §8.1), with the
+                // ω_a of this cycle, before its own update below.
+                let rows = self.actor.output.as_slice().chunks_exact(n);
+                for ((b, row), &h) in self.back.iter_mut().zip(rows).zip(&self.phi_a) {
+                    *b = l_a * v_a * dot(row, &self.grad) * 0.5 * (1.0 - h * h);
+                }
+                let rows = self.actor.input.as_mut_slice().chunks_exact_mut(m);
+                for (row, &b) in rows.zip(&self.back) {
+                    for (t, xj) in row.iter_mut().zip(&self.xn) {
+                        *t -= b * xj;
+                    }
+                }
+            }
+            // ω_a ← ω_a - l_a φ_a (ω_cᵀ C) V   (eq. 17)
             let rows = self.actor.output.as_mut_slice().chunks_exact_mut(n);
             for (row, &h) in rows.zip(&self.phi_a) {
                 let s = l_a * h * v_a;
@@ -407,22 +490,45 @@ impl Agent {
         let mut v_c = v;
         for cycle in 0..self.config.critic_cycles {
             if cycle > 0 {
+                if learn {
+                    self.critic.hidden(&self.xn, &self.un, &mut self.phi_c);
+                }
                 v_c = self.critic.value_of(&self.phi_c);
             }
             let e_c = self.config.alpha * v_c + r_prev - v_prev;
             if 0.5 * e_c * e_c < self.config.critic_tolerance {
                 break;
             }
+            if learn {
+                // τ_c ← τ_c - l_c e_c (ω_c ⊙ ½(1 - φ_c²)) zᵀ, z = [x; u(k)]   (SPEC §8.1)
+                descend_critic_input(&mut self.critic, &self.phi_c, &self.xn, &self.un, l_c * e_c);
+            }
             for (w, h) in self.critic.output.iter_mut().zip(&self.phi_c) {
                 *w -= l_c * h * e_c;
             }
         }
+        self.guard_critic();
 
         let dc = dist_sq(&self.critic.output, &self.critic_before);
         let da = dist_sq(self.actor.output.as_slice(), &self.actor_before);
         self.counters.weight_variation += dc + da;
         self.counters.updates += 1;
         self.actor_norm_sq = norm_sq(self.actor.output.as_slice());
+        if learn && self.config.beta > 0.0 {
+            // L_a of eq. 25 follows τ_a: the next step's threshold uses τ_a as it is now.
+            let sigma = spectral_norm_in(self.actor.input.as_slice(), m, &mut self.gram);
+            self.trigger.set_lipschitz(0.5 * sigma);
+        }
+    }
+
+    /// Si & Wang's guard: when the largest `|ω_c|` exceeds [`AgentConfig::critic_rescale`],
+    /// `ω_c` is divided by it.
+    #[inline]
+    fn guard_critic(&mut self) {
+        let limit = self.config.critic_rescale;
+        if limit > 0.0 {
+            rescale(&mut self.critic.output, limit);
+        }
     }
 
     /// Ends a trial in failure (beyond the paper, which has no failure): the last step's
@@ -433,13 +539,26 @@ impl Agent {
     /// a failed state). Counts as an update, not an event. Call [`Agent::new_trial`] next.
     pub fn fail(&mut self, penalty: f64) -> StepInfo {
         let l_c = self.config.rate_schedule.rate(self.config.l_c, self.k);
+        let (inv_x, inv_u) = self.inv_scale.split_at(self.m);
+        scale_into(&self.x_prev, inv_x, &mut self.xn);
+        scale_into(&self.u_prev, inv_u, &mut self.un);
         self.critic
-            .hidden(&self.x_prev, &self.u_prev, &mut self.phi_scratch);
+            .hidden(&self.xn, &self.un, &mut self.phi_scratch);
         let v = self.critic.value_of(&self.phi_scratch);
         let r = quad_form(&self.q, &self.x_prev) + quad_form(&self.r, &self.u_prev);
         let e_c = r + penalty - v;
         if l_c * norm_sq(&self.phi_scratch) >= 1.0 {
             self.counters.lr_violations += 1;
+        }
+        if self.config.learn_input_weights {
+            // The same descent through V(k) for τ_c (SPEC §8.1), with ω_c before its update.
+            descend_critic_input(
+                &mut self.critic,
+                &self.phi_scratch,
+                &self.xn,
+                &self.un,
+                -l_c * e_c,
+            );
         }
         let mut change = 0.0;
         for (w, h) in self.critic.output.iter_mut().zip(&self.phi_scratch) {
@@ -447,6 +566,7 @@ impl Agent {
             *w += d;
             change += d * d;
         }
+        self.guard_critic();
         self.counters.weight_variation += change;
         self.counters.updates += 1;
         StepInfo {
@@ -498,6 +618,26 @@ impl Agent {
         (norm_sq(&self.critic.output), self.actor_norm_sq)
     }
 
+    /// The largest squared norm of a learned weight array: `‖ω_c‖²`, `‖ω_a‖_F²`, and with
+    /// learned input weights `‖τ_c‖_F²`, `‖τ_a‖_F²` (NaN if one is NaN).
+    pub fn learned_norm_sq(&self) -> f64 {
+        let (c, a) = self.output_norms_sq();
+        let mut largest = if c.is_nan() || a.is_nan() {
+            f64::NAN
+        } else {
+            c.max(a)
+        };
+        if self.config.learn_input_weights {
+            for t in [
+                norm_sq(self.critic.input.as_slice()),
+                norm_sq(self.actor.input.as_slice()),
+            ] {
+                largest = if t.is_nan() { f64::NAN } else { largest.max(t) };
+            }
+        }
+        largest
+    }
+
     /// The cost `r = xᵀ Q x + uᵀ R u` (eq. 7).
     #[inline]
     pub fn cost(&self, x: &[f64], u: &[f64]) -> f64 {
@@ -506,8 +646,62 @@ impl Agent {
 
     /// `V̂(x, u)` with the critic's current weights. Allocates: for traces and tests, not the loop.
     pub fn critic_value(&self, x: &[f64], u: &[f64]) -> f64 {
+        let (inv_x, inv_u) = self.inv_scale.split_at(self.m);
+        let (mut xn, mut un) = (vec![0.0; x.len()], vec![0.0; u.len()]);
+        scale_into(x, inv_x, &mut xn);
+        scale_into(u, inv_u, &mut un);
         let mut h = vec![0.0; self.critic.hidden_units()];
-        self.critic.hidden(x, u, &mut h);
+        self.critic.hidden(&xn, &un, &mut h);
         dot(&self.critic.output, &h)
+    }
+}
+
+/// `τ_c ← τ_c - s (ω_c ⊙ ½(1 - φ_c²)) zᵀ` with `z = [x; u]` (and a trailing 1 with a bias
+/// input), `φ_c` the hidden layer at `z` and `ω_c` as it is before its own update: the input
+/// weights' share of a critic step of size `s = l_c e_c` (SPEC §8.1).
+#[inline]
+fn descend_critic_input(critic: &mut Critic, phi_c: &[f64], x: &[f64], u: &[f64], s: f64) {
+    let cols = critic.input.cols();
+    let (m, n) = (x.len(), u.len());
+    let rows = critic.input.as_mut_slice().chunks_exact_mut(cols);
+    for ((row, &w), &h) in rows.zip(&critic.output).zip(phi_c) {
+        let b = s * w * 0.5 * (1.0 - h * h);
+        let (row_x, rest) = row.split_at_mut(m);
+        for (t, xj) in row_x.iter_mut().zip(x) {
+            *t -= b * xj;
+        }
+        for (t, uj) in rest[..n].iter_mut().zip(u) {
+            *t -= b * uj;
+        }
+        if cols > m + n {
+            rest[n] -= b;
+        }
+    }
+}
+
+/// Divides `w` by its largest magnitude when that exceeds `limit`.
+#[inline]
+fn rescale(w: &mut [f64], limit: f64) {
+    let largest = w.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
+    if largest > limit {
+        for v in w {
+            *v /= largest;
+        }
+    }
+}
+
+/// `dst = src ⊙ inv` (the networks' view of a state or a control).
+#[inline]
+fn scale_into(src: &[f64], inv: &[f64], dst: &mut [f64]) {
+    for ((d, s), i) in dst.iter_mut().zip(src).zip(inv) {
+        *d = s * i;
+    }
+}
+
+/// `v = v ⊙ inv`.
+#[inline]
+fn scale_in_place(v: &mut [f64], inv: &[f64]) {
+    for (x, i) in v.iter_mut().zip(inv) {
+        *x *= i;
     }
 }

@@ -3,29 +3,37 @@
 use crate::agent::AgentConfig;
 use crate::math::symmetric_eigen_range;
 use crate::noise::NoiseSpec;
+use crate::protocol::Protocol;
 use edhdp_plants::{Cost, Plant};
 use serde::{Deserialize, Serialize};
 
 /// A benchmark configuration; a results file records it in full.
 ///
-/// [`Config::for_plant`] gives the defaults: the plant's own cost and initial state, and on the
-/// paper's linear plant the paper's agent (§IV). On the physics plants, where the paper's
-/// agent does not learn to balance, the defaults are [`Config::physics_protocol`].
+/// [`Config::for_plant`] gives the defaults: the plant's own cost and initial state, and the
+/// values of the plant's default [`Protocol`]: the paper's agent (§IV) on the linear plant,
+/// the physics protocol on the rapier plants, where the paper's agent does not learn to
+/// balance. [`Config::with_protocol`] starts from another protocol.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Config {
     /// The plant's command-line name.
     pub plant: String,
+    /// The protocol whose defaults this configuration started from (files written before
+    /// protocols existed read as `paper`). Every value it set is recorded below in full.
+    #[serde(default = "paper")]
+    pub protocol: Protocol,
     /// The agent: β, network sizes, learning rates, α, internal cycles.
     #[serde(flatten)]
     pub agent: AgentConfig,
     /// Steps per run `K`; on a plant that can fail, the steps a trial must last to succeed,
-    /// which ends the run. Default 1000.
+    /// which ends the run. Default: the protocol's (paper 1000, physics 5000).
     pub steps: usize,
     /// On a plant that can fail: the most trials a run may take (SPEC §8). After a failure the
     /// plant restarts from a seeded random state near the equilibrium (the plant's
-    /// `initial_spread`) and learning goes on with the same weights. Default 100.
+    /// `initial_spread`) and learning goes on with the same weights. Default: the protocol's
+    /// (paper 100, physics 1000).
     pub max_trials: usize,
-    /// Extra cost added to `r` of the step that ends a trial in failure. Default 0.
+    /// Extra cost added to `r` of the step that ends a trial in failure. Default: the
+    /// protocol's (paper 0, physics 1).
     pub failure_cost: f64,
     /// Number of independent runs (seeds `seed, seed + 1, …`). Default 10.
     pub seeds: usize,
@@ -37,11 +45,6 @@ pub struct Config {
     pub r: Vec<Vec<f64>>,
     /// The initial state `x(0)`. Default: the plant's.
     pub x0: Vec<f64>,
-    /// Typical magnitudes of `[x; u]` (m + n values): the fixed input weights of column j are
-    /// drawn in `±init_range / input_scale[j]`, so that every input drives the hidden units
-    /// alike (beyond the paper). Default: all 1 (the paper's draw, exactly).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub input_scale: Option<Vec<f64>>,
     /// Noise sources. Default none.
     pub noise: Vec<NoiseSpec>,
     /// A run diverges when `‖x‖` or a weight norm exceeds this, or anything is not finite.
@@ -52,10 +55,6 @@ pub struct Config {
     pub init_file: Option<String>,
 }
 
-/// Default steps per run.
-pub const DEFAULT_STEPS: usize = 1000;
-/// Default trial budget.
-pub const DEFAULT_MAX_TRIALS: usize = 100;
 /// Most trials a run may have.
 pub const MAX_TRIALS: usize = 1_000_000;
 /// Default number of seeds.
@@ -68,64 +67,31 @@ pub const MAX_STEPS: usize = 100_000_000;
 pub const MAX_SEEDS: usize = 100_000;
 
 impl Config {
-    /// The defaults for `plant`.
+    /// The defaults for `plant`: its default protocol ([`Protocol::default_for`]).
     pub fn for_plant(plant: &dyn Plant) -> Self {
+        Self::with_protocol(plant, Protocol::default_for(plant.name()))
+    }
+
+    /// The defaults of `protocol` on `plant`, with the plant's own cost and initial state.
+    pub fn with_protocol(plant: &dyn Plant, protocol: Protocol) -> Self {
         let cost = plant.default_cost();
-        let config = Self {
+        let preset = protocol.preset(plant.name());
+        Self {
             plant: plant.name().to_string(),
-            agent: AgentConfig::default(),
-            steps: DEFAULT_STEPS,
-            max_trials: DEFAULT_MAX_TRIALS,
-            failure_cost: 0.0,
+            protocol,
+            agent: preset.agent,
+            steps: preset.steps,
+            max_trials: preset.max_trials,
+            failure_cost: preset.failure_cost,
             seeds: DEFAULT_SEEDS,
             seed: 0,
             q: rows(&cost.q, plant.state_dim()),
             r: rows(&cost.r, plant.control_dim()),
             x0: plant.default_x0(),
             noise: Vec::new(),
-            input_scale: None,
             divergence_limit: DEFAULT_DIVERGENCE_LIMIT,
             init_file: None,
-        };
-        let name = plant.name();
-        if name.starts_with("cartpole") {
-            config.physics_protocol(vec![2.4, 2.0, 0.21, 2.0, 10.0], 0.3)
-        } else if name.starts_with("pendulum") {
-            config.physics_protocol(vec![0.5, 2.0, 3.0], 0.15)
-        } else {
-            config
         }
-    }
-
-    /// The protocol of the physics plants, after Si & Wang 2001's cart-pole (SPEC §8), with
-    /// `input_scale` the typical magnitudes of the plant's state and control and `rate` the
-    /// initial learning rate of both networks:
-    ///
-    /// - `α = 0.95`, internal cycles `N_c = 50`, `N_a = 100` with tolerances `T_c = 0.05`,
-    ///   `T_a = 0.005` (Si & Wang's values);
-    /// - learning rates from `rate` (Si & Wang: 0.3) down by 0.05 every 50 steps of a trial to
-    ///   0.005 (Si & Wang lowered them every 5 steps; every 50 succeeded more often here);
-    /// - a failure cost of 1, trials of up to 5000 steps (100 s) within 1000 trials;
-    /// - input weights scaled per input (`input_scale`), without which no run learned.
-    pub fn physics_protocol(mut self, input_scale: Vec<f64>, rate: f64) -> Self {
-        let a = &mut self.agent;
-        a.alpha = 0.95;
-        a.critic_cycles = 50;
-        a.actor_cycles = 100;
-        a.critic_tolerance = 0.05;
-        a.actor_tolerance = 0.005;
-        a.l_c = rate;
-        a.l_a = rate;
-        a.rate_schedule = crate::agent::RateSchedule {
-            decrement: 0.05,
-            every: 50,
-            floor: 0.005,
-        };
-        self.failure_cost = 1.0;
-        self.steps = 5000;
-        self.max_trials = 1000;
-        self.input_scale = Some(input_scale);
-        self
     }
 
     /// The cost `Q`, `R` as the plants crate holds it.
@@ -188,7 +154,7 @@ impl Config {
                 self.x0
             ));
         }
-        if let Some(s) = &self.input_scale {
+        if let Some(s) = &self.agent.input_scale {
             if s.len() != m + n || s.iter().any(|v| !v.is_finite() || *v <= 0.0) {
                 return Err(format!(
                     "input_scale must be {} positive numbers (state, then control), got {s:?}",
@@ -208,6 +174,10 @@ impl Config {
         }
         Ok(())
     }
+}
+
+fn paper() -> Protocol {
+    Protocol::Paper
 }
 
 fn rows(flat: &[f64], n: usize) -> Vec<Vec<f64>> {

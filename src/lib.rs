@@ -18,6 +18,7 @@ pub mod metrics;
 pub mod networks;
 pub mod noise;
 pub mod plot;
+pub mod protocol;
 pub mod results;
 pub mod runner;
 pub mod stats;

@@ -92,6 +92,79 @@ impl Mat {
     }
 }
 
+/// The largest eigenvalue of the symmetric `n × n` matrix `a` (row-major), by cyclic Jacobi
+/// rotations in place (`a` is overwritten). No allocation: for the per-step loop, where the
+/// trigger's `L_a` follows learned input weights (`docs/algorithm.md`). Accurate to rounding.
+pub fn symmetric_max_eigen_in_place(a: &mut [f64], n: usize) -> f64 {
+    debug_assert_eq!(a.len(), n * n);
+    for _sweep in 0..64 {
+        let mut off = 0.0;
+        let mut diag = 0.0;
+        for i in 0..n {
+            diag += a[i * n + i] * a[i * n + i];
+            for j in i + 1..n {
+                off += a[i * n + j] * a[i * n + j];
+            }
+        }
+        if off <= 1e-32 * diag || off == 0.0 {
+            break;
+        }
+        for p in 0..n {
+            for q in p + 1..n {
+                let apq = a[p * n + q];
+                if apq == 0.0 {
+                    continue;
+                }
+                let (app, aqq) = (a[p * n + p], a[q * n + q]);
+                let theta = (aqq - app) / (2.0 * apq);
+                let t = 1.0_f64.copysign(theta) / (theta.abs() + theta.hypot(1.0));
+                let c = 1.0 / t.hypot(1.0);
+                let s = t * c;
+                for k in 0..n {
+                    if k != p && k != q {
+                        let (akp, akq) = (a[k * n + p], a[k * n + q]);
+                        let kp = c * akp - s * akq;
+                        let kq = s * akp + c * akq;
+                        a[k * n + p] = kp;
+                        a[p * n + k] = kp;
+                        a[k * n + q] = kq;
+                        a[q * n + k] = kq;
+                    }
+                }
+                a[p * n + p] = app - t * apq;
+                a[q * n + q] = aqq + t * apq;
+                a[p * n + q] = 0.0;
+                a[q * n + p] = 0.0;
+            }
+        }
+    }
+    (0..n)
+        .map(|i| a[i * n + i])
+        .fold(f64::NEG_INFINITY, f64::max)
+}
+
+/// `σ_max(τ)` of a `rows × cols` row-major matrix without allocating: the square root of the
+/// top eigenvalue of `τᵀ τ`, built in `gram` (`cols²` entries).
+pub fn spectral_norm_in(tau: &[f64], cols: usize, gram: &mut [f64]) -> f64 {
+    if tau.is_empty() || cols == 0 {
+        return 0.0;
+    }
+    gram.fill(0.0);
+    for row in tau.chunks_exact(cols) {
+        for i in 0..cols {
+            for j in i..cols {
+                gram[i * cols + j] += row[i] * row[j];
+            }
+        }
+    }
+    for i in 0..cols {
+        for j in 0..i {
+            gram[i * cols + j] = gram[j * cols + i];
+        }
+    }
+    symmetric_max_eigen_in_place(gram, cols).max(0.0).sqrt()
+}
+
 /// The bipolar sigmoid `φ(s) = (1 - e^-s) / (1 + e^-s) = tanh(s/2)` of SPEC §1.
 ///
 /// Computed as the paper writes it, on `|s|` so that `e^-|s|` never overflows, then signed:

@@ -45,20 +45,7 @@ pub fn initial_weights(config: &Config, m: usize, n: usize, seed: u64) -> Weight
         actor_hidden: config.agent.actor_hidden,
         critic_bias: config.agent.critic_bias,
     };
-    let mut w = Weights::random(&mut rng, dims, config.agent.init_range);
-    if let Some(scale) = &config.input_scale {
-        for row in &mut w.critic_input {
-            for (t, s) in row.iter_mut().zip(scale) {
-                *t /= s;
-            }
-        }
-        for row in &mut w.actor_input {
-            for (t, s) in row.iter_mut().zip(&scale[..m]) {
-                *t /= s;
-            }
-        }
-    }
-    w
+    Weights::random(&mut rng, dims, config.agent.init_range)
 }
 
 /// Sees every step of a run, after the agent's step and before the plant's.
@@ -340,14 +327,14 @@ fn check_weights(
     if !info.updated {
         return None;
     }
-    let (c, a) = agent.output_norms_sq();
-    if !c.is_finite() || !a.is_finite() {
+    let largest = agent.learned_norm_sq();
+    if !largest.is_finite() {
         return Some(Divergence {
             step: k,
             cause: "weights are not finite".into(),
         });
     }
-    let w = c.max(a).sqrt();
+    let w = largest.sqrt();
     if w > limit {
         return Some(Divergence {
             step: k,

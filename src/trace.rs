@@ -11,7 +11,6 @@ pub struct Trace {
     m: usize,
     n: usize,
     values: Vec<f64>,
-    hidden: Vec<f64>,
 }
 
 impl Trace {
@@ -22,7 +21,6 @@ impl Trace {
             m,
             n,
             values: Vec::with_capacity(steps.min(10_000_000) * (m + n + 6)),
-            hidden: Vec::new(),
         }
     }
 
@@ -79,9 +77,7 @@ impl Observer for Trace {
             Some(v) => v,
             None => {
                 // Not an event: the weights did not change, so the current critic gives V(k).
-                self.hidden.resize(agent.critic().hidden_units(), 0.0);
-                agent.critic().hidden(x_seen, u, &mut self.hidden);
-                agent.critic().value_of(&self.hidden)
+                agent.critic_value(x_seen, u)
             }
         };
         let (c, a) = agent.output_norms_sq();

@@ -11,7 +11,11 @@ use crate::math::{dist_sq, norm_sq};
 pub struct Trigger {
     /// `β ≥ 0`, the scale of the threshold; `0` is time-driven.
     pub beta: f64,
-    /// `β λ_min(Q) / (2 λ_max(R) L_a²)`: the part of eq. 25 fixed at setup.
+    /// `λ_min(Q)`.
+    lambda_min_q: f64,
+    /// `λ_max(R)`.
+    lambda_max_r: f64,
+    /// `β λ_min(Q) / (2 λ_max(R) L_a²)`: the part of eq. 25 that changes only with `τ_a`.
     gain: f64,
 }
 
@@ -30,12 +34,25 @@ pub struct Verdict {
 impl Trigger {
     /// A trigger for `β`, `λ_min(Q)`, `λ_max(R)` and the actor's Lipschitz constant `L_a`.
     pub fn new(beta: f64, lambda_min_q: f64, lambda_max_r: f64, lipschitz_a: f64) -> Self {
-        let gain = if beta == 0.0 {
+        let mut t = Self {
+            beta,
+            lambda_min_q,
+            lambda_max_r,
+            gain: 0.0,
+        };
+        t.set_lipschitz(lipschitz_a);
+        t
+    }
+
+    /// A new `L_a`, when the actor's input weights `τ_a` learn (SPEC §8.1 in
+    /// `docs/algorithm.md`): eq. 25 then uses `L_a` of `τ_a` as it is at the start of the step.
+    #[inline]
+    pub fn set_lipschitz(&mut self, lipschitz_a: f64) {
+        self.gain = if self.beta == 0.0 {
             0.0
         } else {
-            beta * lambda_min_q / (2.0 * lambda_max_r * lipschitz_a * lipschitz_a)
+            self.beta * self.lambda_min_q / (2.0 * self.lambda_max_r * lipschitz_a * lipschitz_a)
         };
-        Self { beta, gain }
     }
 
     /// The threshold `T(k)` of eq. 25 for `‖ω_a(k)‖_F²` and `x(k)`; `+∞` when

@@ -1,5 +1,7 @@
-//! The conformance trace of SPEC §3 (`tests/data/linear_paper_trace.json`, copied from the
-//! project's shared vectors), reproduced step by step on the paper's linear plant.
+//! The conformance traces of the algorithm (`docs/algorithm.md`): `tests/data/linear_paper_trace.json`
+//! (the paper's fixed input weights) and `tests/data/linear_learned_input_trace.json` (learned
+//! input weights, §8.1), copied from the project's shared vectors, reproduced step by step on the
+//! paper's linear plant.
 
 use edhdp::agent::{Agent, AgentConfig};
 use edhdp::networks::Weights;
@@ -18,6 +20,10 @@ struct Row {
     r: f64,
     critic_output_after: Vec<f64>,
     actor_output_after: Vec<Vec<f64>>,
+    #[serde(default)]
+    critic_input_after: Option<Vec<Vec<f64>>>,
+    #[serde(default)]
+    actor_input_after: Option<Vec<Vec<f64>>>,
 }
 
 #[derive(Deserialize)]
@@ -31,6 +37,11 @@ fn trace() -> Trace {
     serde_json::from_str(text).expect("trace parses")
 }
 
+fn learned_trace() -> Trace {
+    let text = include_str!("data/linear_learned_input_trace.json");
+    serde_json::from_str(text).expect("trace parses")
+}
+
 fn close(a: f64, b: f64, what: &str, k: usize) {
     let tol = 1e-12 * (1.0 + b.abs());
     assert!(
@@ -41,8 +52,13 @@ fn close(a: f64, b: f64, what: &str, k: usize) {
 }
 
 fn replay(beta: f64, rows: &[Row], weights: &Weights) {
+    replay_with(beta, false, rows, weights)
+}
+
+fn replay_with(beta: f64, learn_input_weights: bool, rows: &[Row], weights: &Weights) {
     let config = AgentConfig {
         beta,
+        learn_input_weights,
         ..AgentConfig::default()
     };
     let mut plant = Linear::paper();
@@ -72,6 +88,33 @@ fn replay(beta: f64, rows: &[Row], weights: &Weights) {
         for (a, b) in w.actor_output.iter().zip(&row.actor_output_after) {
             close(a[0], b[0], "actor_output_after", row.k);
         }
+        for (got, want, what) in [
+            (
+                &w.critic_input,
+                &row.critic_input_after,
+                "critic_input_after",
+            ),
+            (&w.actor_input, &row.actor_input_after, "actor_input_after"),
+        ] {
+            match want {
+                Some(want) => {
+                    assert_eq!(got.len(), want.len());
+                    for (a, b) in got.iter().flatten().zip(want.iter().flatten()) {
+                        close(*a, *b, what, row.k);
+                    }
+                }
+                // The paper's trace: the input weights never move.
+                None if !learn_input_weights => {
+                    let initial = if what == "critic_input_after" {
+                        &weights.critic_input
+                    } else {
+                        &weights.actor_input
+                    };
+                    assert_eq!(got, initial, "{what} at k = {}", row.k);
+                }
+                None => panic!("trace row {} lacks {what}", row.k),
+            }
+        }
         plant.step(&u);
     }
 }
@@ -94,4 +137,25 @@ fn event_driven_trace_is_reproduced() {
     assert_eq!(rows.len(), 60);
     assert!(rows.iter().any(|r| !r.event));
     replay(0.001, rows, &t.initial_weights);
+}
+
+#[test]
+fn learned_input_weights_time_driven_trace_is_reproduced() {
+    // §8.1, β = 0: τ_c and τ_a learn by the same gradients as ω_c and ω_a, all taken with the
+    // weights held before the step's update; 12 events, 11 updates.
+    let t = learned_trace();
+    let rows = &t.traces["beta=0"];
+    assert_eq!(rows.len(), 12);
+    replay_with(0.0, true, rows, &t.initial_weights);
+}
+
+#[test]
+fn learned_input_weights_event_driven_trace_is_reproduced() {
+    // §8.1, β = 0.001: eq. 25's L_a = ½σ_max(τ_a) follows τ_a as it is at the start of each
+    // step, so the threshold moves with the learned input weights.
+    let t = learned_trace();
+    let rows = &t.traces["beta=0.001"];
+    assert_eq!(rows.len(), 60);
+    assert!(rows.iter().any(|r| !r.event));
+    replay_with(0.001, true, rows, &t.initial_weights);
 }

@@ -79,7 +79,13 @@ fn value_gradient_in_u_matches_finite_differences() {
 
 /// Runs two steps of an agent from `w` at `x0`, then `x1`, and returns the agent.
 fn two_steps(w: &Weights, x0: &[f64], x1: &[f64]) -> Agent {
+    two_steps_with(w, x0, x1, false)
+}
+
+/// [`two_steps`], with the input weights learning too (§8.1) when `learn`.
+fn two_steps_with(w: &Weights, x0: &[f64], x1: &[f64], learn: bool) -> Agent {
     let config = AgentConfig {
+        learn_input_weights: learn,
         critic_hidden: 5,
         actor_hidden: 4,
         critic_bias: w.critic_input[0].len() == M + N + 1,
@@ -217,5 +223,167 @@ fn critic_from_its_state_part_is_bit_identical() {
         critic.state_part(&x, &mut base);
         critic.hidden_from(&base, M, &u, &mut b);
         assert_eq!(a, b, "seed {seed}");
+    }
+}
+
+#[test]
+fn learned_critic_input_weights_descend_the_td_error() {
+    // §8.1: τ_c learns by the same gradient as ω_c: Δτ_c = -l_c ∂E_c/∂τ_c with
+    // E_c = ½ e_c², V(k-1) held fixed (α = 1) and z = [x(k); u(k)] (and the bias input).
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(6);
+    for seed in 0..20 {
+        let w = weights(seed);
+        let (critic, actor) = w.networks().unwrap();
+        let (x0, x1) = (state(&mut rng), state(&mut rng));
+        let u0 = control(&actor, &x0);
+        let u1 = control(&actor, &x1);
+        let v0 = value(&critic, &x0, &u0);
+        let c = cost();
+        let r0 = edhdp::math::quad_form(&c.q, &x0) + edhdp::math::quad_form(&c.r, &u0);
+        let e_c = |tau: &Mat| {
+            let cr = Critic {
+                input: tau.clone(),
+                output: critic.output.clone(),
+            };
+            0.5 * (value(&cr, &x1, &u1) + r0 - v0).powi(2)
+        };
+        let agent = two_steps_with(&w, &x0, &x1, true);
+        let after = Mat::from_rows(&agent.weights().critic_input).unwrap();
+        for idx in 0..critic.input.as_slice().len() {
+            let eps = 1e-6;
+            let (mut up, mut dn) = (critic.input.clone(), critic.input.clone());
+            up.as_mut_slice()[idx] += eps;
+            dn.as_mut_slice()[idx] -= eps;
+            let fd = (e_c(&up) - e_c(&dn)) / (2.0 * eps);
+            let step = after.as_slice()[idx] - critic.input.as_slice()[idx];
+            assert!(
+                (step + 0.05 * fd).abs() < 1e-8 * (1.0 + fd.abs()),
+                "seed {seed} tau_c {idx}: step {step}, -l_c fd {}",
+                -0.05 * fd
+            );
+        }
+    }
+}
+
+#[test]
+fn learned_actor_input_weights_descend_half_the_squared_value() {
+    // §8.1: τ_a learns by the same gradient as ω_a: Δτ_a = -l_a ∂E_a/∂τ_a with
+    // E_a = ½ V̂(x(k), û(x(k)))², the critic held at its weights before the step's update.
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(7);
+    for seed in 0..20 {
+        let w = weights(seed);
+        let (critic, actor) = w.networks().unwrap();
+        let (x0, x1) = (state(&mut rng), state(&mut rng));
+        let e_a = |tau: &Mat| {
+            let a = Actor {
+                input: tau.clone(),
+                output: actor.output.clone(),
+            };
+            0.5 * value(&critic, &x1, &control(&a, &x1)).powi(2)
+        };
+        let agent = two_steps_with(&w, &x0, &x1, true);
+        let after = Mat::from_rows(&agent.weights().actor_input).unwrap();
+        for idx in 0..actor.input.as_slice().len() {
+            let eps = 1e-6;
+            let (mut up, mut dn) = (actor.input.clone(), actor.input.clone());
+            up.as_mut_slice()[idx] += eps;
+            dn.as_mut_slice()[idx] -= eps;
+            let fd = (e_a(&up) - e_a(&dn)) / (2.0 * eps);
+            let step = after.as_slice()[idx] - actor.input.as_slice()[idx];
+            assert!(
+                (step + 0.07 * fd).abs() < 1e-9 * (1.0 + fd.abs()),
+                "seed {seed} tau_a {idx}: step {step}, -l_a fd {}",
+                -0.07 * fd
+            );
+        }
+    }
+}
+
+#[test]
+fn learned_output_weights_take_the_same_steps_as_fixed_ones() {
+    // With one cycle, ω_c and ω_a move by gradients taken before any weight changes, so
+    // learning τ as well leaves their step bit for bit as without (§8.1).
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(8);
+    for seed in 0..10 {
+        let w = weights(seed);
+        let (x0, x1) = (state(&mut rng), state(&mut rng));
+        let fixed = two_steps_with(&w, &x0, &x1, false).weights();
+        let learned = two_steps_with(&w, &x0, &x1, true).weights();
+        assert_eq!(fixed.critic_output, learned.critic_output, "seed {seed}");
+        assert_eq!(fixed.actor_output, learned.actor_output, "seed {seed}");
+        assert_ne!(fixed.actor_input, learned.actor_input, "seed {seed}");
+    }
+}
+
+#[test]
+fn allocation_free_spectral_norm_matches_the_svd() {
+    // L_a follows τ_a in the step loop through Jacobi rotations on τ_aᵀτ_a; it must agree
+    // with nalgebra's SVD (used at set-up) to rounding.
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(9);
+    for rows in 1..8 {
+        for cols in 1..6 {
+            let data: Vec<Vec<f64>> = (0..rows)
+                .map(|_| (0..cols).map(|_| rng.random_range(-3.0..3.0)).collect())
+                .collect();
+            let m = Mat::from_rows(&data).unwrap();
+            let mut gram = vec![0.0; cols * cols];
+            let fast = edhdp::math::spectral_norm_in(m.as_slice(), cols, &mut gram);
+            let svd = m.spectral_norm();
+            assert!(
+                (fast - svd).abs() <= 1e-13 * svd,
+                "{rows}x{cols}: {fast} vs {svd}"
+            );
+        }
+    }
+}
+
+#[test]
+fn input_scale_equals_input_weights_divided_by_the_scale() {
+    // With fixed τ, networks that see [x; u] / s are the networks whose input weights are
+    // τ / s (column by column): the same updates of ω_c and ω_a, to rounding, and ∂V/∂u in the
+    // plant's units through the chain rule.
+    let scale = [2.0, 0.5, 4.0, 10.0, 0.25];
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(10);
+    for seed in (0..20).step_by(2) {
+        let w = weights(seed);
+        let mut divided = w.clone();
+        for row in &mut divided.critic_input {
+            for (t, s) in row.iter_mut().zip(&scale) {
+                *t /= s;
+            }
+        }
+        for row in &mut divided.actor_input {
+            for (t, s) in row.iter_mut().zip(&scale) {
+                *t /= s;
+            }
+        }
+        let (x0, x1) = (state(&mut rng), state(&mut rng));
+        let config = |input_scale: Option<Vec<f64>>| AgentConfig {
+            critic_hidden: 5,
+            actor_hidden: 4,
+            l_c: 0.05,
+            l_a: 0.07,
+            input_scale,
+            ..AgentConfig::default()
+        };
+        let mut a = Agent::new(&config(Some(scale.to_vec())), &cost(), &w, M, N).unwrap();
+        let mut b = Agent::new(&config(None), &cost(), &divided, M, N).unwrap();
+        for x in [&x0, &x1, &x0] {
+            a.step(x);
+            b.step(x);
+        }
+        let (wa, wb) = (a.weights(), b.weights());
+        let pairs = wa.critic_output.iter().zip(&wb.critic_output).chain(
+            wa.actor_output
+                .iter()
+                .flatten()
+                .zip(wb.actor_output.iter().flatten()),
+        );
+        for (p, q) in pairs {
+            assert!(
+                (p - q).abs() < 1e-12 * (1.0 + q.abs()),
+                "seed {seed}: {p} vs {q}"
+            );
+        }
     }
 }

@@ -162,5 +162,5 @@ fn counter_example_to_monotone_events() {
     };
     let (low, high) = (count(0.001), count(0.003));
     println!("pendulum seed 0: {low} events at beta 0.001, {high} at beta 0.003");
-    assert_eq!((low, high), (5047, 5497));
+    assert_eq!((low, high), (5102, 5546));
 }

@@ -142,7 +142,7 @@ fn failed_trials_restart_and_are_counted() {
     let mut plant = by_name("cartpole").unwrap();
     let mut c = Config::for_plant(plant.as_ref());
     c.agent = edhdp::agent::AgentConfig::default();
-    c.input_scale = None;
+    c.agent.input_scale = None;
     c.max_trials = 7;
     c.steps = 3000;
     let o = run(&c, plant.as_mut(), 2, None, &mut Silent).unwrap();

@@ -80,6 +80,9 @@ pub fn run(args: BenchArgs) -> Result<(), Error> {
         force: args.force,
     })?;
     let mut done = summary(&file.cells[0]);
+    if let Some(note) = past_useful_range(&file.cells[0]) {
+        done.push_str(&note);
+    }
     let _ = writeln!(done, "wrote {}", out.display());
     if let Some(t) = &args.trace {
         let _ = writeln!(
@@ -91,6 +94,37 @@ pub fn run(args: BenchArgs) -> Result<(), Error> {
     }
     emit(&done);
     Ok(())
+}
+
+/// One plain line when the events of a cell are essentially only the trial starts (fewer than 2
+/// per trial on average): β is then past the plant's useful range of eq. 25.
+fn past_useful_range(cell: &Cell) -> Option<String> {
+    let c = &cell.config;
+    if c.agent.beta == 0.0 {
+        return None;
+    }
+    let events: u64 = cell.runs.iter().map(|o| o.metrics.events).sum();
+    let trials: usize = cell.runs.iter().map(|o| o.metrics.trials).sum();
+    let per_trial = events as f64 / trials.max(1) as f64;
+    if per_trial >= 2.0 {
+        return None;
+    }
+    let grid = crate::protocol::Protocol::preset(c.protocol, &c.plant).betas;
+    let useful: Vec<String> = grid
+        .iter()
+        .filter(|b| **b > 0.0)
+        .map(f64::to_string)
+        .collect();
+    Some(format!(
+        "note: beta = {} is past the useful range of eq. 25 on {} under the {} protocol: {:.2} \
+         events per trial, essentially only trial starts, so the networks barely learn; its sweep \
+         grid spans beta = {} (edhdp protocols)\n",
+        c.agent.beta,
+        c.plant,
+        c.protocol,
+        per_trial,
+        useful.join(", ")
+    ))
 }
 
 /// The summary table of a bench: one row per run, then the aggregate.

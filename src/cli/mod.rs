@@ -8,6 +8,7 @@ mod merge;
 mod options;
 mod plants;
 mod plot;
+mod protocols;
 mod reproduce;
 mod simulate;
 mod sweep;
@@ -45,6 +46,8 @@ enum Command {
     Simulate(simulate::SimulateArgs),
     /// List the plants with their state, control and parameters.
     Plants,
+    /// List the protocols (presets of defaults) with every value on every plant.
+    Protocols,
 }
 
 /// Parses `args` (program name first), runs the command, and returns the exit status; errors
@@ -104,6 +107,7 @@ fn run(cli: Cli) -> Result<u8, Error> {
         Command::Plot(args) => ok(plot::run(args)),
         Command::Simulate(args) => ok(simulate::run(args)),
         Command::Plants => ok(plants::run()),
+        Command::Protocols => ok(protocols::run()),
     }
 }
 

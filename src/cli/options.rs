@@ -5,27 +5,32 @@ use crate::config::{matrix_from_values, Config};
 use crate::error::Error;
 use crate::networks::Weights;
 use crate::noise::NoiseSpec;
+use crate::protocol::Protocol;
 use clap::Args;
 use edhdp_plants::Plant;
 use std::path::{Path, PathBuf};
 
-/// Options shared by `bench` and `sweep`. Unset options take the defaults of
-/// [`Config::for_plant`].
+/// Options shared by `bench` and `sweep`. Unset options take the defaults of the protocol
+/// ([`Config::with_protocol`]): `edhdp protocols` prints every value for every plant.
 #[derive(Debug, Args)]
 pub struct RunArgs {
+    /// Start from this protocol's defaults (paper, physics); flags below override single
+    /// values. [default: paper on linear, physics on the rapier plants]
+    #[arg(long)]
+    pub protocol: Option<Protocol>,
     /// Number of independent runs, seeded SEED, SEED+1, … [default: 10]
     #[arg(long, allow_negative_numbers = true)]
     pub seeds: Option<usize>,
     /// The first seed.
     #[arg(long, allow_negative_numbers = true, default_value_t = 0)]
     pub seed: u64,
-    /// Steps per run. [default: 1000]
+    /// Steps per run. [default: the protocol's]
     #[arg(long, allow_negative_numbers = true)]
     pub steps: Option<usize>,
-    /// On a plant that can fail: the most trials per run. [default: 100]
+    /// On a plant that can fail: the most trials per run. [default: the protocol's]
     #[arg(long, allow_negative_numbers = true)]
     pub max_trials: Option<usize>,
-    /// On a plant that can fail: extra cost on the step that ends a trial. [default: the plant's]
+    /// On a plant that can fail: extra cost on the step that ends a trial. [default: the protocol's]
     #[arg(long, allow_negative_numbers = true)]
     pub failure_cost: Option<f64>,
     /// Initial weights (a JSON object like a results file's `initial_weights`) for every run,
@@ -44,52 +49,58 @@ pub struct RunArgs {
     /// Control cost R: n values (diagonal) or n² values (row by row). [default: the plant's]
     #[arg(long, allow_hyphen_values = true)]
     pub r: Option<String>,
-    /// Critic learning rate l_c (eq. 14). [default: 0.1]
+    /// Critic learning rate l_c (eq. 14). [default: the protocol's]
     #[arg(long, allow_negative_numbers = true)]
     pub l_c: Option<f64>,
-    /// Actor learning rate l_a (eq. 17). [default: 0.1]
+    /// Actor learning rate l_a (eq. 17). [default: the protocol's]
     #[arg(long, allow_negative_numbers = true)]
     pub l_a: Option<f64>,
-    /// Learning rates fall by this every --rate-every steps of a trial. [default: 0]
+    /// Learning rates fall by this every --rate-every steps of a trial. [default: the protocol's]
     #[arg(long, allow_negative_numbers = true)]
     pub rate_decrement: Option<f64>,
-    /// Steps between learning-rate decrements. [default: 5]
+    /// Steps between learning-rate decrements. [default: the protocol's]
     #[arg(long, allow_negative_numbers = true)]
     pub rate_every: Option<usize>,
-    /// Learning rates never fall below this. [default: 0]
+    /// Learning rates never fall below this. [default: the protocol's]
     #[arg(long, allow_negative_numbers = true)]
     pub rate_floor: Option<f64>,
-    /// Discount α in the critic's TD error. [default: 1]
+    /// Discount α in the critic's TD error. [default: the protocol's]
     #[arg(long, allow_negative_numbers = true)]
     pub alpha: Option<f64>,
-    /// Critic hidden units N_hc. [default: 6]
+    /// Critic hidden units N_hc. [default: the protocol's]
     #[arg(long, allow_negative_numbers = true)]
     pub critic_hidden: Option<usize>,
-    /// Actor hidden units N_ha. [default: 6]
+    /// Actor hidden units N_ha. [default: the protocol's]
     #[arg(long, allow_negative_numbers = true)]
     pub actor_hidden: Option<usize>,
-    /// Feed the critic a constant bias input (beyond the paper). [default: the plant's]
+    /// Feed the critic a constant bias input (beyond the paper). [default: the protocol's]
     #[arg(long)]
     pub critic_bias: Option<bool>,
-    /// Typical magnitudes of the state and control components (m + n values): input weights
-    /// are drawn in ±R/scale. [default: the plant's, or all 1]
+    /// Typical magnitudes of the state and control components (m + n values): the networks
+    /// see each input divided by its scale. [default: the protocol's]
     #[arg(long, allow_hyphen_values = true)]
     pub input_scale: Option<String>,
-    /// Initial weights are uniform in [-R, R]. [default: 0.4]
+    /// Initial weights are uniform in [-R, R]. [default: the protocol's]
     #[arg(long, allow_negative_numbers = true)]
     pub init_range: Option<f64>,
-    /// Internal critic cycles N_c per update. [default: 1]
+    /// Internal critic cycles N_c per update. [default: the protocol's]
     #[arg(long, allow_negative_numbers = true)]
     pub critic_cycles: Option<usize>,
-    /// Internal actor cycles N_a per update. [default: 1]
+    /// Internal actor cycles N_a per update. [default: the protocol's]
     #[arg(long, allow_negative_numbers = true)]
     pub actor_cycles: Option<usize>,
-    /// Critic cycles stop once ½e_c² < T_c. [default: 0]
+    /// Critic cycles stop once ½e_c² < T_c. [default: the protocol's]
     #[arg(long, allow_negative_numbers = true)]
     pub critic_tolerance: Option<f64>,
-    /// Actor cycles stop once ½V² < T_a. [default: 0]
+    /// Actor cycles stop once ½V² < T_a. [default: the protocol's]
     #[arg(long, allow_negative_numbers = true)]
     pub actor_tolerance: Option<f64>,
+    /// Learn the input weights τ_c, τ_a too (Si & Wang 2001); eq. 25's L_a follows τ_a. [default: the protocol's]
+    #[arg(long)]
+    pub learn_input_weights: Option<bool>,
+    /// Divide ω_c by its largest |entry| whenever that exceeds this (Si & Wang's guard); 0 is off. [default: the protocol's]
+    #[arg(long, allow_negative_numbers = true)]
+    pub critic_rescale: Option<f64>,
     /// A run diverges when ‖x‖ or a weight norm exceeds this. [default: 1e6]
     #[arg(long, allow_negative_numbers = true)]
     pub divergence_limit: Option<f64>,
@@ -100,7 +111,7 @@ impl RunArgs {
     /// initial weights read from `--init`.
     pub fn config(&self, plant: &dyn Plant, beta: f64) -> Result<(Config, Option<Weights>), Error> {
         let (m, n) = (plant.state_dim(), plant.control_dim());
-        let mut c = Config::for_plant(plant);
+        let mut c = Config::with_protocol(plant, self.protocol_for(plant.name()));
         c.agent.beta = beta;
         c.seed = self.seed;
         set(&mut c.seeds, self.seeds);
@@ -121,9 +132,11 @@ impl RunArgs {
         set(&mut c.agent.actor_cycles, self.actor_cycles);
         set(&mut c.agent.critic_tolerance, self.critic_tolerance);
         set(&mut c.agent.actor_tolerance, self.actor_tolerance);
+        set(&mut c.agent.learn_input_weights, self.learn_input_weights);
+        set(&mut c.agent.critic_rescale, self.critic_rescale);
         set(&mut c.divergence_limit, self.divergence_limit);
         if let Some(s) = &self.input_scale {
-            c.input_scale = Some(parse_list("--input-scale", s)?);
+            c.agent.input_scale = Some(parse_list("--input-scale", s)?);
         }
         if let Some(s) = &self.x0 {
             c.x0 = parse_list("--x0", s)?;
@@ -182,6 +195,14 @@ impl RunArgs {
         };
         c.check(plant).map_err(Error::usage)?;
         Ok((c, init))
+    }
+}
+
+impl RunArgs {
+    /// The protocol of a run on `plant`: `--protocol`, or the plant's default.
+    pub fn protocol_for(&self, plant: &str) -> Protocol {
+        self.protocol
+            .unwrap_or_else(|| Protocol::default_for(plant))
     }
 }
 

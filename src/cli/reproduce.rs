@@ -303,7 +303,11 @@ fn physics(name: &str, dir: &Path, seeds: usize, report: &mut String) -> Result<
     )?;
 
     // Fig. 4: drift under process noise, from the weights learned time-driven.
-    let scale = base.input_scale.clone().unwrap_or_else(|| vec![1.0; m + 1]);
+    let scale = base
+        .agent
+        .input_scale
+        .clone()
+        .unwrap_or_else(|| vec![1.0; m + 1]);
     let specs: Vec<String> = (0..m)
         .map(|i| format!("process.{i}:gauss:0,{}@100..300", 0.02 * scale[i]))
         .collect();

@@ -19,13 +19,10 @@ pub struct SweepArgs {
     /// Plants, comma-separated, or `all` (linear, cartpole, pendulum).
     #[arg(long, default_value = "all")]
     pub plant: String,
-    /// β values, comma-separated.
-    #[arg(
-        long,
-        default_value = "0,0.0001,0.001,0.01,0.1",
-        allow_hyphen_values = true
-    )]
-    pub betas: String,
+    /// β values, comma-separated. [default: each plant's grid under its protocol, see
+    /// `edhdp protocols`]
+    #[arg(long, allow_hyphen_values = true)]
+    pub betas: Option<String>,
     /// The results file. [default: results/sweep.json]
     #[arg(long)]
     pub out: Option<PathBuf>,
@@ -61,10 +58,17 @@ pub fn plant_list(s: &str) -> Result<Vec<String>, Error> {
 
 pub fn run(args: SweepArgs) -> Result<(), Error> {
     let plants = plant_list(&args.plant)?;
-    let betas = parse_list("--betas", &args.betas)?;
+    let given = match &args.betas {
+        Some(s) => Some(parse_list("--betas", s)?),
+        None => None,
+    };
     let mut cells = Vec::new();
     for name in &plants {
         let p = plant(name)?;
+        let betas = match &given {
+            Some(b) => b.clone(),
+            None => args.run.protocol_for(name).preset(name).betas,
+        };
         for &beta in &betas {
             let (config, init) = args
                 .run

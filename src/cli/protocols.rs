@@ -1,0 +1,85 @@
+//! `edhdp protocols`: every protocol with every value it resolves to on every plant, and
+//! where each value comes from.
+
+use crate::config::Config;
+use crate::error::Error;
+use crate::protocol::{Protocol, ALL};
+use std::fmt::Write as _;
+
+/// The plants whose resolved values are listed (the analytic twins share their rapier plant's).
+const LISTED: &[&str] = &["linear", "cartpole", "pendulum"];
+
+pub fn run() -> Result<(), Error> {
+    let mut s = String::new();
+    for &protocol in ALL {
+        let _ = writeln!(s, "{protocol}: {}", protocol.summary());
+        let _ = writeln!(s, "  sources:");
+        for (field, source) in protocol.sources() {
+            let _ = writeln!(s, "    {field:<34} {source}");
+        }
+        for name in LISTED {
+            let plant = super::plant(name)?;
+            let c = Config::with_protocol(plant.as_ref(), protocol);
+            let default = if Protocol::default_for(name) == protocol {
+                " (default)"
+            } else {
+                ""
+            };
+            let _ = writeln!(s, "  {name}{default}:");
+            for (key, value) in values(&c, &protocol.preset(name).betas) {
+                let _ = writeln!(s, "    {key:<34} {value}");
+            }
+        }
+    }
+    s.push_str(
+        "Flags override single values; a results file records the protocol and every value.\n",
+    );
+    super::emit(&s);
+    Ok(())
+}
+
+/// Every value of a resolved configuration, as `edhdp protocols` prints it.
+fn values(c: &Config, betas: &[f64]) -> Vec<(&'static str, String)> {
+    let a = &c.agent;
+    let list = |v: &[f64]| v.iter().map(f64::to_string).collect::<Vec<_>>().join(",");
+    vec![
+        ("betas (sweep grid)", list(betas)),
+        (
+            "critic_hidden, actor_hidden",
+            format!("{}, {}", a.critic_hidden, a.actor_hidden),
+        ),
+        ("critic_bias", a.critic_bias.to_string()),
+        ("init_range", a.init_range.to_string()),
+        (
+            "input_scale",
+            a.input_scale.as_deref().map_or("none".into(), list),
+        ),
+        ("learn_input_weights", a.learn_input_weights.to_string()),
+        ("critic_rescale", a.critic_rescale.to_string()),
+        ("l_c, l_a", format!("{}, {}", a.l_c, a.l_a)),
+        (
+            "rate decrement / every / floor",
+            format!(
+                "{} / {} / {}",
+                a.rate_schedule.decrement, a.rate_schedule.every, a.rate_schedule.floor
+            ),
+        ),
+        ("alpha", a.alpha.to_string()),
+        (
+            "critic_cycles, actor_cycles",
+            format!("{}, {}", a.critic_cycles, a.actor_cycles),
+        ),
+        (
+            "critic_tolerance, actor_tolerance",
+            format!("{}, {}", a.critic_tolerance, a.actor_tolerance),
+        ),
+        ("steps", c.steps.to_string()),
+        ("max_trials", c.max_trials.to_string()),
+        ("failure_cost", c.failure_cost.to_string()),
+        ("q (rows)", format!("{:?}", c.q)),
+        ("r (rows)", format!("{:?}", c.r)),
+        ("x0", list(&c.x0)),
+        ("seeds", c.seeds.to_string()),
+        ("divergence_limit", c.divergence_limit.to_string()),
+    ]
+}
