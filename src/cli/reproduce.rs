@@ -45,7 +45,7 @@ const PHYSICS_GRID: &[f64] = &[0.0, 1e-5, 1e-4, 1e-3, 3e-3, 1e-2, 3e-2, 1e-1];
 /// so the threshold of eq. 25 is small and useful β values are larger than from scratch.
 const DRIFT_BETAS: &[f64] = &[0.0, 0.01, 0.1, 1.0, 10.0, 100.0];
 /// β columns of Table II.
-const TABLE_BETAS: &[f64] = &[0.0, 1e-3, 1e-2];
+const TABLE_BETAS: &[f64] = &[0.0, 3e-4, 1e-3];
 
 fn fail(e: crate::runner::RunError) -> Error {
     Error::usage(e.to_string())
