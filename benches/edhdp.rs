@@ -76,7 +76,7 @@ fn agent(plant: &dyn Plant, beta: f64) -> Agent {
     agent_with(
         plant,
         AgentConfig {
-            beta,
+            trigger: edhdp::trigger::TriggerSpec::paper(beta),
             ..AgentConfig::default()
         },
     )
@@ -128,7 +128,7 @@ fn agent_step(c: &mut Criterion) {
 fn episode(name: &str, beta: f64) -> Config {
     let p = by_name(name).unwrap();
     let mut c = Config::for_plant(p.as_ref());
-    c.agent.beta = beta;
+    c.agent.trigger = edhdp::trigger::TriggerSpec::paper(beta);
     c.steps = 2000;
     c.max_trials = 10;
     c

@@ -2,7 +2,7 @@
 
 use crate::math::{dist_sq, dot, norm_sq, quad_form, spectral_norm_in, symmetric_eigen_range};
 use crate::networks::{Actor, Critic, Weights};
-use crate::trigger::{actor_lipschitz, Trigger};
+use crate::trigger::{actor_lipschitz, Rule, Setup, Situation, TriggerSpec, Verdict};
 use edhdp_plants::Cost;
 use serde::{Deserialize, Serialize};
 use std::fmt;
@@ -48,8 +48,9 @@ impl RateSchedule {
 /// Everything that shapes the agent. Defaults reproduce the paper (§IV).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct AgentConfig {
-    /// `β ≥ 0`, the scale of the event threshold (eq. 25); `0` is time-driven dHDP. Default 0.
-    pub beta: f64,
+    /// The trigger rule and its parameter (`paper:β`, eq. 25, with `β = 0` time-driven dHDP;
+    /// or `periodic:h`, `relative:σ`, `absolute:ε`, `value:ρ`). Default `paper:0`.
+    pub trigger: TriggerSpec,
     /// `N_hc`, hidden units of the critic. Default 6.
     pub critic_hidden: usize,
     /// `N_ha`, hidden units of the actor. Default 6.
@@ -100,7 +101,7 @@ pub struct AgentConfig {
 impl Default for AgentConfig {
     fn default() -> Self {
         Self {
-            beta: 0.0,
+            trigger: TriggerSpec::paper(0.0),
             critic_hidden: 6,
             actor_hidden: 6,
             critic_bias: false,
@@ -131,7 +132,7 @@ impl AgentConfig {
                 Ok(())
             }
         };
-        nonneg("beta", self.beta)?;
+        self.trigger.check()?;
         nonneg("init_range", self.init_range)?;
         nonneg("l_c", self.l_c)?;
         nonneg("l_a", self.l_a)?;
@@ -221,7 +222,7 @@ pub struct Counters {
 pub struct Agent {
     critic: Critic,
     actor: Actor,
-    trigger: Trigger,
+    trigger: Box<dyn Rule>,
     config: AgentConfig,
     q: Vec<f64>,
     r: Vec<f64>,
@@ -303,7 +304,6 @@ impl Agent {
         let (critic, actor) = weights
             .networks()
             .ok_or_else(|| AgentError::Weights("ragged weight rows".into()))?;
-        let trigger = Trigger::new(config.beta, lq, lr, actor_lipschitz(&actor.input));
         let inv_scale = match &config.input_scale {
             None => vec![1.0; m + n],
             Some(s) if s.len() == m + n => s.iter().map(|v| 1.0 / v).collect(),
@@ -315,6 +315,20 @@ impl Agent {
                 )))
             }
         };
+        // L_a of eq. 25 is the Lipschitz constant of x ↦ φ(τ_a (x ⊘ s)) in the plant's units:
+        // ½σ_max(τ_a S⁻¹), which is ½σ_max(τ_a) without an input scale.
+        let lipschitz = match &config.input_scale {
+            None => actor_lipschitz(&actor.input),
+            Some(_) => {
+                let mut gram = vec![0.0; m * m];
+                0.5 * spectral_norm_in(actor.input.as_slice(), m, &inv_scale[..m], &mut gram)
+            }
+        };
+        let trigger = config.trigger.build(&Setup {
+            lambda_min_q: lq,
+            lambda_max_r: lr,
+            lipschitz_a: lipschitz,
+        });
         let actor_norm_sq = norm_sq(actor.output.as_slice());
         Ok(Self {
             critic,
@@ -361,7 +375,23 @@ impl Agent {
     /// [`Agent::control`].
     pub fn step(&mut self, x: &[f64]) -> StepInfo {
         let k = self.k;
-        let mut verdict = self.trigger.check(k, x, &self.x_event, self.actor_norm_sq);
+        let mut verdict = if k == 0 {
+            Verdict::ALWAYS
+        } else {
+            let values = if self.trigger.needs_values() {
+                self.held_values(x)
+            } else {
+                (0.0, 0.0)
+            };
+            self.trigger.test(&Situation {
+                k,
+                x,
+                x_event: &self.x_event,
+                error_sq: dist_sq(&self.x_event, x),
+                actor_norm_sq: self.actor_norm_sq,
+                values,
+            })
+        };
         if self.total < self.config.time_driven_steps {
             verdict.event = true;
         }
@@ -397,6 +427,21 @@ impl Agent {
         self.k += 1;
         self.total += 1;
         info
+    }
+
+    /// `V̂(x(k), u(δ))` and `V̂(x(δ), u(δ))` with the current critic, for the value trigger;
+    /// uses the scratch of the update, which has not run yet at this step.
+    fn held_values(&mut self, x: &[f64]) -> (f64, f64) {
+        let (inv_x, inv_u) = self.inv_scale.split_at(self.m);
+        scale_into(&self.u, inv_u, &mut self.u_scratch);
+        scale_into(x, inv_x, &mut self.x_scratch);
+        self.critic
+            .hidden(&self.x_scratch, &self.u_scratch, &mut self.phi_scratch);
+        let now = self.critic.value_of(&self.phi_scratch);
+        scale_into(&self.x_event, inv_x, &mut self.x_scratch);
+        self.critic
+            .hidden(&self.x_scratch, &self.u_scratch, &mut self.phi_scratch);
+        (now, self.critic.value_of(&self.phi_scratch))
     }
 
     /// The weight update of an event step `k > 0` (eqs. 14, 17, 18), with the scaled inputs
@@ -514,9 +559,14 @@ impl Agent {
         self.counters.weight_variation += dc + da;
         self.counters.updates += 1;
         self.actor_norm_sq = norm_sq(self.actor.output.as_slice());
-        if learn && self.config.beta > 0.0 {
+        if learn && self.trigger.uses_lipschitz() {
             // L_a of eq. 25 follows τ_a: the next step's threshold uses τ_a as it is now.
-            let sigma = spectral_norm_in(self.actor.input.as_slice(), m, &mut self.gram);
+            let sigma = spectral_norm_in(
+                self.actor.input.as_slice(),
+                m,
+                &self.inv_scale[..m],
+                &mut self.gram,
+            );
             self.trigger.set_lipschitz(0.5 * sigma);
         }
     }
@@ -603,9 +653,9 @@ impl Agent {
         &self.actor
     }
 
-    /// The trigger.
-    pub fn trigger(&self) -> &Trigger {
-        &self.trigger
+    /// The trigger rule.
+    pub fn trigger(&self) -> &dyn Rule {
+        self.trigger.as_ref()
     }
 
     /// All weights as they are now.

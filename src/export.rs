@@ -50,7 +50,7 @@ fn figures(cell: &Cell) -> Vec<Figure> {
 }
 
 fn bench_name(cell: &Cell) -> String {
-    format!("{}/beta={}", cell.config.plant, cell.config.agent.beta)
+    format!("{}/{}", cell.config.plant, cell.config.agent.trigger)
 }
 
 /// github-action-benchmark's `customSmallerIsBetter` input: an array of

@@ -181,7 +181,7 @@ fn per_beta<T: Send>(
         .par_iter()
         .map(|&(b, s)| {
             let mut c = config.clone();
-            c.agent.beta = betas[b];
+            c.agent.trigger = crate::trigger::TriggerSpec::paper(betas[b]);
             one(&c, config.seed + s as u64, b)
         })
         .collect::<Result<_, RunError>>()?;
@@ -402,5 +402,116 @@ impl Table {
             s.push('\n');
         }
         s
+    }
+}
+
+/// One cell of a frontier: a trigger rule at one parameter value.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct FrontierPoint {
+    /// The rule's parameter.
+    pub parameter: f64,
+    /// Runs.
+    pub runs: usize,
+    /// Runs that diverged.
+    pub diverged: usize,
+    /// All updates over all steps of the cell's runs: the budget.
+    pub updates_per_step: f64,
+    /// Runs that succeeded.
+    pub successes: usize,
+    /// Wilson 95 % interval of the success rate.
+    pub success_ci95: [f64; 2],
+    /// Median cost J over the runs that did not diverge (0 if all did).
+    pub cost_median: f64,
+    /// Its interquartile range.
+    pub cost_q25: f64,
+    /// Third quartile of the cost.
+    pub cost_q75: f64,
+}
+
+/// One trigger rule's curve, parameters in the order given.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct FrontierCurve {
+    /// The rule's name (`paper`, `periodic`, …).
+    pub rule: String,
+    /// One point per parameter value.
+    pub points: Vec<FrontierPoint>,
+}
+
+/// Success (or cost) versus updates per step, one curve per trigger rule: which rule learns
+/// best at a given update budget.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct FrontierFigure {
+    /// `"frontier"`.
+    pub figure: String,
+    /// The plant.
+    pub plant: String,
+    /// What was run, in words.
+    pub setting: String,
+    /// `"success"` on a plant that can fail, `"cost"` (median J) otherwise.
+    pub metric: String,
+    /// One curve per rule.
+    pub curves: Vec<FrontierCurve>,
+}
+
+/// The frontier point of one cell's runs.
+pub fn frontier_point(parameter: f64, runs: &[&RunMetrics]) -> FrontierPoint {
+    let updates: u64 = runs.iter().map(|m| m.updates).sum();
+    let steps: usize = runs.iter().map(|m| m.steps).sum();
+    let successes = runs.iter().filter(|m| m.success).count();
+    let mut costs: Vec<f64> = runs
+        .iter()
+        .filter(|m| m.divergence.is_none())
+        .map(|m| m.cost)
+        .collect();
+    costs.sort_by(f64::total_cmp);
+    let q = |p: f64| {
+        if costs.is_empty() {
+            0.0
+        } else {
+            quantile(&costs, p)
+        }
+    };
+    FrontierPoint {
+        parameter,
+        runs: runs.len(),
+        diverged: runs.iter().filter(|m| m.divergence.is_some()).count(),
+        updates_per_step: if steps > 0 {
+            updates as f64 / steps as f64
+        } else {
+            0.0
+        },
+        successes,
+        success_ci95: wilson_interval(successes, runs.len()).into(),
+        cost_median: q(0.5),
+        cost_q25: q(0.25),
+        cost_q75: q(0.75),
+    }
+}
+
+/// The frontier of `cells` (results cells of one plant, any rules), curves in the order
+/// rules first appear, points in the cells' order. The metric is success on a plant that can
+/// fail (one whose trials restart from a spread of states), median cost otherwise.
+pub fn frontier(plant: &str, setting: &str, cells: &[&crate::results::Cell]) -> FrontierFigure {
+    let can_fail =
+        edhdp_plants::by_name(plant).is_some_and(|p| p.initial_spread().iter().any(|h| *h > 0.0));
+    let mut curves: Vec<FrontierCurve> = Vec::new();
+    for c in cells {
+        let t = c.config.agent.trigger;
+        let metrics: Vec<&RunMetrics> = c.runs.iter().map(|r| &r.metrics).collect();
+        let point = frontier_point(t.parameter, &metrics);
+        match curves.iter_mut().find(|k| k.rule == t.rule) {
+            Some(k) => k.points.push(point),
+            None => curves.push(FrontierCurve {
+                rule: t.rule.into(),
+                points: vec![point],
+            }),
+        }
+    }
+    FrontierFigure {
+        figure: "frontier".into(),
+        plant: plant.into(),
+        setting: setting.into(),
+        metric: if can_fail { "success" } else { "cost" }.into(),
+        curves,
     }
 }

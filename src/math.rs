@@ -143,9 +143,10 @@ pub fn symmetric_max_eigen_in_place(a: &mut [f64], n: usize) -> f64 {
         .fold(f64::NEG_INFINITY, f64::max)
 }
 
-/// `σ_max(τ)` of a `rows × cols` row-major matrix without allocating: the square root of the
-/// top eigenvalue of `τᵀ τ`, built in `gram` (`cols²` entries).
-pub fn spectral_norm_in(tau: &[f64], cols: usize, gram: &mut [f64]) -> f64 {
+/// `σ_max(τ D)` of a `rows × cols` row-major matrix `τ` with its columns scaled by
+/// `D = diag(col_scale)`, without allocating: the square root of the top eigenvalue of
+/// `D τᵀ τ D`, built in `gram` (`cols²` entries).
+pub fn spectral_norm_in(tau: &[f64], cols: usize, col_scale: &[f64], gram: &mut [f64]) -> f64 {
     if tau.is_empty() || cols == 0 {
         return 0.0;
     }
@@ -158,6 +159,9 @@ pub fn spectral_norm_in(tau: &[f64], cols: usize, gram: &mut [f64]) -> f64 {
         }
     }
     for i in 0..cols {
+        for j in i..cols {
+            gram[i * cols + j] *= col_scale[i] * col_scale[j];
+        }
         for j in 0..i {
             gram[i * cols + j] = gram[j * cols + i];
         }

@@ -1,7 +1,7 @@
 //! SVG figures with plotters' SVG backend only: no bitmap backend and no system fonts (text is
 //! SVG `<text>`). Axis labels, units and a legend on every figure; 760 px wide, README width.
 
-use crate::figures::{CurveFigure, EventsFigure};
+use crate::figures::{CurveFigure, EventsFigure, FrontierFigure};
 use plotters::coord::ranged1d::ValueFormatter;
 use plotters::prelude::*;
 use std::path::Path;
@@ -337,4 +337,86 @@ pub fn events(fig: &EventsFigure, path: &Path, title: &str) -> PlotResult {
     }
     legend(&mut chart, SeriesLabelPosition::LowerLeft)?;
     root.present().map_err(err)
+}
+
+/// The frontier of trigger rules: success rate with its Wilson interval (or median cost with
+/// its interquartile range) versus updates per step on a log axis, one curve per rule.
+pub fn frontier(fig: &FrontierFigure, path: &Path, title: &str) -> PlotResult {
+    let root = SVGBackend::new(path, (WIDTH, 480)).into_drawing_area();
+    root.fill(&WHITE).map_err(err)?;
+    let (top, body) = root.split_vertically(40);
+    top.titled(title, ("sans-serif", 18)).map_err(err)?;
+    let success = fig.metric == "success";
+    let points = || fig.curves.iter().flat_map(|c| &c.points);
+    let (x_lo, x_hi) = range(points().map(|p| p.updates_per_step), true);
+    let (y_lo, y_hi) = if success {
+        (0.0, 1.05)
+    } else {
+        range(
+            points()
+                .filter(|p| p.diverged < p.runs)
+                .flat_map(|p| [p.cost_q25, p.cost_q75]),
+            true,
+        )
+    };
+    let mut chart = ChartBuilder::on(&body)
+        .margin(8)
+        .x_label_area_size(36)
+        .y_label_area_size(64)
+        .build_cartesian_2d((x_lo..x_hi).log_scale(), y_lo..y_hi)
+        .map_err(err)?;
+    chart
+        .configure_mesh()
+        .x_desc("updates per step (the learning budget)")
+        .y_desc(if success {
+            "success rate (Wilson 95 %)"
+        } else {
+            "cost J, median and quartiles"
+        })
+        .x_label_formatter(&tick)
+        .y_label_formatter(&tick)
+        .draw()
+        .map_err(err)?;
+    for (i, c) in fig.curves.iter().enumerate() {
+        let col = colour(i);
+        let pts: Vec<_> = c
+            .points
+            .iter()
+            .filter(|p| success || p.diverged < p.runs)
+            .collect();
+        let y = |p: &crate::figures::FrontierPoint| {
+            if success {
+                p.successes as f64 / p.runs.max(1) as f64
+            } else {
+                p.cost_median
+            }
+        };
+        chart
+            .draw_series(pts.iter().map(|p| {
+                let (lo, hi) = if success {
+                    (p.success_ci95[0], p.success_ci95[1])
+                } else {
+                    (p.cost_q25, p.cost_q75)
+                };
+                ErrorBar::new_vertical(p.updates_per_step, lo, y(p), hi, col.stroke_width(1), 6)
+            }))
+            .map_err(err)?;
+        let mut line: Vec<(f64, f64)> = pts.iter().map(|p| (p.updates_per_step, y(p))).collect();
+        line.sort_by(|a, b| a.0.total_cmp(&b.0));
+        chart
+            .draw_series(LineSeries::new(line, col.stroke_width(2)))
+            .map_err(err)?
+            .label(c.rule.clone())
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], col.stroke_width(2)));
+    }
+    legend(
+        &mut chart,
+        if success {
+            SeriesLabelPosition::LowerRight
+        } else {
+            SeriesLabelPosition::UpperRight
+        },
+    )?;
+    root.present().map_err(err)?;
+    Ok(())
 }

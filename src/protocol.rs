@@ -185,7 +185,7 @@ fn physics_setting(plant: &str) -> Option<PhysicsSetting> {
             hidden: (12, 12),
             rates: (0.08, 0.3),
             decrement: 0.01,
-            betas: &[0.0, 1e-4, 3e-4, 1e-3, 3e-3, 1e-2],
+            betas: &[0.0, 1e-3, 3e-3, 1e-2, 3e-2, 0.1],
         })
     } else if plant.starts_with("pendulum") {
         Some(PhysicsSetting {
@@ -195,7 +195,7 @@ fn physics_setting(plant: &str) -> Option<PhysicsSetting> {
             // 0.15 keeps eq. 26 true at every update (l < 1/N_h).
             rates: (0.15, 0.15),
             decrement: 0.05,
-            betas: &[0.0, 3e-4, 1e-3, 3e-3, 1e-2],
+            betas: &[0.0, 1e-3, 3e-3, 1e-2, 3e-2, 0.1],
         })
     } else {
         None

@@ -12,7 +12,7 @@ use std::io::Write;
 use std::path::Path;
 
 /// The version of the results schema; it changes whenever a field changes meaning or goes away.
-pub const SCHEMA_VERSION: u32 = 1;
+pub const SCHEMA_VERSION: u32 = 2;
 
 /// One physical parameter of the plant.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -141,11 +141,11 @@ impl Cell {
         }
     }
 
-    /// The key that matches cells across files: plant and β.
+    /// The key that matches cells across files: plant, trigger rule and its parameter.
     pub fn key(&self) -> CellKey {
         CellKey {
             plant: self.config.plant.clone(),
-            beta: self.config.agent.beta,
+            trigger: self.config.agent.trigger,
         }
     }
 
@@ -160,13 +160,13 @@ impl Cell {
 pub struct CellKey {
     /// The plant's name.
     pub plant: String,
-    /// β.
-    pub beta: f64,
+    /// The trigger rule and its parameter.
+    pub trigger: crate::trigger::TriggerSpec,
 }
 
 impl std::fmt::Display for CellKey {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "{} beta={}", self.plant, self.beta)
+        write!(f, "{} {}", self.plant, self.trigger)
     }
 }
 
@@ -302,7 +302,33 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), Error> {
     Ok(())
 }
 
-/// Reads a results file, checking its schema version first; every error names the file.
+/// Schema 1 → 2: a cell's `beta` becomes its trigger `paper:β` (schema 1 had no other rule).
+fn upgrade_v1(v: &mut serde_json::Value) -> Result<(), String> {
+    use serde_json::Value;
+    if let Some(cells) = v.get_mut("cells").and_then(Value::as_array_mut) {
+        for (i, cell) in cells.iter_mut().enumerate() {
+            let Some(config) = cell.get_mut("config").and_then(Value::as_object_mut) else {
+                continue;
+            };
+            if config.contains_key("trigger") {
+                continue;
+            }
+            let beta = config
+                .remove("beta")
+                .and_then(|b| b.as_f64())
+                .ok_or_else(|| format!("schema 1 cell {i} has no numeric config.beta"))?;
+            let spec = crate::trigger::TriggerSpec::paper(beta);
+            spec.check()
+                .map_err(|e| format!("schema 1 cell {i}: {e}"))?;
+            config.insert("trigger".into(), Value::String(spec.to_string()));
+        }
+    }
+    v["schema_version"] = Value::from(SCHEMA_VERSION);
+    Ok(())
+}
+
+/// Reads a results file, checking its schema version first (files of schema 1 are read as
+/// schema 2: β becomes the trigger `paper:β`); every error names the file.
 pub fn read(path: &Path) -> Result<ResultsFile, Error> {
     let bytes = std::fs::read(path).map_err(|e| Error::input(path, format!("cannot read: {e}")))?;
     parse(path, &bytes)
@@ -315,8 +341,10 @@ pub fn parse(path: &Path, bytes: &[u8]) -> Result<ResultsFile, Error> {
         .map_err(|e| Error::input(path, format!("not UTF-8 text: {e}")))?;
     let v: serde_json::Value =
         serde_json::from_str(text).map_err(|e| Error::input(path, format!("not JSON: {e}")))?;
+    let mut v = v;
     match v.get("schema_version").and_then(serde_json::Value::as_u64) {
         Some(n) if n == u64::from(SCHEMA_VERSION) => {}
+        Some(1) => upgrade_v1(&mut v).map_err(|e| Error::input(path, e))?,
         Some(n) => {
             return Err(Error::input(
                 path,

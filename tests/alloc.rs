@@ -47,7 +47,7 @@ static GLOBAL: Counting = Counting;
 fn allocations(plant: &str, beta: f64, steps: usize, noise: &[&str]) -> usize {
     let mut p = by_name(plant).unwrap();
     let mut c = Config::for_plant(p.as_ref());
-    c.agent.beta = beta;
+    c.agent.trigger = edhdp::trigger::TriggerSpec::paper(beta);
     c.steps = steps;
     c.max_trials = 3;
     c.noise = noise.iter().map(|s| s.parse().unwrap()).collect();

@@ -36,7 +36,7 @@ fn bench_writes_the_documented_fields() {
     let o = bench(&out, &["--beta", "0.01", "--seeds", "3", "--steps", "200"]);
     assert!(String::from_utf8_lossy(&o.stdout).contains("events"));
     let file = json(&out);
-    assert_eq!(file["schema_version"], 1);
+    assert_eq!(file["schema_version"], 2);
     assert_eq!(file["kind"], "bench");
     for key in [
         "generator",
@@ -51,9 +51,12 @@ fn bench_writes_the_documented_fields() {
         assert!(file["meta"].get(key).is_some(), "meta.{key} missing");
     }
     let v = cell(&out);
+    assert_eq!(v["config"]["trigger"], "paper:0.01");
+    assert_eq!(v["config"]["protocol"], "paper");
     for key in [
         "plant",
-        "beta",
+        "protocol",
+        "trigger",
         "steps",
         "seeds",
         "seed",
@@ -383,7 +386,7 @@ fn every_bad_input_gets_one_line_and_its_exit_code() {
         ("bad-notjson.json", "hello".to_string(), "not JSON"),
         (
             "bad-version.json",
-            text.replacen("\"schema_version\": 1", "\"schema_version\": 7", 1),
+            text.replacen("\"schema_version\": 2", "\"schema_version\": 7", 1),
             "schema_version 7",
         ),
         (
@@ -447,4 +450,65 @@ fn every_bad_input_gets_one_line_and_its_exit_code() {
         "{err}"
     );
     assert!(!err.contains("panicked"));
+}
+
+#[test]
+fn trigger_rules_run_from_bench_and_sweep() {
+    // bench --trigger RULE:P, and sweep --triggers "RULE:P1,P2 RULE:P3": one cell per (plant,
+    // rule, parameter), recorded as `trigger` in each config; compare matches them by rule.
+    let out = tmp("periodic.json");
+    let o = bench(
+        &out,
+        &["--trigger", "periodic:4", "--seeds", "2", "--steps", "40"],
+    );
+    assert!(String::from_utf8_lossy(&o.stdout).contains("trigger periodic:4"));
+    let v = cell(&out);
+    assert_eq!(v["config"]["trigger"], "periodic:4");
+    assert_eq!(v["runs"][0]["metrics"]["events"], 10);
+
+    let sweep = tmp("rules.json");
+    let o = edhdp(&[
+        "sweep",
+        "--plant",
+        "linear",
+        "--triggers",
+        "paper:0,0.01 periodic:2 relative:0.1",
+        "--seeds",
+        "2",
+        "--steps",
+        "30",
+        "--out",
+        sweep.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let cells: Vec<String> = json(&sweep)["cells"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| c["config"]["trigger"].as_str().unwrap().to_string())
+        .collect();
+    assert_eq!(
+        cells,
+        ["paper:0", "paper:0.01", "periodic:2", "relative:0.1"]
+    );
+    let same = edhdp(&["compare", sweep.to_str().unwrap(), sweep.to_str().unwrap()]);
+    assert_eq!(same.status.code(), Some(0));
+
+    for (args, needle) in [
+        (vec!["bench", "--trigger", "periodic:0"], "periodic"),
+        (
+            vec!["bench", "--trigger", "sometimes:1"],
+            "unknown trigger rule",
+        ),
+        (
+            vec!["bench", "--trigger", "paper:1", "--beta", "1"],
+            "--beta",
+        ),
+        (vec!["sweep", "--triggers", "periodic"], "--triggers"),
+    ] {
+        let o = edhdp(&args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(err.contains(needle), "{args:?}: {err}");
+    }
 }

@@ -57,7 +57,7 @@ fn replay(beta: f64, rows: &[Row], weights: &Weights) {
 
 fn replay_with(beta: f64, learn_input_weights: bool, rows: &[Row], weights: &Weights) {
     let config = AgentConfig {
-        beta,
+        trigger: edhdp::trigger::TriggerSpec::paper(beta),
         learn_input_weights,
         ..AgentConfig::default()
     };

@@ -327,7 +327,8 @@ fn allocation_free_spectral_norm_matches_the_svd() {
                 .collect();
             let m = Mat::from_rows(&data).unwrap();
             let mut gram = vec![0.0; cols * cols];
-            let fast = edhdp::math::spectral_norm_in(m.as_slice(), cols, &mut gram);
+            let ones = vec![1.0; cols];
+            let fast = edhdp::math::spectral_norm_in(m.as_slice(), cols, &ones, &mut gram);
             let svd = m.spectral_norm();
             assert!(
                 (fast - svd).abs() <= 1e-13 * svd,
@@ -386,4 +387,62 @@ fn input_scale_equals_input_weights_divided_by_the_scale() {
             );
         }
     }
+}
+
+#[test]
+fn lipschitz_constant_is_taken_in_the_plants_units() {
+    // With an input scale the actor is x ↦ φ(τ_a (x ⊘ s)): its Lipschitz constant in the
+    // plant's units is ½σ_max(τ_a S⁻¹), the constant of eq. 25's threshold.
+    let scale = [2.0, 0.5, 4.0];
+    let inv: Vec<f64> = scale.iter().map(|s| 1.0 / s).collect();
+    let w = weights(4);
+    let (_, actor) = w.networks().unwrap();
+    let divided: Vec<Vec<f64>> = w
+        .actor_input
+        .iter()
+        .map(|r| r.iter().zip(&scale).map(|(t, s)| t / s).collect())
+        .collect();
+    let direct = Mat::from_rows(&divided).unwrap().spectral_norm();
+    let mut gram = vec![0.0; M * M];
+    let fast = edhdp::math::spectral_norm_in(actor.input.as_slice(), M, &inv, &mut gram);
+    assert!(
+        (fast - direct).abs() <= 1e-13 * direct,
+        "{fast} vs {direct}"
+    );
+    let config = AgentConfig {
+        critic_hidden: 5,
+        actor_hidden: 4,
+        trigger: edhdp::trigger::TriggerSpec::paper(0.5),
+        input_scale: Some(vec![2.0, 0.5, 4.0, 1.0, 1.0]),
+        ..AgentConfig::default()
+    };
+    let threshold = |a: &Agent| {
+        a.trigger()
+            .test(&edhdp::trigger::Situation {
+                k: 1,
+                x: &[1.0, 0.0, 0.0],
+                x_event: &[0.0; 3],
+                error_sq: 1.0,
+                actor_norm_sq: 1.0,
+                values: (0.0, 0.0),
+            })
+            .threshold
+    };
+    let agent = Agent::new(&config, &cost(), &w, M, N).unwrap();
+    let t = threshold(&agent);
+    let expected_ratio = (actor_lipschitz(&actor.input) / (0.5 * direct)).powi(2);
+    let unscaled = threshold(
+        &Agent::new(
+            &AgentConfig {
+                input_scale: None,
+                ..config.clone()
+            },
+            &cost(),
+            &w,
+            M,
+            N,
+        )
+        .unwrap(),
+    );
+    assert!((t / unscaled - expected_ratio).abs() < 1e-12 * expected_ratio);
 }

@@ -120,7 +120,7 @@ fn compare_refuses_unusable_files_naming_them() {
     let other = tmp("other-version.json");
     std::fs::write(
         &other,
-        text.replacen("\"schema_version\": 1", "\"schema_version\": 99", 1),
+        text.replacen("\"schema_version\": 2", "\"schema_version\": 99", 1),
     )
     .unwrap();
     check(&other, "schema_version 99");
@@ -210,11 +210,11 @@ fn export_writes_github_and_bencher_formats() {
         .all(|e| e["name"].is_string() && e["unit"].is_string() && e["value"].is_number()));
     assert!(entries
         .iter()
-        .any(|e| e["name"] == "pendulum/beta=0.01 events"));
+        .any(|e| e["name"] == "pendulum/paper:0.01 events"));
     let o = edhdp(&["export", a.to_str().unwrap(), "--export", "bencher"]);
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
-    assert!(v["linear/beta=0"]["cost"]["value"].is_number());
-    assert!(v["linear/beta=0"]["cost"]["lower_value"].is_number());
+    assert!(v["linear/paper:0"]["cost"]["value"].is_number());
+    assert!(v["linear/paper:0"]["cost"]["lower_value"].is_number());
 }
 
 #[test]

@@ -36,7 +36,7 @@ proptest! {
         states in proptest::collection::vec(proptest::collection::vec(-1e3f64..1e3, 3), 1..60),
     ) {
         let w = weights(seed, range, 3);
-        let config = AgentConfig { beta, critic_bias: seed % 2 == 0, ..AgentConfig::default() };
+        let config = AgentConfig { trigger: edhdp::trigger::TriggerSpec::paper(beta), critic_bias: seed % 2 == 0, ..AgentConfig::default() };
         let cost = Cost::diagonal(&[1.0, 0.5, 2.0], &[0.1]);
         let mut agent = Agent::new(&config, &cost, &w, 3, 1).unwrap();
         let mut eta = 0.0;
@@ -63,7 +63,7 @@ proptest! {
     ) {
         let mut p = by_name(plant).unwrap();
         let mut c = Config::for_plant(p.as_ref());
-        c.agent.beta = beta;
+        c.agent.trigger = edhdp::trigger::TriggerSpec::paper(beta);
         c.agent.l_c = rate;
         c.agent.l_a = rate;
         c.steps = 200;
@@ -86,7 +86,7 @@ proptest! {
     fn compare_of_a_file_with_itself_reports_no_change(seed in 0u64..500, beta in 0.0f64..0.1) {
         let mut p = by_name("linear").unwrap();
         let mut c = Config::for_plant(p.as_ref());
-        c.agent.beta = beta;
+        c.agent.trigger = edhdp::trigger::TriggerSpec::paper(beta);
         c.steps = 100;
         c.seeds = 2;
         c.seed = seed;
@@ -131,7 +131,7 @@ fn events_fall_with_beta_on_the_linear_plant_for_these_seeds() {
         for beta in betas {
             let mut p = by_name("linear").unwrap();
             let mut c = Config::for_plant(p.as_ref());
-            c.agent.beta = beta;
+            c.agent.trigger = edhdp::trigger::TriggerSpec::paper(beta);
             let o = run(&c, p.as_mut(), seed, None, &mut Silent).unwrap();
             if o.metrics.diverged {
                 continue;
@@ -154,7 +154,7 @@ fn counter_example_to_monotone_events() {
     let count = |beta: f64| {
         let mut p = by_name("pendulum").unwrap();
         let mut c = Config::for_plant(p.as_ref());
-        c.agent.beta = beta;
+        c.agent.trigger = edhdp::trigger::TriggerSpec::paper(beta);
         run(&c, p.as_mut(), 0, None, &mut Silent)
             .unwrap()
             .metrics
@@ -162,5 +162,5 @@ fn counter_example_to_monotone_events() {
     };
     let (low, high) = (count(0.001), count(0.003));
     println!("pendulum seed 0: {low} events at beta 0.001, {high} at beta 0.003");
-    assert_eq!((low, high), (5102, 5546));
+    assert_eq!((low, high), (5070, 5307));
 }

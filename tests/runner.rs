@@ -7,7 +7,7 @@ use edhdp::runner::{run, Silent};
 fn config(beta: f64, steps: usize) -> (Box<dyn Plant>, Config) {
     let plant = by_name("linear").unwrap();
     let mut c = Config::for_plant(plant.as_ref());
-    c.agent.beta = beta;
+    c.agent.trigger = edhdp::trigger::TriggerSpec::paper(beta);
     c.steps = steps;
     (plant, c)
 }
@@ -87,7 +87,7 @@ fn eta_matches_eq_39_over_the_trace_of_weights() {
     let w0 = initial_weights(&c, 2, 1, 5);
     let mut agent = Agent::new(
         &AgentConfig {
-            beta: 0.001,
+            trigger: edhdp::trigger::TriggerSpec::paper(0.001),
             ..c.agent.clone()
         },
         &c.cost(),

@@ -9,6 +9,7 @@ use crate::results::{write_atomic, Cell};
 use crate::runner::run as run_one;
 use crate::sweep::CellSpec;
 use crate::trace::Trace;
+use crate::trigger::TriggerSpec;
 use clap::Args;
 use std::fmt::Write as _;
 use std::path::PathBuf;
@@ -20,10 +21,16 @@ pub struct BenchArgs {
     #[arg(long, default_value = "linear",
           value_parser = clap::builder::PossibleValuesParser::new(crate::plants::NAMES))]
     pub plant: String,
-    /// β >= 0, the scale of the event threshold (eq. 25); 0 is time-driven dHDP.
-    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
-    pub beta: f64,
-    /// The results file. [default: results/bench-PLANT-betaBETA.json]
+    /// β >= 0, the scale of the event threshold (eq. 25); 0 is time-driven dHDP. Shorthand for
+    /// --trigger paper:BETA. [default: 0]
+    #[arg(long, allow_negative_numbers = true, conflicts_with = "trigger")]
+    pub beta: Option<f64>,
+    /// The trigger rule RULE:PARAMETER: paper:β (eq. 25), periodic:h, relative:σ,
+    /// absolute:ε, value:ρ (docs/algorithm.md). [default: paper:0]
+    #[arg(long, value_parser = clap::value_parser!(TriggerSpec))]
+    pub trigger: Option<TriggerSpec>,
+    /// The results file. [default: results/bench-PLANT-betaBETA.json, or
+    /// results/bench-PLANT-RULEPARAMETER.json for another rule]
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Write a per-step CSV of the first run (k, state, u, event, V, threshold, weight norms).
@@ -40,17 +47,32 @@ pub struct BenchArgs {
 }
 
 /// The default results file of a bench.
-fn default_out(plant: &str, beta: f64) -> PathBuf {
-    PathBuf::from(format!("results/bench-{plant}-beta{beta}.json"))
+fn default_out(plant: &str, trigger: &TriggerSpec) -> PathBuf {
+    match trigger.beta() {
+        Some(beta) => PathBuf::from(format!("results/bench-{plant}-beta{beta}.json")),
+        None => PathBuf::from(format!(
+            "results/bench-{plant}-{}{}.json",
+            trigger.rule, trigger.parameter
+        )),
+    }
 }
 
 pub fn run(args: BenchArgs) -> Result<(), Error> {
     let mut plant = plant(&args.plant)?;
-    let (config, init) = args.run.config(plant.as_ref(), args.beta)?;
+    let trigger = match args.trigger {
+        Some(t) => t,
+        None => {
+            let t = TriggerSpec::paper(args.beta.unwrap_or(0.0));
+            t.check()
+                .map_err(|e| Error::usage(format!("--beta: {e}")))?;
+            t
+        }
+    };
+    let (config, init) = args.run.config(plant.as_ref(), trigger)?;
     let out = args
         .out
         .clone()
-        .unwrap_or_else(|| default_out(&config.plant, config.agent.beta));
+        .unwrap_or_else(|| default_out(&config.plant, &config.agent.trigger));
     super::execute::check_out(&out, args.force)?;
     if let Some(path) = &args.trace {
         super::execute::check_out(path, args.force)?;
@@ -100,7 +122,7 @@ pub fn run(args: BenchArgs) -> Result<(), Error> {
 /// per trial on average): β is then past the plant's useful range of eq. 25.
 fn past_useful_range(cell: &Cell) -> Option<String> {
     let c = &cell.config;
-    if c.agent.beta == 0.0 {
+    if c.agent.trigger.is_time_driven() {
         return None;
     }
     let events: u64 = cell.runs.iter().map(|o| o.metrics.events).sum();
@@ -116,15 +138,23 @@ fn past_useful_range(cell: &Cell) -> Option<String> {
         .map(f64::to_string)
         .collect();
     Some(format!(
-        "note: beta = {} is past the useful range of eq. 25 on {} under the {} protocol: {:.2} \
-         events per trial, essentially only trial starts, so the networks barely learn; its sweep \
-         grid spans beta = {} (edhdp protocols)\n",
-        c.agent.beta,
+        "note: {} is past the useful range on {} under the {} protocol: {:.2} events per \
+         trial, essentially only trial starts, so the networks barely learn; its sweep grid \
+         spans paper:beta for beta = {} (edhdp protocols)\n",
+        c.agent.trigger,
         c.plant,
         c.protocol,
         per_trial,
         useful.join(", ")
     ))
+}
+
+/// `beta = B` for the paper's rule (as before rules existed), `RULE:P` otherwise.
+fn describe(t: &TriggerSpec) -> String {
+    match t.beta() {
+        Some(b) => format!("beta = {b}"),
+        None => format!("trigger {t}"),
+    }
 }
 
 /// The summary table of a bench: one row per run, then the aggregate.
@@ -133,9 +163,9 @@ fn summary(cell: &Cell) -> String {
     let mut s = String::new();
     let _ = writeln!(
         s,
-        "bench {}: beta = {}, {} steps, seeds {}..{}",
+        "bench {}: {}, {} steps, seeds {}..{}",
         config.plant,
-        config.agent.beta,
+        describe(&config.agent.trigger),
         config.steps,
         config.seed,
         config.seed + config.seeds as u64 - 1

@@ -6,6 +6,7 @@ use crate::error::Error;
 use crate::networks::Weights;
 use crate::noise::NoiseSpec;
 use crate::protocol::Protocol;
+use crate::trigger::TriggerSpec;
 use clap::Args;
 use edhdp_plants::Plant;
 use std::path::{Path, PathBuf};
@@ -107,12 +108,16 @@ pub struct RunArgs {
 }
 
 impl RunArgs {
-    /// The configuration these arguments describe for `plant` and `beta`, checked, and the
+    /// The configuration these arguments describe for `plant` and `trigger`, checked, and the
     /// initial weights read from `--init`.
-    pub fn config(&self, plant: &dyn Plant, beta: f64) -> Result<(Config, Option<Weights>), Error> {
+    pub fn config(
+        &self,
+        plant: &dyn Plant,
+        trigger: TriggerSpec,
+    ) -> Result<(Config, Option<Weights>), Error> {
         let (m, n) = (plant.state_dim(), plant.control_dim());
         let mut c = Config::with_protocol(plant, self.protocol_for(plant.name()));
-        c.agent.beta = beta;
+        c.agent.trigger = trigger;
         c.seed = self.seed;
         set(&mut c.seeds, self.seeds);
         set(&mut c.steps, self.steps);

@@ -1,9 +1,10 @@
-//! `edhdp plot`: any bench or sweep file drawn like Fig. 3, learning events and success versus
-//! β, one SVG per plant.
+//! `edhdp plot`: any bench or sweep file drawn like Fig. 3 (learning events and success
+//! versus β, from the cells of the paper's rule), and, when the file holds other trigger rules,
+//! their frontier (success or cost versus updates per step), one SVG each per plant.
 
 use super::emit;
 use crate::error::Error;
-use crate::figures::{events_point, EventsFigure};
+use crate::figures::{events_point, frontier, EventsFigure};
 use crate::results;
 use clap::Args;
 use std::path::PathBuf;
@@ -41,33 +42,50 @@ pub fn run(args: PlotArgs) -> Result<(), Error> {
     }
     let mut report = String::new();
     for plant in plants {
-        let mut cells: Vec<_> = file
+        let of_plant: Vec<_> = file
             .cells
             .iter()
             .filter(|c| c.config.plant == plant)
             .collect();
-        cells.sort_by(|a, b| a.config.agent.beta.total_cmp(&b.config.agent.beta));
-        let fig = EventsFigure {
-            figure: "events".into(),
-            plant: plant.clone(),
-            setting: format!("from {}", args.file.display()),
-            seed: cells.first().map_or(0, |c| c.config.seed),
-            points: cells
-                .iter()
-                .map(|c| {
-                    let metrics: Vec<_> = c.runs.iter().map(|r| &r.metrics).collect();
-                    events_point(c.config.agent.beta, &metrics)
-                })
-                .collect(),
-        };
-        let path = dir.join(format!("{stem}-{plant}-events.svg"));
-        crate::plot::events(
-            &fig,
-            &path,
-            &format!("{plant}: learning events versus β ({stem})"),
-        )
-        .map_err(|e| Error::input(&path, format!("cannot draw: {e}")))?;
-        report.push_str(&format!("wrote {}\n", path.display()));
+        let mut paper: Vec<_> = of_plant
+            .iter()
+            .filter_map(|c| c.config.agent.trigger.beta().map(|b| (b, *c)))
+            .collect();
+        paper.sort_by(|a, b| a.0.total_cmp(&b.0));
+        if !paper.is_empty() {
+            let fig = EventsFigure {
+                figure: "events".into(),
+                plant: plant.clone(),
+                setting: format!("from {}", args.file.display()),
+                seed: paper[0].1.config.seed,
+                points: paper
+                    .iter()
+                    .map(|(b, c)| {
+                        let metrics: Vec<_> = c.runs.iter().map(|r| &r.metrics).collect();
+                        events_point(*b, &metrics)
+                    })
+                    .collect(),
+            };
+            let path = dir.join(format!("{stem}-{plant}-events.svg"));
+            crate::plot::events(
+                &fig,
+                &path,
+                &format!("{plant}: learning events versus β ({stem})"),
+            )
+            .map_err(|e| Error::input(&path, format!("cannot draw: {e}")))?;
+            report.push_str(&format!("wrote {}\n", path.display()));
+        }
+        if of_plant.len() > paper.len() {
+            let fig = frontier(&plant, &format!("from {}", args.file.display()), &of_plant);
+            let path = dir.join(format!("{stem}-{plant}-frontier.svg"));
+            crate::plot::frontier(
+                &fig,
+                &path,
+                &format!("{plant}: trigger rules at equal update budgets ({stem})"),
+            )
+            .map_err(|e| Error::input(&path, format!("cannot draw: {e}")))?;
+            report.push_str(&format!("wrote {}\n", path.display()));
+        }
     }
     emit(&report);
     Ok(())

@@ -40,12 +40,14 @@ const LINEAR_GRID: &[f64] = &[
     0.0, 1e-6, 3e-6, 1e-5, 3e-5, 1e-4, 3e-4, 1e-3, 3e-3, 1e-2, 3e-2, 1e-1,
 ];
 /// β grid of Fig. 3 on the physics plants.
-const PHYSICS_GRID: &[f64] = &[0.0, 1e-5, 1e-4, 1e-3, 3e-3, 1e-2, 3e-2, 1e-1];
+const PHYSICS_GRID: &[f64] = &[0.0, 1e-4, 1e-3, 3e-3, 1e-2, 3e-2, 1e-1, 3e-1];
+/// β values of the physics plants' trajectory figure (Fig. 2): the useful range of eq. 25.
+const PHYSICS_CURVE_BETAS: &[f64] = &[0.0, 1e-3, 1e-2, 3e-2];
 /// β values of the physics plants' drift figure: with learned weights `‖ω_a‖ L_a` is large,
 /// so the threshold of eq. 25 is small and useful β values are larger than from scratch.
 const DRIFT_BETAS: &[f64] = &[0.0, 0.01, 0.1, 1.0, 10.0, 100.0];
 /// β columns of Table II.
-const TABLE_BETAS: &[f64] = &[0.0, 3e-4, 1e-3];
+const TABLE_BETAS: &[f64] = &[0.0, 3e-3, 1e-2];
 
 fn fail(e: crate::runner::RunError) -> Error {
     Error::usage(e.to_string())
@@ -256,7 +258,7 @@ fn physics(name: &str, dir: &Path, seeds: usize, report: &mut String) -> Result<
     };
 
     // Fig. 2: the learned controller's response from x0, still learning at its β.
-    let curve_betas = &CURVE_BETAS[..4];
+    let curve_betas = PHYSICS_CURVE_BETAS;
     let mut c = base.clone();
     c.steps = 250;
     c.max_trials = 1;

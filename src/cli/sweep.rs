@@ -7,6 +7,7 @@ use super::{emit, parse_list, plant};
 use crate::error::Error;
 use crate::results::{Cell, ResultsFile, Shard};
 use crate::sweep::CellSpec;
+use crate::trigger::TriggerSpec;
 use clap::Args;
 use std::path::PathBuf;
 
@@ -19,10 +20,15 @@ pub struct SweepArgs {
     /// Plants, comma-separated, or `all` (linear, cartpole, pendulum).
     #[arg(long, default_value = "all")]
     pub plant: String,
-    /// β values, comma-separated. [default: each plant's grid under its protocol, see
-    /// `edhdp protocols`]
-    #[arg(long, allow_hyphen_values = true)]
+    /// β values of the paper's rule, comma-separated: shorthand for --triggers paper:B1,B2,…
+    /// [default: each plant's grid under its protocol, see `edhdp protocols`]
+    #[arg(long, allow_hyphen_values = true, conflicts_with = "triggers")]
     pub betas: Option<String>,
+    /// Trigger rules with their parameter lists, space-separated RULE:P1,P2,… groups, e.g.
+    /// "paper:0,1e-4,1e-3 periodic:2,4,8 relative:0.05,0.1" (rules: paper, periodic, relative,
+    /// absolute, value). A cell is (plant, rule, parameter).
+    #[arg(long, allow_hyphen_values = true)]
+    pub triggers: Option<String>,
     /// The results file. [default: results/sweep.json]
     #[arg(long)]
     pub out: Option<PathBuf>,
@@ -58,22 +64,40 @@ pub fn plant_list(s: &str) -> Result<Vec<String>, Error> {
 
 pub fn run(args: SweepArgs) -> Result<(), Error> {
     let plants = plant_list(&args.plant)?;
-    let given = match &args.betas {
-        Some(s) => Some(parse_list("--betas", s)?),
-        None => None,
+    let given = match (&args.betas, &args.triggers) {
+        (Some(s), _) => Some(
+            parse_list("--betas", s)?
+                .into_iter()
+                .map(|b| {
+                    let t = TriggerSpec::paper(b);
+                    t.check()
+                        .map(|()| t)
+                        .map_err(|e| Error::usage(format!("--betas: {e}")))
+                })
+                .collect::<Result<Vec<_>, _>>()?,
+        ),
+        (None, Some(s)) => Some(parse_triggers(s)?),
+        (None, None) => None,
     };
     let mut cells = Vec::new();
     for name in &plants {
         let p = plant(name)?;
-        let betas = match &given {
-            Some(b) => b.clone(),
-            None => args.run.protocol_for(name).preset(name).betas,
+        let triggers = match &given {
+            Some(t) => t.clone(),
+            None => args
+                .run
+                .protocol_for(name)
+                .preset(name)
+                .betas
+                .into_iter()
+                .map(TriggerSpec::paper)
+                .collect(),
         };
-        for &beta in &betas {
+        for trigger in triggers {
             let (config, init) = args
                 .run
-                .config(p.as_ref(), beta)
-                .map_err(|e| Error::usage(format!("{name}, beta {beta}: {e}")))?;
+                .config(p.as_ref(), trigger)
+                .map_err(|e| Error::usage(format!("{name}, {trigger}: {e}")))?;
             cells.push(CellSpec { config, init });
         }
     }
@@ -96,11 +120,33 @@ pub fn run(args: SweepArgs) -> Result<(), Error> {
     Ok(())
 }
 
+/// The cells of `--triggers`: space-separated `RULE:P1,P2,…` groups.
+pub fn parse_triggers(s: &str) -> Result<Vec<TriggerSpec>, Error> {
+    let mut out = Vec::new();
+    for group in s.split_whitespace() {
+        let (rule, values) = group.split_once(':').ok_or_else(|| {
+            Error::usage(format!(
+                "--triggers: '{group}' is not RULE:P1,P2,… (e.g. periodic:2,4,8)"
+            ))
+        })?;
+        for v in values.split(',') {
+            let spec: TriggerSpec = format!("{rule}:{}", v.trim())
+                .parse()
+                .map_err(|e| Error::usage(format!("--triggers: {e}")))?;
+            out.push(spec);
+        }
+    }
+    if out.is_empty() {
+        return Err(Error::usage("--triggers: no rule given"));
+    }
+    Ok(out)
+}
+
 /// The table of a sweep: one row per cell, the columns a person reads at a glance.
 pub fn table(file: &ResultsFile) -> String {
     let mut t = Table::new(&[
         "plant",
-        "beta",
+        "trigger",
         "runs",
         "events [95% CI]",
         "event ratio (median)",
@@ -132,7 +178,7 @@ fn row(cell: &Cell) -> Vec<String> {
     let median = |name: &str| a.metrics.get(name).map_or("-".into(), |s| num(s.median));
     vec![
         cell.config.plant.clone(),
-        cell.config.agent.beta.to_string(),
+        cell.config.agent.trigger.to_string(),
         a.runs.to_string(),
         mean_ci("events"),
         median("event_ratio"),

@@ -1,0 +1,36 @@
+//! `absolute:ε` — an event when the state has moved by more than a fixed distance ε.
+
+use super::{nonnegative, Rule, RuleRow, Situation, Verdict};
+
+/// The registry row.
+pub const ROW: RuleRow = RuleRow {
+    name: "absolute",
+    parameter: "ε",
+    doc: "‖e(k)‖ > ε (in the plant's units); ε = 0 is time-driven",
+    check: nonnegative,
+    build: |epsilon, _| Box::new(Absolute { epsilon }),
+};
+
+/// Step `k > 0` is an event iff `ε = 0` or `‖e(k)‖ > ε` (compared as `‖e(k)‖² > ε²`).
+#[derive(Clone, Debug)]
+pub struct Absolute {
+    epsilon: f64,
+}
+
+impl Rule for Absolute {
+    #[inline]
+    fn test(&self, s: &Situation<'_>) -> Verdict {
+        if self.epsilon == 0.0 {
+            return Verdict::ALWAYS;
+        }
+        let threshold = self.epsilon * self.epsilon;
+        Verdict {
+            event: s.error_sq > threshold,
+            threshold,
+        }
+    }
+
+    fn clone_box(&self) -> Box<dyn Rule> {
+        Box::new(self.clone())
+    }
+}

@@ -1,0 +1,246 @@
+//! Trigger rules: the test that decides at each step whether the state has moved far enough
+//! from the last event for the agent to run the actor and learn (paper eqs. 2, 3, 25, and the
+//! rules it is compared with at equal update budgets; `docs/algorithm.md`).
+//!
+//! A rule is one file with a [`RuleRow`]; [`RULES`] registers it. Every rule keeps the same
+//! frame: the first step of every trial is an event, the control is held between events, and
+//! at an event the step runs in full. Only the test at the other steps differs.
+
+mod absolute;
+mod paper;
+mod periodic;
+mod relative;
+mod value;
+
+pub use paper::{actor_lipschitz, Paper};
+
+use serde::{Deserialize, Serialize};
+use std::fmt;
+use std::str::FromStr;
+
+/// Every trigger rule, in listing order: the registry.
+pub const RULES: &[RuleRow] = &[
+    paper::ROW,
+    periodic::ROW,
+    relative::ROW,
+    absolute::ROW,
+    value::ROW,
+];
+
+/// One registered trigger rule.
+#[derive(Clone, Copy)]
+pub struct RuleRow {
+    /// The name on the command line and in results files (`paper`).
+    pub name: &'static str,
+    /// The parameter's symbol (`β`).
+    pub parameter: &'static str,
+    /// One line: when a step is an event.
+    pub doc: &'static str,
+    /// Checks a parameter value; the error says what is wrong.
+    pub check: fn(f64) -> Result<(), String>,
+    /// Builds the rule for a parameter value that passed `check`.
+    pub build: fn(f64, &Setup) -> Box<dyn Rule>,
+}
+
+/// What a rule may need from the agent's set-up.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Setup {
+    /// `λ_min(Q)`.
+    pub lambda_min_q: f64,
+    /// `λ_max(R)`.
+    pub lambda_max_r: f64,
+    /// `L_a`, the actor's Lipschitz constant in the plant's units.
+    pub lipschitz_a: f64,
+}
+
+/// What a rule sees at step `k > 0` of a trial.
+#[derive(Clone, Copy, Debug)]
+pub struct Situation<'a> {
+    /// The step's index within its trial (≥ 1).
+    pub k: usize,
+    /// `x(k)`, the state the controller sees.
+    pub x: &'a [f64],
+    /// `x(δ)`, the state at the last event.
+    pub x_event: &'a [f64],
+    /// `‖e(k)‖² = ‖x(δ) − x(k)‖²`.
+    pub error_sq: f64,
+    /// `‖ω_a(k)‖_F²`.
+    pub actor_norm_sq: f64,
+    /// `V̂(x(k), u(δ))` and `V̂(x(δ), u(δ))` with the current critic, when the rule asked for
+    /// them ([`Rule::needs_values`]); 0 otherwise.
+    pub values: (f64, f64),
+}
+
+/// The decision of a rule at one step.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Verdict {
+    /// Whether this step is an event.
+    pub event: bool,
+    /// The rule's threshold at this step (for traces): `T(k)` of eq. 25 for `paper`, the
+    /// bound the rule compares with; 0 when every step is an event.
+    pub threshold: f64,
+}
+
+impl Verdict {
+    /// An event whatever the state (the first step of a trial, a parameter of 0).
+    pub const ALWAYS: Verdict = Verdict {
+        event: true,
+        threshold: 0.0,
+    };
+}
+
+/// A trigger rule: at a step `k > 0` of a trial, is it an event?
+pub trait Rule: fmt::Debug + Send {
+    /// The decision at `s`.
+    fn test(&self, s: &Situation<'_>) -> Verdict;
+
+    /// Whether [`Situation::values`] must be computed (two critic evaluations a step).
+    fn needs_values(&self) -> bool {
+        false
+    }
+
+    /// Whether the rule uses the actor's Lipschitz constant `L_a` (then the agent keeps it
+    /// current when the actor's input weights learn).
+    fn uses_lipschitz(&self) -> bool {
+        false
+    }
+
+    /// The actor's Lipschitz constant changed (its input weights learn).
+    fn set_lipschitz(&mut self, _lipschitz_a: f64) {}
+
+    /// A copy, for `Clone` of the agent.
+    fn clone_box(&self) -> Box<dyn Rule>;
+}
+
+impl Clone for Box<dyn Rule> {
+    fn clone(&self) -> Self {
+        self.clone_box()
+    }
+}
+
+/// A rule and its parameter, as written on the command line and in results files:
+/// `paper:0.001`, `periodic:4`, … (`RULE:PARAMETER`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TriggerSpec {
+    /// The rule's registry row.
+    pub rule: &'static str,
+    /// Its parameter.
+    pub parameter: f64,
+}
+
+impl TriggerSpec {
+    /// `paper:β` (eq. 25).
+    pub const fn paper(beta: f64) -> Self {
+        Self {
+            rule: "paper",
+            parameter: beta,
+        }
+    }
+
+    /// The registry row of this rule.
+    pub fn row(&self) -> &'static RuleRow {
+        RULES
+            .iter()
+            .find(|r| r.name == self.rule)
+            .expect("a TriggerSpec names a registered rule")
+    }
+
+    /// Checks the parameter against the rule.
+    pub fn check(&self) -> Result<(), String> {
+        (self.row().check)(self.parameter).map_err(|e| format!("trigger {self}: {e}"))
+    }
+
+    /// The rule, built.
+    pub fn build(&self, setup: &Setup) -> Box<dyn Rule> {
+        (self.row().build)(self.parameter, setup)
+    }
+
+    /// `β` when this is the paper's rule.
+    pub fn beta(&self) -> Option<f64> {
+        (self.rule == "paper").then_some(self.parameter)
+    }
+
+    /// Whether every step is an event (time-driven learning).
+    pub fn is_time_driven(&self) -> bool {
+        self.parameter == 0.0 || (self.rule == "periodic" && self.parameter == 1.0)
+    }
+}
+
+impl Default for TriggerSpec {
+    fn default() -> Self {
+        Self::paper(0.0)
+    }
+}
+
+impl fmt::Display for TriggerSpec {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}:{}", self.rule, self.parameter)
+    }
+}
+
+impl FromStr for TriggerSpec {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, String> {
+        let names = || RULES.iter().map(|r| r.name).collect::<Vec<_>>().join(", ");
+        let (name, value) = s
+            .split_once(':')
+            .ok_or_else(|| format!("'{s}' is not RULE:PARAMETER (rules: {})", names()))?;
+        let row = RULES
+            .iter()
+            .find(|r| r.name == name.trim())
+            .ok_or_else(|| format!("unknown trigger rule '{name}' (rules: {})", names()))?;
+        let parameter: f64 = value
+            .trim()
+            .parse()
+            .map_err(|_| format!("'{value}' is not a number (in '{s}')"))?;
+        let spec = TriggerSpec {
+            rule: row.name,
+            parameter,
+        };
+        spec.check()?;
+        Ok(spec)
+    }
+}
+
+impl Serialize for TriggerSpec {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.collect_str(self)
+    }
+}
+
+impl<'de> Deserialize<'de> for TriggerSpec {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let s = String::deserialize(d)?;
+        s.parse().map_err(serde::de::Error::custom)
+    }
+}
+
+/// A parameter that must be a finite number ≥ 0.
+fn nonnegative(v: f64) -> Result<(), String> {
+    if v.is_finite() && v >= 0.0 {
+        Ok(())
+    } else {
+        Err(format!(
+            "the parameter must be a finite number >= 0, got {v}"
+        ))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_rule_parses_and_prints_back() {
+        for row in RULES {
+            let spec: TriggerSpec = format!("{}:2", row.name).parse().unwrap();
+            assert_eq!(spec.to_string(), format!("{}:2", row.name));
+        }
+        assert!("paper".parse::<TriggerSpec>().is_err());
+        assert!("nope:1".parse::<TriggerSpec>().is_err());
+        assert!("paper:-1".parse::<TriggerSpec>().is_err());
+        assert!("periodic:0".parse::<TriggerSpec>().is_err());
+        assert!("periodic:2.5".parse::<TriggerSpec>().is_err());
+    }
+}

@@ -1,0 +1,153 @@
+//! `paper:β` — the learning-event condition of paper eqs. 2, 3 and 25.
+
+use super::{nonnegative, Rule, RuleRow, Setup, Situation, Verdict};
+use crate::math::norm_sq;
+
+/// The registry row.
+pub const ROW: RuleRow = RuleRow {
+    name: "paper",
+    parameter: "β",
+    doc: "eq. 25: ‖e(k)‖² > β λ_min(Q) ‖x(k)‖² / (2 λ_max(R) ‖ω_a‖² L_a²); β = 0 is time-driven",
+    check: nonnegative,
+    build: |beta, setup| Box::new(Paper::new(beta, setup)),
+};
+
+/// Step `k > 0` is an event iff `β = 0` (time-driven dHDP) or `‖e(k)‖² > T(k)` with
+/// `e(k) = x(δ) − x(k)` (eq. 3) and the threshold of eq. 25,
+/// `T(k) = β λ_min(Q) / (2 λ_max(R) ‖ω_a(k)‖_F² L_a²) · ‖x(k)‖²`.
+#[derive(Clone, Debug)]
+pub struct Paper {
+    /// `β ≥ 0`, the scale of the threshold; `0` is time-driven.
+    beta: f64,
+    lambda_min_q: f64,
+    lambda_max_r: f64,
+    /// `β λ_min(Q) / (2 λ_max(R) L_a²)`: the part of eq. 25 that changes only with `τ_a`.
+    gain: f64,
+}
+
+impl Paper {
+    /// The rule for `β` and the agent's `λ_min(Q)`, `λ_max(R)`, `L_a`.
+    pub fn new(beta: f64, setup: &Setup) -> Self {
+        let mut t = Self {
+            beta,
+            lambda_min_q: setup.lambda_min_q,
+            lambda_max_r: setup.lambda_max_r,
+            gain: 0.0,
+        };
+        t.set_lipschitz(setup.lipschitz_a);
+        t
+    }
+
+    /// The threshold `T(k)` of eq. 25 for `‖ω_a(k)‖_F²` and `x(k)`; `+∞` when
+    /// `‖ω_a‖ L_a = 0` and `β > 0`, `0` when `β = 0`.
+    #[inline]
+    pub fn threshold(&self, actor_output_norm_sq: f64, x: &[f64]) -> f64 {
+        if self.beta == 0.0 {
+            return 0.0;
+        }
+        if actor_output_norm_sq == 0.0 || !self.gain.is_finite() {
+            return f64::INFINITY;
+        }
+        self.gain / actor_output_norm_sq * norm_sq(x)
+    }
+}
+
+impl Rule for Paper {
+    #[inline]
+    fn test(&self, s: &Situation<'_>) -> Verdict {
+        if self.beta == 0.0 {
+            return Verdict::ALWAYS;
+        }
+        let threshold = self.threshold(s.actor_norm_sq, s.x);
+        Verdict {
+            event: s.error_sq > threshold,
+            threshold,
+        }
+    }
+
+    fn uses_lipschitz(&self) -> bool {
+        self.beta != 0.0
+    }
+
+    /// When the actor's input weights learn, eq. 25 uses `L_a` of `τ_a` as it is at the start
+    /// of the step (`docs/algorithm.md`).
+    #[inline]
+    fn set_lipschitz(&mut self, lipschitz_a: f64) {
+        self.gain = if self.beta == 0.0 {
+            0.0
+        } else {
+            self.beta * self.lambda_min_q / (2.0 * self.lambda_max_r * lipschitz_a * lipschitz_a)
+        };
+    }
+
+    fn clone_box(&self) -> Box<dyn Rule> {
+        Box::new(self.clone())
+    }
+}
+
+/// `L_a = ½ σ_max(τ_a)`: the Lipschitz constant of `x ↦ φ(τ_a x)`, since the bipolar sigmoid
+/// has slope at most ½.
+pub fn actor_lipschitz(tau_a: &crate::math::Mat) -> f64 {
+    0.5 * tau_a.spectral_norm()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn setup(la: f64) -> Setup {
+        Setup {
+            lambda_min_q: 1.0,
+            lambda_max_r: 0.1,
+            lipschitz_a: la,
+        }
+    }
+
+    fn at<'a>(x: &'a [f64], x_event: &'a [f64], wa2: f64) -> Situation<'a> {
+        Situation {
+            k: 3,
+            x,
+            x_event,
+            error_sq: crate::math::dist_sq(x_event, x),
+            actor_norm_sq: wa2,
+            values: (0.0, 0.0),
+        }
+    }
+
+    #[test]
+    fn time_driven_fires_every_step() {
+        // β = 0 is time-driven dHDP: an event whatever e(k) is, even e(k) = 0.
+        let t = Paper::new(0.0, &setup(0.3));
+        assert!(t.test(&at(&[1.0, 2.0], &[1.0, 2.0], 0.5)).event);
+    }
+
+    #[test]
+    fn an_unmoved_state_is_no_event() {
+        let t = Paper::new(10.0, &setup(0.3));
+        assert!(!t.test(&at(&[1.0, 2.0], &[1.0, 2.0], 0.5)).event);
+    }
+
+    #[test]
+    fn zero_actor_weights_never_trigger() {
+        // ‖ω_a‖ L_a = 0 makes eq. 25's threshold infinite.
+        let t = Paper::new(0.5, &setup(0.3));
+        let v = t.test(&at(&[1.0, 0.0], &[100.0, 0.0], 0.0));
+        assert!(!v.event && v.threshold == f64::INFINITY);
+    }
+
+    #[test]
+    fn threshold_is_eq_25_written_out() {
+        let (beta, lq, lr, la, wa2) = (0.3, 0.7, 0.2, 0.45, 1.3);
+        let x = [0.4, -2.0, 1.0];
+        let direct = lq * beta / (2.0 * lr * wa2 * la * la) * (0.16 + 4.0 + 1.0);
+        let t = Paper::new(
+            beta,
+            &Setup {
+                lambda_min_q: lq,
+                lambda_max_r: lr,
+                lipschitz_a: la,
+            },
+        );
+        assert!((t.threshold(wa2, &x) - direct).abs() < 1e-14 * direct);
+    }
+}

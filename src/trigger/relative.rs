@@ -1,0 +1,38 @@
+//! `relative:σ` — the classic relative rule of event-triggered control (Tabuada 2007):
+//! an event when the state has moved by more than a fraction σ of its size.
+
+use super::{nonnegative, Rule, RuleRow, Situation, Verdict};
+use crate::math::norm_sq;
+
+/// The registry row.
+pub const ROW: RuleRow = RuleRow {
+    name: "relative",
+    parameter: "σ",
+    doc: "‖e(k)‖² > σ² ‖x(k)‖²; no network or cost enters it; σ = 0 is time-driven",
+    check: nonnegative,
+    build: |sigma, _| Box::new(Relative { sigma }),
+};
+
+/// Step `k > 0` is an event iff `σ = 0` or `‖e(k)‖² > σ² ‖x(k)‖²`.
+#[derive(Clone, Debug)]
+pub struct Relative {
+    sigma: f64,
+}
+
+impl Rule for Relative {
+    #[inline]
+    fn test(&self, s: &Situation<'_>) -> Verdict {
+        if self.sigma == 0.0 {
+            return Verdict::ALWAYS;
+        }
+        let threshold = self.sigma * self.sigma * norm_sq(s.x);
+        Verdict {
+            event: s.error_sq > threshold,
+            threshold,
+        }
+    }
+
+    fn clone_box(&self) -> Box<dyn Rule> {
+        Box::new(self.clone())
+    }
+}

@@ -1,0 +1,135 @@
+//! The trigger rules (docs/algorithm.md): each against its definition, step by step, on the
+//! paper's linear plant from the conformance trace's initial weights, and the event steps of a
+//! short run pinned so that a change of any rule shows.
+
+use edhdp::agent::{Agent, AgentConfig};
+use edhdp::math::{dist_sq, norm_sq};
+use edhdp::networks::Weights;
+use edhdp::plants::{Linear, Plant};
+use edhdp::trigger::TriggerSpec;
+
+fn initial_weights() -> Weights {
+    #[derive(serde::Deserialize)]
+    struct Trace {
+        initial_weights: Weights,
+    }
+    let t: Trace =
+        serde_json::from_str(include_str!("data/linear_paper_trace.json")).expect("trace parses");
+    t.initial_weights
+}
+
+fn agent(trigger: &str) -> Agent {
+    let config = AgentConfig {
+        trigger: trigger.parse().unwrap(),
+        ..AgentConfig::default()
+    };
+    let plant = Linear::paper();
+    Agent::new(&config, &plant.default_cost(), &initial_weights(), 2, 1).unwrap()
+}
+
+/// Runs `trigger` for `steps` steps from x0 and checks every decision against `expected`,
+/// which sees (k, x(k), x(δ), the agent before the step) and says whether k is an event.
+/// Returns the event steps.
+fn replay(
+    trigger: &str,
+    steps: usize,
+    expected: impl Fn(usize, &[f64], &[f64], &Agent) -> bool,
+) -> Vec<usize> {
+    let mut plant = Linear::paper();
+    plant.reset(&plant.default_x0()).unwrap();
+    let mut a = agent(trigger);
+    let mut x_event = plant.state().to_vec();
+    let mut events = Vec::new();
+    for k in 0..steps {
+        let x = plant.state().to_vec();
+        let want = k == 0 || expected(k, &x, &x_event, &a);
+        let info = a.step(&x);
+        assert_eq!(info.event, want, "{trigger} at k = {k}");
+        if info.event {
+            x_event = x.clone();
+            events.push(k);
+        }
+        plant.step(a.control());
+    }
+    events
+}
+
+#[test]
+fn periodic_fires_exactly_at_multiples_of_h_in_every_trial() {
+    // periodic:h: step k of a trial is an event iff k mod h = 0, counted from the trial's first
+    // step; a new trial restarts the count.
+    for h in [1usize, 2, 3, 7] {
+        let mut a = agent(&format!("periodic:{h}"));
+        for trial_len in [10usize, 4, 15] {
+            a.new_trial();
+            for k in 0..trial_len {
+                let x = [0.3 - 0.01 * k as f64, 0.2];
+                assert_eq!(a.step(&x).event, k % h == 0, "h = {h}, step {k}");
+            }
+        }
+    }
+}
+
+#[test]
+fn relative_rule_is_its_definition() {
+    // relative:σ: ‖e(k)‖² > σ² ‖x(k)‖².
+    let events = replay("relative:0.1", 40, |_, x, xe, _| {
+        dist_sq(xe, x) > 0.01 * norm_sq(x)
+    });
+    assert_eq!(events, [0, 2, 5, 8, 11, 15, 19, 24, 31]);
+}
+
+#[test]
+fn absolute_rule_is_its_definition() {
+    // absolute:ε: ‖e(k)‖ > ε.
+    let events = replay("absolute:0.2", 40, |_, x, xe, _| {
+        dist_sq(xe, x).sqrt() > 0.2
+    });
+    assert_eq!(events, [0, 3, 6, 9, 12, 15, 19, 23, 27, 32, 38]);
+}
+
+#[test]
+fn value_rule_is_its_definition() {
+    // value:ρ: |V̂(x(k), u(δ)) − V̂(x(δ), u(δ))| > ρ |V̂(x(δ), u(δ))|, with the critic as it
+    // is before step k (the held control u(δ) is the agent's control before the step).
+    let events = replay("value:0.2", 40, |_, x, xe, a| {
+        let u = a.control().to_vec();
+        let (now, then) = (a.critic_value(x, &u), a.critic_value(xe, &u));
+        (now - then).abs() > 0.2 * then.abs()
+    });
+    assert_eq!(events, [0, 1, 3, 7, 13, 25]);
+}
+
+#[test]
+fn a_parameter_of_zero_is_time_driven_for_every_rule() {
+    for rule in [
+        "paper:0",
+        "periodic:1",
+        "relative:0",
+        "absolute:0",
+        "value:0",
+    ] {
+        let events = replay(rule, 20, |_, _, _, _| true);
+        assert_eq!(events.len(), 20, "{rule}");
+        assert!(rule.parse::<TriggerSpec>().unwrap().is_time_driven());
+    }
+}
+
+#[test]
+fn a_schema_1_file_reads_as_the_paper_rule() {
+    // A results file written before trigger rules (schema 1, `beta` in each config) reads as
+    // schema 2 with trigger paper:β, so compare, merge and plot accept committed old files.
+    let path = std::path::Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/data/sweep-v1.json"
+    ));
+    let file = edhdp::results::read(path).unwrap();
+    assert_eq!(file.schema_version, 2);
+    let triggers: Vec<String> = file
+        .cells
+        .iter()
+        .map(|c| c.config.agent.trigger.to_string())
+        .collect();
+    assert_eq!(triggers, ["paper:0.001", "paper:0"]);
+    assert!(file.cells[0].config.agent.trigger.beta() == Some(0.001));
+}
