@@ -68,8 +68,9 @@ fn fmt(v: Option<f64>) -> String {
     v.map_or("-".into(), |v| format!("{v}"))
 }
 
-/// The configuration fields (as flat JSON paths) whose values differ.
-fn config_diff(
+/// The configuration fields (as flat JSON paths) whose values differ, with both values as
+/// text, appended to `out`.
+pub fn config_diff(
     base: &serde_json::Value,
     head: &serde_json::Value,
     at: &str,

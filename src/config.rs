@@ -164,10 +164,13 @@ impl Config {
                 self.seeds
             ));
         }
-        if self.seed.checked_add(self.seeds as u64).is_none() {
+        // The last seed is seed + seeds - 1.
+        if self.seed.checked_add(self.seeds as u64 - 1).is_none() {
             return Err(format!(
-                "seed {} + {} seeds overflows a 64-bit seed",
-                self.seed, self.seeds
+                "seed {} with {} seeds passes the largest 64-bit seed {}",
+                self.seed,
+                self.seeds,
+                u64::MAX
             ));
         }
         square("q", &self.q, m)?;
@@ -181,10 +184,31 @@ impl Config {
             Some((lo, _)) if lo > 0.0 => {}
             _ => return Err("r must be symmetric positive definite".into()),
         }
+        if !self.divergence_limit.is_finite() || self.divergence_limit <= 0.0 {
+            return Err(format!(
+                "divergence_limit must be a finite number > 0, got {}",
+                self.divergence_limit
+            ));
+        }
         if self.x0.len() != m || self.x0.iter().any(|v| !v.is_finite()) {
             return Err(format!(
                 "x0 must be {m} finite numbers for plant {}, got {:?}",
                 plant.name(),
+                self.x0
+            ));
+        }
+        // A start the run could only diverge from.
+        let norm = crate::math::norm(&self.x0);
+        if norm > self.divergence_limit {
+            return Err(format!(
+                "x0 has norm {norm:e}, beyond divergence_limit {:e}: the run would diverge at \
+                 once",
+                self.divergence_limit
+            ));
+        }
+        if !crate::math::quad_form(&cost.q, &self.x0).is_finite() {
+            return Err(format!(
+                "x0 {:?} has a cost x0ᵀ Q x0 that is not a finite number",
                 self.x0
             ));
         }
@@ -199,12 +223,6 @@ impl Config {
         for spec in &self.noise {
             spec.check(m, n)
                 .map_err(|e| format!("noise '{spec}': {e}"))?;
-        }
-        if self.divergence_limit.is_nan() || self.divergence_limit <= 0.0 {
-            return Err(format!(
-                "divergence_limit must be > 0, got {}",
-                self.divergence_limit
-            ));
         }
         Ok(())
     }

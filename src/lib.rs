@@ -17,6 +17,7 @@ pub mod meta;
 pub mod metrics;
 pub mod networks;
 pub mod noise;
+pub mod output;
 pub mod plot;
 pub mod results;
 pub mod runner;

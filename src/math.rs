@@ -115,6 +115,29 @@ pub fn norm_sq(a: &[f64]) -> f64 {
     dot(a, a)
 }
 
+/// Euclidean norm `‖a‖`, safe from overflow and underflow: `norm_sq(a).sqrt()`, bit for bit,
+/// whenever that is a positive finite number (or `a` is zero); otherwise (`Σ a²` overflowed to
+/// infinity, or underflowed to 0 for a nonzero `a`) the same norm computed on `a` scaled by
+/// its largest magnitude. A NaN or an infinity in `a` gives a NaN or an infinity.
+#[inline]
+pub fn norm(a: &[f64]) -> f64 {
+    let plain = norm_sq(a).sqrt();
+    if plain.is_finite() && (plain > 0.0 || a.iter().all(|v| *v == 0.0)) {
+        return plain;
+    }
+    scaled_norm(a)
+}
+
+#[cold]
+fn scaled_norm(a: &[f64]) -> f64 {
+    let big = a.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    if !big.is_finite() || big == 0.0 || a.iter().any(|v| v.is_nan()) {
+        return norm_sq(a).sqrt();
+    }
+    let s: f64 = a.iter().map(|v| (v / big) * (v / big)).sum();
+    big * s.sqrt()
+}
+
 /// Squared Euclidean distance `‖a - b‖²`.
 #[inline]
 pub fn dist_sq(a: &[f64], b: &[f64]) -> f64 {
@@ -169,6 +192,27 @@ mod tests {
         assert_eq!(bipolar_sigmoid(-1e6), -1.0);
         assert_eq!(bipolar_sigmoid(1e300), 1.0);
         assert_eq!(bipolar_sigmoid(0.0), 0.0);
+    }
+
+    #[test]
+    fn norm_is_the_plain_norm_unless_it_overflows() {
+        // The same bits as the plain formula wherever that works, so results do not move.
+        for x in [
+            [3.0, 4.0],
+            [-1.0, 1.0],
+            [1e-3, 2.5e2],
+            [1e150, 1e150],
+            [0.0, 0.0],
+        ] {
+            assert_eq!(norm(&x).to_bits(), norm_sq(&x).sqrt().to_bits());
+        }
+        // Past √Σx² ≈ 1.3e154 the plain formula overflows; below ~1e-162 it underflows.
+        assert_eq!(norm(&[1e160, 0.0]), 1e160);
+        assert!((norm(&[3e200, 4e200]) / 5e200 - 1.0).abs() < 1e-15);
+        assert!((norm(&[3e-200, 4e-200]) / 5e-200 - 1.0).abs() < 1e-15);
+        assert_eq!(norm(&[f64::MAX, f64::MAX]), f64::INFINITY);
+        assert!(norm(&[f64::NAN, 1.0]).is_nan());
+        assert_eq!(norm(&[f64::INFINITY, 1.0]), f64::INFINITY);
     }
 
     #[test]

@@ -15,11 +15,12 @@ pub struct Divergence {
 /// before the divergence.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct RunMetrics {
-    /// Plant steps taken, over all trials.
+    /// Steps taken, over all trials: the states `x(k)` the agent acted on. A diverged run
+    /// counts the step at which the divergence was detected, so `events <= steps` always.
     pub steps: usize,
     /// Trials taken (1 on a plant that cannot fail).
     pub trials: usize,
-    /// Steps of the last trial.
+    /// Steps of the last trial, counted as `steps` is.
     pub last_trial_steps: usize,
     /// Whether a trial lasted the configured steps (without diverging).
     pub success: bool,
@@ -27,8 +28,7 @@ pub struct RunMetrics {
     pub events: u64,
     /// States at which the weights were updated (events other than a trial's first step).
     pub updates: u64,
-    /// `events` per state the agent saw: every step, plus the failed state ending each failed
-    /// trial.
+    /// `events / steps`, in `[0, 1]` (0 without steps).
     pub event_ratio: f64,
     /// `J = Σ_k r(k)` with `r = xᵀQx + uᵀRu` on the plant's true state and the controller's `u`.
     pub cost: f64,
@@ -71,10 +71,52 @@ pub struct Summary {
 impl Summary {
     /// The summary of `values`, its bootstrap drawn with `seed`; `None` when empty or when any
     /// value is not finite.
+    ///
+    /// Where a sum over the values overflows (values near `f64::MAX`), the summary is that of
+    /// the values scaled by a power of two, scaled back, so that it stays finite; otherwise it
+    /// is the plain computation, bit for bit. `None` if even that is not finite.
     pub fn of(values: &[f64], seed: u64) -> Option<Self> {
         if values.is_empty() || values.iter().any(|v| !v.is_finite()) {
             return None;
         }
+        let s = Self::plain(values, seed);
+        if s.is_finite() {
+            return Some(s);
+        }
+        let big = values.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let k = big.log2().ceil() as i32;
+        let scaled: Vec<f64> = values.iter().map(|v| ldexp(*v, -k)).collect();
+        let t = Self::plain(&scaled, seed);
+        let back = |x: f64| ldexp(x, k);
+        let s = Self {
+            n: t.n,
+            mean: back(t.mean),
+            median: back(t.median),
+            std: back(t.std),
+            min: back(t.min),
+            max: back(t.max),
+            iqm: back(t.iqm),
+            ci95: [back(t.ci95[0]), back(t.ci95[1])],
+        };
+        s.is_finite().then_some(s)
+    }
+
+    fn is_finite(&self) -> bool {
+        [
+            self.mean,
+            self.median,
+            self.std,
+            self.min,
+            self.max,
+            self.iqm,
+            self.ci95[0],
+            self.ci95[1],
+        ]
+        .iter()
+        .all(|v| v.is_finite())
+    }
+
+    fn plain(values: &[f64], seed: u64) -> Self {
         let n = values.len();
         let mut sorted = values.to_vec();
         sorted.sort_by(f64::total_cmp);
@@ -90,7 +132,7 @@ impl Summary {
             0.0
         };
         let (lo, hi) = crate::stats::bootstrap_mean_ci(values, seed);
-        Some(Self {
+        Self {
             n,
             mean,
             median,
@@ -99,8 +141,14 @@ impl Summary {
             max: sorted[n - 1],
             iqm: crate::stats::interquartile_mean(&sorted),
             ci95: [lo, hi],
-        })
+        }
     }
+}
+
+/// `x · 2^k`, exact unless the result is subnormal, without overflowing on the way.
+fn ldexp(x: f64, k: i32) -> f64 {
+    let half = k / 2;
+    x * 2f64.powi(half) * 2f64.powi(k - half)
 }
 
 /// The summaries of every metric over the runs of a bench.
@@ -192,5 +240,13 @@ mod tests {
         assert_eq!(Summary::of(&[7.0], 1).unwrap().std, 0.0);
         assert!(Summary::of(&[], 1).is_none());
         assert!(Summary::of(&[1.0, f64::NAN], 1).is_none());
+    }
+
+    #[test]
+    fn summary_of_huge_values_stays_finite() {
+        let big = [f64::MAX, f64::MAX / 2.0, 0.0];
+        let s = Summary::of(&big, 1).unwrap();
+        assert!(s.mean > 0.4 * f64::MAX && s.mean.is_finite() && s.std.is_finite());
+        assert_eq!(s.max, f64::MAX);
     }
 }

@@ -1,10 +1,10 @@
 //! SVG figures with plotters' SVG backend only: no bitmap backend and no system fonts (text is
 //! SVG `<text>`). Axis labels, units and a legend on every figure; 760 px wide, README width.
+//! Each function returns the SVG text, which the caller writes atomically.
 
 use crate::figures::{CurveFigure, EventsFigure};
 use plotters::coord::ranged1d::ValueFormatter;
 use plotters::prelude::*;
-use std::path::Path;
 
 const WIDTH: u32 = 760;
 
@@ -68,7 +68,19 @@ fn range(values: impl Iterator<Item = f64>, log: bool) -> (f64, f64) {
 /// to seconds on the x axis when given; `log_y` uses a logarithmic y axis.
 pub fn curves(
     fig: &CurveFigure,
-    path: &Path,
+    title: &str,
+    y_labels: &[&str],
+    dt: Option<f64>,
+    log_y: bool,
+) -> Result<String, String> {
+    let mut svg = String::new();
+    draw_curves(&mut svg, fig, title, y_labels, dt, log_y)?;
+    Ok(svg)
+}
+
+fn draw_curves(
+    svg: &mut String,
+    fig: &CurveFigure,
     title: &str,
     y_labels: &[&str],
     dt: Option<f64>,
@@ -76,7 +88,7 @@ pub fn curves(
 ) -> PlotResult {
     let panels = fig.curves.first().map_or(1, |c| c.bands.len()).max(1);
     let height = 80 + 260 * panels as u32;
-    let root = SVGBackend::new(path, (WIDTH, height)).into_drawing_area();
+    let root = SVGBackend::with_string(svg, (WIDTH, height)).into_drawing_area();
     root.fill(&WHITE).map_err(err)?;
     let (top, body) = root.split_vertically(40);
     top.titled(title, ("sans-serif", 18)).map_err(err)?;
@@ -227,8 +239,14 @@ where
 /// Learning events versus β (log axis; β = 0 drawn as a dashed line), median and
 /// interquartile range over seeds; a second panel with the success rate and its Wilson
 /// interval.
-pub fn events(fig: &EventsFigure, path: &Path, title: &str) -> PlotResult {
-    let root = SVGBackend::new(path, (WIDTH, 640)).into_drawing_area();
+pub fn events(fig: &EventsFigure, title: &str) -> Result<String, String> {
+    let mut svg = String::new();
+    draw_events(&mut svg, fig, title)?;
+    Ok(svg)
+}
+
+fn draw_events(svg: &mut String, fig: &EventsFigure, title: &str) -> PlotResult {
+    let root = SVGBackend::with_string(svg, (WIDTH, 640)).into_drawing_area();
     root.fill(&WHITE).map_err(err)?;
     let (top, body) = root.split_vertically(40);
     top.titled(title, ("sans-serif", 18)).map_err(err)?;

@@ -8,8 +8,9 @@ use crate::networks::Weights;
 use crate::runner::RunOutcome;
 use edhdp_plants::Plant;
 use serde::{Deserialize, Serialize};
-use std::io::Write;
 use std::path::Path;
+
+pub use crate::output::write_atomic;
 
 /// The version of the results schema; it changes whenever a field changes meaning or goes away.
 pub const SCHEMA_VERSION: u32 = 1;
@@ -255,9 +256,9 @@ fn find_null(v: &serde_json::Value, path: &mut String) -> bool {
     }
 }
 
-/// Writes `value` as pretty JSON to `path`, atomically: to a temporary file in the same
-/// folder, then renamed over `path`. Refuses a value holding a NaN or an infinity (which JSON
-/// cannot carry), naming the field. Creates missing parent folders.
+/// Writes `value` as pretty JSON to `path`, atomically ([`write_atomic`]). Refuses a value
+/// holding a NaN or an infinity (which JSON cannot carry), naming the field. Creates missing
+/// parent folders.
 pub fn write_json<T: Serialize>(path: &Path, value: &T) -> Result<(), Error> {
     let v = serde_json::to_value(value).map_err(|e| Error::input(path, e.to_string()))?;
     let mut at = String::new();
@@ -273,35 +274,6 @@ pub fn write_json<T: Serialize>(path: &Path, value: &T) -> Result<(), Error> {
     write_atomic(path, text.as_bytes())
 }
 
-/// Writes `bytes` to `path` through a temporary file in the same folder and a rename, so that
-/// `path` is either untouched or complete.
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), Error> {
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
-        _ => std::path::PathBuf::from("."),
-    };
-    std::fs::create_dir_all(&dir).map_err(|e| Error::io(path, e))?;
-    let name = path
-        .file_name()
-        .ok_or_else(|| Error::input(path, "not a file name"))?;
-    let tmp = dir.join(format!(
-        ".{}.{}.tmp",
-        name.to_string_lossy(),
-        std::process::id()
-    ));
-    let result = (|| {
-        let mut f = std::fs::File::create(&tmp)?;
-        f.write_all(bytes)?;
-        f.sync_all()?;
-        std::fs::rename(&tmp, path)
-    })();
-    if let Err(e) = result {
-        let _ = std::fs::remove_file(&tmp);
-        return Err(Error::io(path, e));
-    }
-    Ok(())
-}
-
 /// Reads a results file, checking its schema version first; every error names the file.
 pub fn read(path: &Path) -> Result<ResultsFile, Error> {
     let bytes = std::fs::read(path).map_err(|e| Error::input(path, format!("cannot read: {e}")))?;
@@ -309,7 +281,7 @@ pub fn read(path: &Path) -> Result<ResultsFile, Error> {
 }
 
 /// Parses the bytes of a results file read from `path` (named in errors): UTF-8 JSON of this
-/// schema version with every field present.
+/// schema version with every field present, and consistent ([`check`]).
 pub fn parse(path: &Path, bytes: &[u8]) -> Result<ResultsFile, Error> {
     let text = std::str::from_utf8(bytes)
         .map_err(|e| Error::input(path, format!("not UTF-8 text: {e}")))?;
@@ -325,5 +297,79 @@ pub fn parse(path: &Path, bytes: &[u8]) -> Result<ResultsFile, Error> {
         }
         None => return Err(Error::input(path, "no schema_version: not a results file")),
     }
-    serde_json::from_value(v).map_err(|e| Error::input(path, format!("not a results file: {e}")))
+    let file: ResultsFile = serde_json::from_value(v)
+        .map_err(|e| Error::input(path, format!("not a results file: {e}")))?;
+    check(&file).map_err(|e| Error::input(path, e))?;
+    Ok(file)
+}
+
+/// The kinds of results file.
+pub const KINDS: &[&str] = &["bench", "sweep"];
+
+/// Checks what the schema cannot say: a known `kind` (a bench holds one cell), a valid shard,
+/// one cell per (plant, β), runs in seed order within each cell's seeds, and `complete` and
+/// the aggregates agreeing with the runs.
+pub fn check(file: &ResultsFile) -> Result<(), String> {
+    if !KINDS.contains(&file.kind.as_str()) {
+        return Err(format!(
+            "kind {:?}: a results file is of kind \"bench\" or \"sweep\"",
+            file.kind
+        ));
+    }
+    if file.kind == "bench" && file.cells.len() != 1 {
+        return Err(format!(
+            "a bench file holds one cell, this one {}",
+            file.cells.len()
+        ));
+    }
+    if let Some(s) = file.shard {
+        if s.index == 0 || s.count == 0 || s.index > s.count {
+            return Err(format!(
+                "shard {}/{} is not I/N with 1 <= I <= N",
+                s.index, s.count
+            ));
+        }
+    }
+    for (i, cell) in file.cells.iter().enumerate() {
+        let key = cell.key();
+        if file.cells[..i].iter().any(|c| c.key() == key) {
+            return Err(format!("two cells for {key}"));
+        }
+        let c = &cell.config;
+        if cell.runs.len() > c.seeds {
+            return Err(format!(
+                "cell {key} has {} runs for {} seeds",
+                cell.runs.len(),
+                c.seeds
+            ));
+        }
+        let mut last = None;
+        for r in &cell.runs {
+            let inside = r.seed >= c.seed && r.seed - c.seed < c.seeds as u64;
+            if !inside || last.is_some_and(|l| r.seed <= l) {
+                return Err(format!(
+                    "cell {key}: run of seed {} is not in seed order within seeds {}..{}",
+                    r.seed,
+                    c.seed,
+                    c.seed.saturating_add(c.seeds as u64)
+                ));
+            }
+            last = Some(r.seed);
+        }
+        if cell.aggregate.runs != cell.runs.len() {
+            return Err(format!(
+                "cell {key}: aggregate.runs is {}, the cell has {} runs",
+                cell.aggregate.runs,
+                cell.runs.len()
+            ));
+        }
+        if file.complete && !cell.is_complete() {
+            return Err(format!(
+                "complete is true but cell {key} has {} of {} seeds",
+                cell.runs.len(),
+                c.seeds
+            ));
+        }
+    }
+    Ok(())
 }

@@ -3,7 +3,7 @@
 
 use crate::agent::{Agent, AgentError, StepInfo};
 use crate::config::Config;
-use crate::math::norm_sq;
+use crate::math::norm;
 use crate::metrics::{Divergence, RunMetrics};
 use crate::networks::{Dims, Weights};
 use crate::noise::{Noise, Site};
@@ -205,7 +205,7 @@ impl<'c> Episode<'c> {
         );
         let limit = config.divergence_limit;
         let mut cost = 0.0;
-        let mut max_state_norm = norm_sq(&config.x0).sqrt();
+        let mut max_state_norm = norm(&config.x0);
         let mut divergence = None;
         // Plant steps over all trials; the index of noise windows and of the observer.
         let mut k = 0;
@@ -237,17 +237,22 @@ impl<'c> Episode<'c> {
                 }
                 let info = agent.step(&x_seen);
                 observer.observe(k, &x_seen, &agent, &info);
-                last_trial_steps = t;
+                // Step k counts from here: the agent acted on x(k), even if the run stops
+                // before the plant moves (so events <= steps, always).
+                last_trial_steps = t + 1;
                 if let Some(d) = check_weights(&agent, &info, k, limit, &mut eta) {
                     divergence = Some(d);
+                    k += 1;
                     break 'trials;
                 }
                 let r = agent.cost(plant.state(), agent.control());
-                if !r.is_finite() {
+                // Both r(k) and the running sum J must stay finite.
+                if !(cost + r).is_finite() {
                     divergence = Some(Divergence {
                         step: k,
                         cause: "cost is not finite".into(),
                     });
+                    k += 1;
                     break 'trials;
                 }
                 cost += r;
@@ -258,7 +263,6 @@ impl<'c> Episode<'c> {
                 }
                 plant.step(&u_applied);
                 k += 1;
-                last_trial_steps = t + 1;
                 if process {
                     x_next.copy_from_slice(plant.state());
                     if noise.apply(Site::Process, k - 1, &mut x_next)
@@ -271,15 +275,15 @@ impl<'c> Episode<'c> {
                         break 'trials;
                     }
                 }
-                let norm = match check_state(plant.state(), k - 1, limit) {
-                    Ok(norm) => norm,
+                let size = match check_state(plant.state(), k - 1, limit) {
+                    Ok(size) => size,
                     Err(d) => {
                         divergence = Some(d);
                         break 'trials;
                     }
                 };
                 last_good.copy_from_slice(plant.state());
-                max_state_norm = max_state_norm.max(norm);
+                max_state_norm = max_state_norm.max(size);
                 if plant.failed() {
                     // The failed state ends the trial; the agent learns that its last step led
                     // there (at the failure cost), then the next trial starts.
@@ -311,7 +315,7 @@ impl<'c> Episode<'c> {
                 0.0
             },
             cost,
-            final_state_norm: norm_sq(&last_good).sqrt(),
+            final_state_norm: norm(&last_good),
             max_state_norm,
             eta,
             lr_violations: counters.lr_violations,
@@ -354,7 +358,14 @@ fn check_weights(
             cause: format!("weight norm {w:.3e} exceeds the limit {limit:e}"),
         });
     }
-    *eta = agent.eta();
+    let e = agent.eta();
+    if !e.is_finite() {
+        return Some(Divergence {
+            step: k,
+            cause: "weight variation η is not finite".into(),
+        });
+    }
+    *eta = e;
     None
 }
 
@@ -367,12 +378,12 @@ fn check_state(x: &[f64], k: usize, limit: f64) -> Result<f64, Divergence> {
             cause: "state is not finite".into(),
         });
     }
-    let norm = norm_sq(x).sqrt();
-    if norm > limit {
+    let size = norm(x);
+    if size > limit {
         return Err(Divergence {
             step: k,
-            cause: format!("state norm {norm:.3e} exceeds the limit {limit:e}"),
+            cause: format!("state norm {size:.3e} exceeds the limit {limit:e}"),
         });
     }
-    Ok(norm)
+    Ok(size)
 }

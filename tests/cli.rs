@@ -214,9 +214,11 @@ fn fails(args: &[&str], needle: &str) {
     let o = edhdp(args);
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
-    assert_eq!(
-        err.trim_end().lines().count(),
-        1,
+    // One line; clap's parsing errors keep their usage line and tip (at most a few lines).
+    let lines = err.trim_end().lines().count();
+    let clap = err.contains("\nUsage: ") || err.contains("For more information");
+    assert!(
+        lines == 1 || (clap && lines <= 6),
         "{args:?}: not one line: {err}"
     );
     assert!(
@@ -299,9 +301,35 @@ fn simulate_prints_the_states() {
     assert!(o.status.success());
     let text = String::from_utf8(o.stdout).unwrap();
     let lines: Vec<&str> = text.lines().collect();
-    assert_eq!(lines[0], "theta,theta_dot");
-    assert_eq!(lines[1], "0.1,0");
+    // k, the state, the applied (saturated) control, whether the state is a failure; the
+    // last row, after the last input, has no control.
+    assert_eq!(lines[0], "k,theta,theta_dot,u,failed");
+    assert!(lines[1].starts_with("0,0.1,0,0.9"), "{}", lines[1]);
+    assert!(lines[1].ends_with(",0"));
+    assert!(
+        lines[4].starts_with("3,") && lines[4].ends_with(",,0"),
+        "{}",
+        lines[4]
+    );
     assert_eq!(lines.len(), 5);
+    // --stop-at-failure ends at the first failed state (|θ| > 90°).
+    let push = tmp("push.csv");
+    std::fs::write(&push, "3\n".repeat(500)).unwrap();
+    let o = edhdp(&[
+        "simulate",
+        "--plant",
+        "pendulum",
+        "--x0",
+        "0.1,0",
+        "--inputs",
+        push.to_str().unwrap(),
+        "--stop-at-failure",
+    ]);
+    let text = String::from_utf8(o.stdout).unwrap();
+    let last = text.lines().last().unwrap();
+    assert!(last.ends_with(",,1"), "{last}");
+    assert!(text.lines().count() < 500);
+    assert_eq!(text.lines().filter(|l| l.ends_with(",1")).count(), 1);
     let bad = tmp("bad-inputs.csv");
     std::fs::write(&bad, "1.0\nabc\n").unwrap();
     fails(

@@ -20,7 +20,7 @@ fn weights(seed: u64, range: f64, m: usize) -> Weights {
         n: 1,
         critic_hidden: 6,
         actor_hidden: 6,
-        critic_bias: seed % 2 == 0,
+        critic_bias: seed.is_multiple_of(2),
     };
     Weights::random(&mut rng, dims, range)
 }
@@ -36,7 +36,7 @@ proptest! {
         states in proptest::collection::vec(proptest::collection::vec(-1e3f64..1e3, 3), 1..60),
     ) {
         let w = weights(seed, range, 3);
-        let config = AgentConfig { beta, critic_bias: seed % 2 == 0, ..AgentConfig::default() };
+        let config = AgentConfig { beta, critic_bias: seed.is_multiple_of(2), ..AgentConfig::default() };
         let cost = Cost::diagonal(&[1.0, 0.5, 2.0], &[0.1]);
         let mut agent = Agent::new(&config, &cost, &w, 3, 1).unwrap();
         let mut eta = 0.0;

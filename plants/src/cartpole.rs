@@ -172,6 +172,10 @@ impl CartPole {
 }
 
 impl Plant for CartPole {
+    fn applied(&self, u: &[f64], out: &mut [f64]) {
+        out[0] = self.params.force(u[0]);
+    }
+
     fn name(&self) -> &'static str {
         "cartpole"
     }
@@ -254,6 +258,10 @@ impl CartPoleModel {
 }
 
 impl Plant for CartPoleModel {
+    fn applied(&self, u: &[f64], out: &mut [f64]) {
+        out[0] = self.params.force(u[0]);
+    }
+
     fn name(&self) -> &'static str {
         match self.integrator {
             Integrator::SemiImplicitEuler => "cartpole-analytic",

@@ -108,6 +108,13 @@ pub trait Plant: Send {
     /// Must not allocate: it runs inside the learning loop.
     fn step(&mut self, u: &[f64]);
 
+    /// The control the actuator applies for the command `u`, after saturation, into `out`
+    /// (for listings such as `edhdp simulate`; [`Plant::step`] applies it itself). The command
+    /// itself for a plant without an actuator limit.
+    fn applied(&self, u: &[f64], out: &mut [f64]) {
+        out.copy_from_slice(u);
+    }
+
     /// Whether the current state is a failure that ends a trial (the cart-pole falls).
     /// Plants without failure never fail.
     fn failed(&self) -> bool {

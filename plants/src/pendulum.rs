@@ -117,6 +117,10 @@ impl Pendulum {
 }
 
 impl Plant for Pendulum {
+    fn applied(&self, u: &[f64], out: &mut [f64]) {
+        out[0] = self.params.torque(u[0]);
+    }
+
     fn name(&self) -> &'static str {
         "pendulum"
     }
@@ -197,6 +201,10 @@ impl PendulumModel {
 }
 
 impl Plant for PendulumModel {
+    fn applied(&self, u: &[f64], out: &mut [f64]) {
+        out[0] = self.params.torque(u[0]);
+    }
+
     fn name(&self) -> &'static str {
         match self.integrator {
             Integrator::SemiImplicitEuler => "pendulum-analytic",

@@ -5,13 +5,14 @@ use super::options::RunArgs;
 use super::table::{num, Table};
 use super::{emit, plant};
 use crate::error::Error;
+use crate::output;
 use crate::results::{write_atomic, Cell};
 use crate::runner::run as run_one;
 use crate::sweep::CellSpec;
 use crate::trace::Trace;
 use clap::Args;
 use std::fmt::Write as _;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 /// Arguments of `bench`.
 #[derive(Debug, Args)]
@@ -23,7 +24,7 @@ pub struct BenchArgs {
     /// β >= 0, the scale of the event threshold (eq. 25); 0 is time-driven dHDP.
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     pub beta: f64,
-    /// The results file. [default: results/bench-PLANT-betaBETA.json]
+    /// The results file. [default: a new runs/bench-PLANT-betaBETA[-N].json]
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Write a per-step CSV of the first run (k, state, u, event, V, threshold, weight norms).
@@ -39,21 +40,27 @@ pub struct BenchArgs {
     pub run: RunArgs,
 }
 
-/// The default results file of a bench.
-fn default_out(plant: &str, beta: f64) -> PathBuf {
-    PathBuf::from(format!("results/bench-{plant}-beta{beta}.json"))
-}
-
 pub fn run(args: BenchArgs) -> Result<(), Error> {
     let mut plant = plant(&args.plant)?;
-    let (config, init) = args.run.config(plant.as_ref(), args.beta)?;
-    let out = args
-        .out
-        .clone()
-        .unwrap_or_else(|| default_out(&config.plant, config.agent.beta));
-    super::execute::check_out(&out, args.force)?;
+    // -0 is 0: one β, one spelling.
+    let (config, init) = args.run.config(plant.as_ref(), args.beta + 0.0)?;
+    if args.trace.is_some() && args.trace == args.out {
+        return Err(Error::usage("--trace: the same file as --out"));
+    }
+    // Every output is checked and locked before the work starts.
+    let (out, _lock) = match &args.out {
+        Some(p) => (p.clone(), output::prepare(p, args.force)?),
+        None => output::fresh(
+            Path::new(output::RUNS_DIR),
+            &format!("bench-{}-beta{}", config.plant, config.agent.beta),
+            "json",
+        )?,
+    };
+    let _trace_lock = match &args.trace {
+        Some(p) => Some(output::prepare(p, args.force)?),
+        None => None,
+    };
     if let Some(path) = &args.trace {
-        super::execute::check_out(path, args.force)?;
         // The first run again, observed step by step: runs are deterministic, so it is the
         // run the results file records.
         let mut trace = Trace::new(plant.state_dim(), plant.control_dim(), config.steps);
@@ -77,7 +84,7 @@ pub fn run(args: BenchArgs) -> Result<(), Error> {
         threads: args.threads,
         out: out.clone(),
         resume: false,
-        force: args.force,
+        force: false,
     })?;
     let mut done = summary(&file.cells[0]);
     let _ = writeln!(done, "wrote {}", out.display());
@@ -89,7 +96,7 @@ pub fn run(args: BenchArgs) -> Result<(), Error> {
             config.seed
         );
     }
-    emit(&done);
+    emit(&done)?;
     Ok(())
 }
 

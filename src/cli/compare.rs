@@ -74,7 +74,7 @@ pub fn run(args: CompareArgs) -> Result<u8, Error> {
         let _ = writeln!(s, "head {}: {}", args.head.display(), head.meta.machine());
     }
     report(&mut s, &c, md, args.time_threshold);
-    emit(&s);
+    emit(&s)?;
     Ok(if c.regressed() {
         EXIT_REGRESSION
     } else {

@@ -24,23 +24,13 @@ pub struct Plan {
     pub out: PathBuf,
     /// Reuse the finished cells of an existing `out`.
     pub resume: bool,
-    /// Overwrite an existing `out`.
+    /// With `resume`: discard the cells of `out` that were run with other arguments, instead
+    /// of refusing.
     pub force: bool,
 }
 
 /// Most worker threads a command may ask for.
 pub const MAX_THREADS: usize = 1024;
-
-/// Refuses to overwrite an existing results file unless `force`.
-pub fn check_out(out: &std::path::Path, force: bool) -> Result<(), Error> {
-    if out.exists() && !force {
-        return Err(Error::usage(format!(
-            "{} exists: pass --force to overwrite it",
-            out.display()
-        )));
-    }
-    Ok(())
-}
 
 /// The runs of one cell as they come in, in seed order.
 struct Slot {
@@ -57,16 +47,72 @@ struct Progress {
     checkpoint_error: Option<Error>,
 }
 
-/// Runs `plan` and writes its results file; returns it.
+/// Why the results file `previous` cannot be resumed by `plan` (whose cell `i` runs the seeds
+/// `want[i]`): the first difference, in words; `None` when every cell of the file is one the
+/// plan runs, with the same configuration and seeds.
+fn resume_mismatch(plan: &Plan, previous: &ResultsFile, want: &[Vec<u64>]) -> Option<String> {
+    if previous.kind != plan.kind {
+        return Some(format!(
+            "it is a {} file, this is a {}",
+            previous.kind, plan.kind
+        ));
+    }
+    if previous.shard != plan.shard {
+        let show =
+            |s: Option<Shard>| s.map_or("none".into(), |s| format!("{}/{}", s.index, s.count));
+        return Some(format!(
+            "--shard {} in the file, {} here",
+            show(previous.shard),
+            show(plan.shard)
+        ));
+    }
+    for cell in &previous.cells {
+        let key = cell.key();
+        let Some(i) = plan
+            .cells
+            .iter()
+            .position(|c| c.config.plant == key.plant && c.config.agent.beta == key.beta)
+        else {
+            return Some(format!(
+                "the file has cell {key}, which is not asked for here"
+            ));
+        };
+        let spec = &plan.cells[i].config;
+        if &cell.config != spec {
+            let mut diffs = Vec::new();
+            crate::compare::config_diff(
+                &serde_json::to_value(&cell.config).unwrap_or_default(),
+                &serde_json::to_value(spec).unwrap_or_default(),
+                "config",
+                &mut diffs,
+            );
+            return Some(match diffs.first() {
+                Some((what, file, here)) => {
+                    format!("cell {key}: {what} is {file} in the file, {here} here")
+                }
+                None => format!("cell {key} has another configuration"),
+            });
+        }
+        let seeds: Vec<u64> = cell.runs.iter().map(|r| r.seed).collect();
+        if seeds != want[i] {
+            return Some(format!(
+                "cell {key}: the file has {} of its {} seeds",
+                seeds.len(),
+                want[i].len()
+            ));
+        }
+    }
+    None
+}
+
+/// Runs `plan` and writes its results file; returns it. The caller holds the lock of
+/// `plan.out` ([`crate::output::prepare`]).
 pub fn execute(plan: Plan) -> Result<ResultsFile, Error> {
     if plan.threads > MAX_THREADS {
         return Err(Error::usage(format!(
             "--threads: at most {MAX_THREADS}, got {}",
             plan.threads
         )));
-    }
-    if !plan.resume {
-        check_out(&plan.out, plan.force)?;
     }
     let threads = if plan.threads == 0 {
         std::thread::available_parallelism().map_or(1, usize::from)
@@ -95,20 +141,37 @@ pub fn execute(plan: Plan) -> Result<ResultsFile, Error> {
     for job in &all_jobs {
         slots[job.cell].expected.push(job.seed_index);
     }
-    if plan.resume && plan.out.exists() {
+    if plan.resume && crate::output::kind(&plan.out) == crate::output::Kind::Regular {
         let previous = results::read(&plan.out)?;
+        let want: Vec<Vec<u64>> = slots
+            .iter()
+            .zip(&plan.cells)
+            .map(|(slot, c)| {
+                slot.expected
+                    .iter()
+                    .map(|s| c.config.seed + *s as u64)
+                    .collect()
+            })
+            .collect();
+        if let Some(why) = resume_mismatch(&plan, &previous, &want) {
+            if !plan.force {
+                return Err(Error::input(
+                    &plan.out,
+                    format!(
+                        "--resume: the file was made with other arguments ({why}); rerun with \
+                         the same arguments, or add --force to discard its cells that differ"
+                    ),
+                ));
+            }
+        }
         for (i, slot) in slots.iter_mut().enumerate() {
             let spec = &plan.cells[i].config;
-            let want: Vec<u64> = slot
-                .expected
-                .iter()
-                .map(|s| spec.seed + *s as u64)
-                .collect();
             slot.reused = previous
                 .cells
                 .iter()
                 .find(|c| {
-                    &c.config == spec && c.runs.iter().map(|r| r.seed).collect::<Vec<_>>() == want
+                    &c.config == spec
+                        && c.runs.iter().map(|r| r.seed).collect::<Vec<_>>() == want[i]
                 })
                 .cloned();
         }

@@ -20,8 +20,8 @@ pub enum Format {
 pub struct ExportArgs {
     /// A results file of `bench`, `sweep` or `merge`.
     pub file: PathBuf,
-    /// The format.
-    #[arg(long = "export", value_enum)]
+    /// The format (`--export` is an older spelling of this option).
+    #[arg(long, visible_alias = "export", value_enum)]
     pub format: Format,
     /// Write here instead of stdout.
     #[arg(long)]
@@ -39,13 +39,13 @@ pub fn run(args: ExportArgs) -> Result<(), Error> {
     };
     match &args.out {
         Some(path) => {
-            super::execute::check_out(path, args.force)?;
+            let _lock = crate::output::prepare(path, args.force)?;
             results::write_json(path, &value)
         }
         None => {
             let mut text = serde_json::to_string_pretty(&value).unwrap_or_default();
             text.push('\n');
-            emit(&text);
+            emit(&text)?;
             Ok(())
         }
     }

@@ -22,7 +22,6 @@ pub struct MergeArgs {
 }
 
 pub fn run(args: MergeArgs) -> Result<(), Error> {
-    super::execute::check_out(&args.out, args.force)?;
     let files = args
         .files
         .iter()
@@ -30,12 +29,13 @@ pub fn run(args: MergeArgs) -> Result<(), Error> {
         .collect::<Result<Vec<_>, Error>>()?;
     let threads = files.iter().map(|(_, f)| f.meta.threads).max().unwrap_or(1);
     let merged = crate::merge::merge(&files, Meta::now(threads)).map_err(Error::usage)?;
+    let _lock = crate::output::prepare(&args.out, args.force)?;
     results::write_json(&args.out, &merged)?;
     let mut text = super::sweep::table(&merged);
     if !merged.complete {
         text.push_str("note: some cells lack seeds (a shard is missing?)\n");
     }
     text.push_str(&format!("wrote {}\n", args.out.display()));
-    emit(&text);
+    emit(&text)?;
     Ok(())
 }

@@ -58,28 +58,33 @@ where
         Ok(cli) => cli,
         Err(e) => {
             use clap::error::ErrorKind;
-            if matches!(
-                e.kind(),
-                ErrorKind::DisplayHelp
-                    | ErrorKind::DisplayVersion
-                    | ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand
-            ) {
-                let _ = e.print();
-                return ExitCode::from(
-                    if e.kind() == ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand {
-                        EXIT_USAGE
-                    } else {
-                        EXIT_OK
-                    },
-                );
+            if matches!(e.kind(), ErrorKind::DisplayHelp | ErrorKind::DisplayVersion) {
+                // Help and version go to stdout, which may be unwritable (`> /dev/full`).
+                return match e.print() {
+                    Ok(()) => ExitCode::from(EXIT_OK),
+                    Err(err) => {
+                        eprintln!("error: {}", Error::io(std::path::Path::new(STDOUT), err));
+                        ExitCode::from(crate::error::EXIT_FAILURE)
+                    }
+                };
             }
-            // clap's message is several lines; its first names the argument and the problem.
+            if e.kind() == ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand {
+                // `edhdp` alone: the help, on stderr.
+                let _ = e.print();
+                return ExitCode::from(EXIT_USAGE);
+            }
+            // clap's whole message (the error, the usage line, a tip or the possible values),
+            // without its blank lines.
             let text = e.render().to_string();
-            let line = text
-                .lines()
-                .find(|l| !l.trim().is_empty())
-                .unwrap_or("invalid arguments");
-            eprintln!("{}", line.trim());
+            let mut short = String::new();
+            for line in text.lines().filter(|l| !l.trim().is_empty()) {
+                short.push_str(line.trim_end());
+                short.push('\n');
+            }
+            if short.is_empty() {
+                short.push_str("error: invalid arguments\n");
+            }
+            eprint!("{short}");
             return ExitCode::from(EXIT_USAGE);
         }
     };
@@ -107,12 +112,21 @@ fn run(cli: Cli) -> Result<u8, Error> {
     }
 }
 
+/// How errors name the standard output.
+const STDOUT: &str = "standard output";
+
 /// Writes `text` to stdout. A closed pipe (`edhdp … | head`) is not an error: the reader has
-/// what it wanted, and the results file is written regardless.
-fn emit(text: &str) {
+/// what it wanted, and the results file is written regardless. Any other failure (`> /dev/full`)
+/// is an output that could not be written (exit 1).
+fn emit(text: &str) -> Result<(), Error> {
     use std::io::Write;
     let mut out = std::io::stdout().lock();
-    let _ = out.write_all(text.as_bytes()).and_then(|()| out.flush());
+    match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
+        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => {
+            Err(Error::io(std::path::Path::new(STDOUT), e))
+        }
+        _ => Ok(()),
+    }
 }
 
 /// A comma-separated list of numbers, for `--x0`, `--q`, `--r`.

@@ -90,7 +90,7 @@ pub struct RunArgs {
     /// Actor cycles stop once ½V² < T_a. [default: 0]
     #[arg(long, allow_negative_numbers = true)]
     pub actor_tolerance: Option<f64>,
-    /// A run diverges when ‖x‖ or a weight norm exceeds this. [default: 1e6]
+    /// A run diverges when ‖x‖ or a weight norm exceeds this (a finite number > 0). [default: 1e6]
     #[arg(long, allow_negative_numbers = true)]
     pub divergence_limit: Option<f64>,
 }
@@ -159,6 +159,16 @@ impl RunArgs {
                 let w = read_weights(path, m, n)?;
                 let dims = w.check(m, n).map_err(|e| Error::input(path, e))?;
                 let (nhc, nha) = (dims.critic_hidden, dims.actor_hidden);
+                if let Some(asked) = self.critic_bias.filter(|b| *b != dims.critic_bias) {
+                    return Err(Error::input(
+                        path,
+                        format!(
+                            "--critic-bias {asked}, but the critic of these weights has {} bias \
+                             column",
+                            if dims.critic_bias { "a" } else { "no" }
+                        ),
+                    ));
+                }
                 c.agent.critic_bias = dims.critic_bias;
                 for (flag, given, have) in [
                     ("--critic-hidden", self.critic_hidden, nhc),
@@ -176,13 +186,59 @@ impl RunArgs {
                 }
                 c.agent.critic_hidden = nhc;
                 c.agent.actor_hidden = nha;
+                if let Err(e) = c.agent.check() {
+                    if e.starts_with("critic_hidden") || e.starts_with("actor_hidden") {
+                        return Err(Error::input(path, format!("its weights: {e}")));
+                    }
+                }
                 c.init_file = Some(path.display().to_string());
                 Some(w)
             }
         };
-        c.check(plant).map_err(Error::usage)?;
+        c.check(plant).map_err(|e| Error::usage(with_flag(&e)))?;
         Ok((c, init))
     }
+}
+
+/// The flag that sets each configuration field [`Config::check`] names.
+const FLAGS: &[(&str, &str)] = &[
+    ("beta", "--beta"),
+    ("init_range", "--init-range"),
+    ("l_c", "--l-c"),
+    ("l_a", "--l-a"),
+    ("alpha", "--alpha"),
+    ("critic_tolerance", "--critic-tolerance"),
+    ("actor_tolerance", "--actor-tolerance"),
+    ("rate_schedule.decrement", "--rate-decrement"),
+    ("rate_schedule.floor", "--rate-floor"),
+    ("rate_schedule.every", "--rate-every"),
+    ("critic_hidden", "--critic-hidden"),
+    ("actor_hidden", "--actor-hidden"),
+    ("critic_cycles", "--critic-cycles"),
+    ("actor_cycles", "--actor-cycles"),
+    ("steps", "--steps"),
+    ("max_trials", "--max-trials"),
+    ("failure_cost", "--failure-cost"),
+    ("seeds", "--seeds"),
+    ("seed", "--seed"),
+    ("q", "--q"),
+    ("r", "--r"),
+    ("x0", "--x0"),
+    ("input_scale", "--input-scale"),
+    ("noise", "--noise"),
+    ("divergence_limit", "--divergence-limit"),
+];
+
+/// A message of [`Config::check`], which starts with a field's name, led by the flag that
+/// sets the field: `--l-c: l_c must be …`.
+fn with_flag(msg: &str) -> String {
+    FLAGS
+        .iter()
+        .find(|(field, _)| {
+            msg.strip_prefix(field)
+                .is_some_and(|rest| rest.starts_with(' '))
+        })
+        .map_or_else(|| msg.to_string(), |(_, flag)| format!("{flag}: {msg}"))
 }
 
 fn set<T>(field: &mut T, value: Option<T>) {

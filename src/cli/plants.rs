@@ -24,6 +24,6 @@ pub fn run() -> Result<(), Error> {
             let _ = writeln!(s, "  {:<20} {}{unit}", param.name, param.value);
         }
     }
-    super::emit(&s);
+    super::emit(&s)?;
     Ok(())
 }

@@ -25,10 +25,12 @@ pub fn run(args: PlotArgs) -> Result<(), Error> {
         None => args
             .file
             .parent()
+            .filter(|p| !p.as_os_str().is_empty())
             .map(PathBuf::from)
             .unwrap_or_else(|| PathBuf::from(".")),
     };
-    std::fs::create_dir_all(&dir).map_err(|e| Error::io(&dir, e))?;
+    // The folder is made, checked and locked before any drawing.
+    let _lock = crate::output::prepare_dir(&dir)?;
     let stem = args
         .file
         .file_stem()
@@ -61,14 +63,11 @@ pub fn run(args: PlotArgs) -> Result<(), Error> {
                 .collect(),
         };
         let path = dir.join(format!("{stem}-{plant}-events.svg"));
-        crate::plot::events(
-            &fig,
-            &path,
-            &format!("{plant}: learning events versus β ({stem})"),
-        )
-        .map_err(|e| Error::input(&path, format!("cannot draw: {e}")))?;
+        let svg = crate::plot::events(&fig, &format!("{plant}: learning events versus β ({stem})"))
+            .map_err(|e| Error::input(&path, format!("cannot draw: {e}")))?;
+        crate::results::write_atomic(&path, svg.as_bytes())?;
         report.push_str(&format!("wrote {}\n", path.display()));
     }
-    emit(&report);
+    emit(&report)?;
     Ok(())
 }

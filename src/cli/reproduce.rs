@@ -13,7 +13,8 @@ use crate::noise::NoiseSpec;
 use crate::plot;
 use crate::results::write_json;
 use clap::Args;
-use std::fmt::Write as _;
+use indicatif::{ProgressBar, ProgressStyle};
+use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 
 /// Arguments of `reproduce`.
@@ -57,19 +58,68 @@ fn save<T: serde::Serialize>(dir: &Path, name: &str, value: &T) -> Result<PathBu
     Ok(path)
 }
 
+/// Progress: a bar on stderr when it is a terminal (one step per figure, or per noise
+/// condition of Table II), and a line on stdout as each file is written.
+struct Report {
+    bar: ProgressBar,
+}
+
+impl Report {
+    fn new(stages: u64) -> Self {
+        let bar = if std::io::stderr().is_terminal() {
+            ProgressBar::new(stages)
+        } else {
+            ProgressBar::hidden()
+        };
+        bar.set_style(
+            ProgressStyle::with_template("{bar:30} {pos}/{len} {msg}, {elapsed} elapsed")
+                .unwrap_or_else(|_| ProgressStyle::default_bar()),
+        );
+        bar.enable_steady_tick(std::time::Duration::from_millis(500));
+        Self { bar }
+    }
+
+    /// Starts the stage `what`.
+    fn stage(&self, what: String) {
+        self.bar.set_message(what);
+    }
+
+    /// Says `line` on stdout, and ends the stage.
+    fn line(&self, line: String) -> Result<(), Error> {
+        self.bar.inc(1);
+        self.say(line)
+    }
+
+    /// Says `line` on stdout.
+    fn say(&self, line: String) -> Result<(), Error> {
+        self.bar.suspend(|| emit(&format!("{line}\n")))
+    }
+
+    /// Ends a stage that writes nothing.
+    fn step(&self) {
+        self.bar.inc(1);
+    }
+}
+
+impl Drop for Report {
+    fn drop(&mut self) {
+        self.bar.finish_and_clear();
+    }
+}
+
 /// Writes `dir/name.json` and, with `draw`, `dir/name.svg`, and says so in `report`.
 fn figure<T: serde::Serialize>(
     dir: &Path,
     name: &str,
     value: &T,
-    draw: impl FnOnce(&Path) -> Result<(), String>,
-    report: &mut String,
+    draw: impl FnOnce() -> Result<String, String>,
+    report: &Report,
 ) -> Result<(), Error> {
-    let json = save(dir, name, value)?;
     let svg = dir.join(format!("{name}.svg"));
-    draw(&svg).map_err(|e| Error::input(&svg, format!("cannot draw: {e}")))?;
-    let _ = writeln!(report, "wrote {} and {}", json.display(), svg.display());
-    Ok(())
+    let text = draw().map_err(|e| Error::input(&svg, format!("cannot draw: {e}")))?;
+    let json = save(dir, name, value)?;
+    crate::results::write_atomic(&svg, text.as_bytes())?;
+    report.line(format!("wrote {} and {}", json.display(), svg.display()))
 }
 
 fn noise(specs: &[&str]) -> Vec<NoiseSpec> {
@@ -85,25 +135,42 @@ pub fn run(args: ReproduceArgs) -> Result<(), Error> {
             "--seeds and --physics-seeds must be at least 1",
         ));
     }
-    let mut report = String::new();
-    for name in args.plants.split(',').map(str::trim) {
-        let dir = args.out_dir.join(name);
-        std::fs::create_dir_all(&dir).map_err(|e| Error::io(&dir, e))?;
-        match name {
-            "linear" => linear(&dir, args.seeds, &mut report)?,
-            "cartpole" | "pendulum" => physics(name, &dir, args.physics_seeds, &mut report)?,
+    let plants: Vec<&str> = args.plants.split(',').map(str::trim).collect();
+    let mut stages = 0;
+    for (i, name) in plants.iter().enumerate() {
+        stages += match *name {
+            "linear" => 4,
+            "cartpole" => 3 + 7,
+            "pendulum" => 3,
             other => {
                 return Err(Error::usage(format!(
                     "--plants: '{other}' is not one of linear, cartpole, pendulum"
                 )))
             }
+        };
+        if plants[..i].contains(name) {
+            return Err(Error::usage(format!("--plants: {name} is given twice")));
         }
     }
-    emit(&report);
+    // Every folder is made, checked and locked before the work starts.
+    let _lock = crate::output::prepare_dir(&args.out_dir)?;
+    let mut dirs = Vec::new();
+    for name in &plants {
+        let dir = args.out_dir.join(name);
+        let _ = crate::output::prepare_dir(&dir)?;
+        dirs.push(dir);
+    }
+    let report = Report::new(stages);
+    for (name, dir) in plants.iter().zip(&dirs) {
+        match *name {
+            "linear" => linear(dir, args.seeds, &report)?,
+            _ => physics(name, dir, args.physics_seeds, &report)?,
+        }
+    }
     Ok(())
 }
 
-fn linear(dir: &Path, seeds: usize, report: &mut String) -> Result<(), Error> {
+fn linear(dir: &Path, seeds: usize, report: &Report) -> Result<(), Error> {
     let p = super::plant("linear")?;
     let base = Config::for_plant(p.as_ref());
     let setting = |s: &str| {
@@ -111,6 +178,7 @@ fn linear(dir: &Path, seeds: usize, report: &mut String) -> Result<(), Error> {
     };
 
     // Fig. 2: state trajectories.
+    report.stage("linear: Fig. 2".into());
     let mut c = base.clone();
     c.steps = 600;
     let runs = record_runs(&c, CURVE_BETAS, seeds, &|_, _| None).map_err(fail)?;
@@ -129,10 +197,9 @@ fn linear(dir: &Path, seeds: usize, report: &mut String) -> Result<(), Error> {
         dir,
         "fig2",
         &fig,
-        |p| {
+        || {
             plot::curves(
                 &fig,
-                p,
                 "Fig. 2, linear plant: state trajectories",
                 &["x1", "x2"],
                 None,
@@ -143,6 +210,7 @@ fn linear(dir: &Path, seeds: usize, report: &mut String) -> Result<(), Error> {
     )?;
 
     // Fig. 3: events versus β.
+    report.stage("linear: Fig. 3".into());
     let mut c = base.clone();
     c.steps = 1000;
     let runs = plain_runs(&c, LINEAR_GRID, seeds).map_err(fail)?;
@@ -161,7 +229,7 @@ fn linear(dir: &Path, seeds: usize, report: &mut String) -> Result<(), Error> {
         dir,
         "fig3",
         &fig,
-        |p| plot::events(&fig, p, "Fig. 3, linear plant: learning events versus β"),
+        || plot::events(&fig, "Fig. 3, linear plant: learning events versus β"),
         report,
     )?;
 
@@ -178,6 +246,7 @@ fn linear(dir: &Path, seeds: usize, report: &mut String) -> Result<(), Error> {
             "a tenth of the paper's noise, N(0.01, 0.1²)",
         ),
     ] {
+        report.stage(format!("linear: {name}"));
         let mut c = base.clone();
         c.steps = 500;
         c.agent.time_driven_steps = 100;
@@ -201,14 +270,14 @@ fn linear(dir: &Path, seeds: usize, report: &mut String) -> Result<(), Error> {
             dir,
             name,
             &fig,
-            |p| plot::curves(&fig, p, &title, &["η (eq. 39)"], None, true),
+            || plot::curves(&fig, &title, &["η (eq. 39)"], None, true),
             report,
         )?;
     }
     Ok(())
 }
 
-fn physics(name: &str, dir: &Path, seeds: usize, report: &mut String) -> Result<(), Error> {
+fn physics(name: &str, dir: &Path, seeds: usize, report: &Report) -> Result<(), Error> {
     let p = super::plant(name)?;
     let base = Config::for_plant(p.as_ref());
     let m = p.state_dim();
@@ -220,6 +289,7 @@ fn physics(name: &str, dir: &Path, seeds: usize, report: &mut String) -> Result<
     let setting = |s: &str| format!("{name}, the physics protocol (README), {seeds} seeds; {s}");
 
     // Fig. 3: events and success versus β, learning from scratch.
+    report.stage(format!("{name}: Fig. 3"));
     let runs = plain_runs(&base, PHYSICS_GRID, seeds).map_err(fail)?;
     let fig = EventsFigure {
         figure: "fig3".into(),
@@ -236,13 +306,7 @@ fn physics(name: &str, dir: &Path, seeds: usize, report: &mut String) -> Result<
         dir,
         "fig3",
         &fig,
-        |p| {
-            plot::events(
-                &fig,
-                p,
-                &format!("Fig. 3, {name}: learning events versus β"),
-            )
-        },
+        || plot::events(&fig, &format!("Fig. 3, {name}: learning events versus β")),
         report,
     )?;
 
@@ -256,6 +320,7 @@ fn physics(name: &str, dir: &Path, seeds: usize, report: &mut String) -> Result<
     };
 
     // Fig. 2: the learned controller's response from x0, still learning at its β.
+    report.stage(format!("{name}: Fig. 2"));
     let curve_betas = &CURVE_BETAS[..4];
     let mut c = base.clone();
     c.steps = 250;
@@ -289,10 +354,9 @@ fn physics(name: &str, dir: &Path, seeds: usize, report: &mut String) -> Result<
         dir,
         "fig2",
         &fig,
-        |p| {
+        || {
             plot::curves(
                 &fig,
-                p,
                 &format!("Fig. 2, {name}: response of the learned controller"),
                 &labels,
                 dt,
@@ -303,6 +367,7 @@ fn physics(name: &str, dir: &Path, seeds: usize, report: &mut String) -> Result<
     )?;
 
     // Fig. 4: drift under process noise, from the weights learned time-driven.
+    report.stage(format!("{name}: Fig. 4"));
     let scale = base.input_scale.clone().unwrap_or_else(|| vec![1.0; m + 1]);
     let specs: Vec<String> = (0..m)
         .map(|i| format!("process.{i}:gauss:0,{}@100..300", 0.02 * scale[i]))
@@ -326,20 +391,18 @@ fn physics(name: &str, dir: &Path, seeds: usize, report: &mut String) -> Result<
     for (b, r) in DRIFT_BETAS.iter().zip(&rec) {
         let events: u64 = r.iter().map(|x| x.outcome.metrics.events).sum();
         let steps: usize = r.iter().map(|x| x.outcome.metrics.steps).sum();
-        let _ = writeln!(
-            report,
+        report.say(format!(
             "{name} fig4 beta {b}: {:.3} events per step",
             events as f64 / steps as f64
-        );
+        ))?;
     }
     figure(
         dir,
         "fig4",
         &fig,
-        |p| {
+        || {
             plot::curves(
                 &fig,
-                p,
                 &format!("Fig. 4, {name}: weight variation η(k) under process noise"),
                 &["η (eq. 39)"],
                 None,
@@ -355,7 +418,7 @@ fn physics(name: &str, dir: &Path, seeds: usize, report: &mut String) -> Result<
     Ok(())
 }
 
-fn table2(dir: &Path, base: &Config, seeds: usize, report: &mut String) -> Result<(), Error> {
+fn table2(dir: &Path, base: &Config, seeds: usize, report: &Report) -> Result<(), Error> {
     let conditions: [(&str, Vec<&str>); 7] = [
         ("none", vec![]),
         (
@@ -384,11 +447,13 @@ fn table2(dir: &Path, base: &Config, seeds: usize, report: &mut String) -> Resul
         ),
     ];
     let mut rows = Vec::new();
-    for (condition, specs) in &conditions {
+    for (i, (condition, specs)) in conditions.iter().enumerate() {
+        report.stage(format!("cartpole: Table II, noise {} of 7", i + 1));
         let mut c = base.clone();
         c.noise = noise(specs);
         let runs = plain_runs(&c, TABLE_BETAS, seeds).map_err(fail)?;
         rows.push(table_row(condition, &c.noise, TABLE_BETAS, &runs));
+        report.step();
     }
     let table = Table {
         table: "table2".into(),
@@ -402,6 +467,6 @@ fn table2(dir: &Path, base: &Config, seeds: usize, report: &mut String) -> Resul
     let j = save(dir, "table2", &table)?;
     let md = dir.join("table2.md");
     crate::results::write_atomic(&md, table.markdown().as_bytes())?;
-    let _ = writeln!(report, "wrote {} and {}", j.display(), md.display());
+    report.say(format!("wrote {} and {}", j.display(), md.display()))?;
     Ok(())
 }

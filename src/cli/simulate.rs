@@ -1,9 +1,9 @@
-//! `edhdp simulate`: an open-loop input sequence through a plant, the states as CSV.
+//! `edhdp simulate`: an open-loop input sequence through a plant, streamed line by line as CSV.
 
-use super::{emit, parse_list, plant};
+use super::{parse_list, plant, STDOUT};
 use crate::error::Error;
 use clap::Args;
-use std::fmt::Write as _;
+use std::io::{BufRead, BufReader, BufWriter, Read, Write};
 use std::path::{Path, PathBuf};
 
 /// Arguments of `simulate`.
@@ -16,60 +16,161 @@ pub struct SimulateArgs {
     #[arg(long, allow_hyphen_values = true)]
     pub x0: Option<String>,
     /// Controls, one step per line (comma-separated if the plant has several inputs); blank
-    /// lines and lines starting with # are skipped.
+    /// lines and lines starting with # are skipped; `-` reads standard input.
     #[arg(long)]
     pub inputs: PathBuf,
+    /// Stop at the first failed state (the cart-pole past 12° or 2.4 m, the pendulum past 90°).
+    #[arg(long)]
+    pub stop_at_failure: bool,
 }
 
-/// Reads the controls of an inputs file: one row of `n` numbers per step.
-fn read_inputs(path: &Path, n: usize) -> Result<Vec<Vec<f64>>, Error> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| Error::input(path, format!("cannot read: {e}")))?;
-    let mut rows = Vec::new();
-    for (i, line) in text.lines().enumerate() {
-        let line = line.trim();
-        if line.is_empty() || line.starts_with('#') {
-            continue;
-        }
-        let row = parse_list("inputs", line)
-            .map_err(|e| Error::input(path, format!("line {}: {e}", i + 1)))?;
-        if row.len() != n {
-            return Err(Error::input(
-                path,
-                format!("line {}: {} values, the plant takes {n}", i + 1, row.len()),
-            ));
-        }
-        rows.push(row);
+/// Where the CSV goes; a closed pipe ends the simulation quietly.
+struct Csv<W: Write> {
+    out: W,
+    closed: bool,
+}
+
+impl<W: Write> Csv<W> {
+    /// Writes one row: `k`, the state, the applied control (empty after the last input), and
+    /// whether the state is a failure.
+    fn row(
+        &mut self,
+        k: usize,
+        x: &[f64],
+        u: Option<&[f64]>,
+        n: usize,
+        failed: bool,
+    ) -> Result<(), Error> {
+        let result = (|| {
+            write!(self.out, "{k}")?;
+            for v in x {
+                write!(self.out, ",{v}")?;
+            }
+            match u {
+                Some(u) => {
+                    for v in u {
+                        write!(self.out, ",{v}")?;
+                    }
+                }
+                None => {
+                    for _ in 0..n {
+                        write!(self.out, ",")?;
+                    }
+                }
+            }
+            writeln!(self.out, ",{}", u8::from(failed))
+        })();
+        self.check(result)
     }
-    Ok(rows)
+
+    fn check(&mut self, result: std::io::Result<()>) -> Result<(), Error> {
+        match result {
+            Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => {
+                self.closed = true;
+                Ok(())
+            }
+            Err(e) => Err(Error::io(Path::new(STDOUT), e)),
+            Ok(()) => Ok(()),
+        }
+    }
 }
 
 pub fn run(args: SimulateArgs) -> Result<(), Error> {
     let mut p = plant(&args.plant)?;
+    let (m, n) = (p.state_dim(), p.control_dim());
     let x0 = match &args.x0 {
         Some(s) => parse_list("--x0", s)?,
         None => p.default_x0(),
     };
     p.reset(&x0)
         .map_err(|e| Error::usage(format!("--x0: {e} (plant {})", p.name())))?;
-    let inputs = read_inputs(&args.inputs, p.control_dim())?;
-    let mut out = p.state_names().join(",");
-    out.push('\n');
-    let row = |out: &mut String, x: &[f64]| {
-        let cells: Vec<String> = x.iter().map(|v| v.to_string()).collect();
-        let _ = writeln!(out, "{}", cells.join(","));
+    let path = &args.inputs;
+    let source: Box<dyn Read> = if path.as_os_str() == "-" {
+        Box::new(std::io::stdin())
+    } else {
+        Box::new(
+            std::fs::File::open(path)
+                .map_err(|e| Error::input(path, format!("cannot read: {e}")))?,
+        )
     };
-    row(&mut out, p.state());
-    for (k, u) in inputs.iter().enumerate() {
-        p.step(u);
+    let mut lines = BufReader::new(source);
+    let mut csv = Csv {
+        out: BufWriter::new(std::io::stdout().lock()),
+        closed: false,
+    };
+    let mut header = String::from("k");
+    for s in p.state_names() {
+        header.push(',');
+        header.push_str(s);
+    }
+    for i in 0..n {
+        header.push_str(&if n == 1 {
+            ",u".into()
+        } else {
+            format!(",u{}", i + 1)
+        });
+    }
+    header.push_str(",failed\n");
+    let r = csv.out.write_all(header.as_bytes());
+    csv.check(r)?;
+
+    let (mut line, mut number, mut k) = (String::new(), 0usize, 0usize);
+    let mut u = vec![0.0; n];
+    let mut applied = vec![0.0; n];
+    let mut state = vec![0.0; m];
+    state.copy_from_slice(p.state());
+    loop {
+        if csv.closed {
+            return Ok(());
+        }
+        if args.stop_at_failure && p.failed() {
+            break;
+        }
+        // The next control, or the end of the inputs.
+        let next = loop {
+            line.clear();
+            number += 1;
+            let read = lines
+                .read_line(&mut line)
+                .map_err(|e| Error::input(path, format!("line {number}: cannot read: {e}")))?;
+            if read == 0 {
+                break false;
+            }
+            let text = line.trim();
+            if text.is_empty() || text.starts_with('#') {
+                continue;
+            }
+            let row = parse_list("inputs", text)
+                .map_err(|e| Error::input(path, format!("line {number}: {e}")))?;
+            if row.len() != n {
+                return Err(Error::input(
+                    path,
+                    format!("line {number}: {} values, the plant takes {n}", row.len()),
+                ));
+            }
+            u.copy_from_slice(&row);
+            break true;
+        };
+        if !next {
+            break;
+        }
+        p.applied(&u, &mut applied);
+        csv.row(k, &state, Some(&applied), n, p.failed())?;
+        p.step(&u);
+        k += 1;
         if p.state().iter().any(|v| !v.is_finite()) {
+            let _ = csv.out.flush();
             return Err(Error::input(
-                &args.inputs,
-                format!("the state is not finite after step {k}"),
+                path,
+                format!(
+                    "line {number}: the state is not finite after step {}",
+                    k - 1
+                ),
             ));
         }
-        row(&mut out, p.state());
+        state.copy_from_slice(p.state());
     }
-    emit(&out);
-    Ok(())
+    csv.row(k, &state, None, n, p.failed())?;
+    let r = csv.out.flush();
+    csv.check(r)
 }

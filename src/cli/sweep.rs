@@ -5,10 +5,11 @@ use super::options::RunArgs;
 use super::table::{num, Table};
 use super::{emit, parse_list, plant};
 use crate::error::Error;
+use crate::output;
 use crate::results::{Cell, ResultsFile, Shard};
 use crate::sweep::CellSpec;
 use clap::Args;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 /// The plants `--plant all` stands for.
 pub const ALL_PLANTS: &[&str] = &["linear", "cartpole", "pendulum"];
@@ -26,7 +27,7 @@ pub struct SweepArgs {
         allow_hyphen_values = true
     )]
     pub betas: String,
-    /// The results file. [default: results/sweep.json]
+    /// The results file. [default: a new runs/sweep[-N].json; with --resume, the newest]
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Worker threads; 0 is one per core. Results do not depend on it.
@@ -37,31 +38,54 @@ pub struct SweepArgs {
     #[arg(long, value_parser = clap::value_parser!(Shard))]
     pub shard: Option<Shard>,
     /// Reuse the cells of an existing results file at --out that were run with the same
-    /// configuration (e.g. after the sweep was killed).
+    /// configuration (e.g. after the sweep was killed); refuses a file made with other
+    /// arguments, saying what differs.
     #[arg(long)]
     pub resume: bool,
-    /// Overwrite the results file if it exists (without --resume).
+    /// Overwrite the results file if it exists; with --resume, discard its cells that were run
+    /// with other arguments instead of refusing.
     #[arg(long)]
     pub force: bool,
     #[command(flatten)]
     pub run: RunArgs,
 }
 
-/// The plant names of `--plant`.
+/// The plant names of `--plant`, each once.
 pub fn plant_list(s: &str) -> Result<Vec<String>, Error> {
     if s == "all" {
         return Ok(ALL_PLANTS.iter().map(|p| p.to_string()).collect());
     }
     let names: Vec<String> = s.split(',').map(|p| p.trim().to_string()).collect();
-    for n in &names {
+    for (i, n) in names.iter().enumerate() {
         plant(n)?;
+        if names[..i].contains(n) {
+            return Err(Error::usage(format!(
+                "--plant: {n} is given twice (a sweep runs each cell once)"
+            )));
+        }
     }
     Ok(names)
 }
 
+/// The β values of `--betas`, each once (`0` and `-0` are one β, written `0`).
+pub fn beta_list(s: &str) -> Result<Vec<f64>, Error> {
+    let betas: Vec<f64> = parse_list("--betas", s)?
+        .into_iter()
+        .map(|b| b + 0.0)
+        .collect();
+    for (i, b) in betas.iter().enumerate() {
+        if betas[..i].contains(b) {
+            return Err(Error::usage(format!(
+                "--betas: {b} is given twice (a sweep runs each cell once)"
+            )));
+        }
+    }
+    Ok(betas)
+}
+
 pub fn run(args: SweepArgs) -> Result<(), Error> {
     let plants = plant_list(&args.plant)?;
-    let betas = parse_list("--betas", &args.betas)?;
+    let betas = beta_list(&args.betas)?;
     let mut cells = Vec::new();
     for name in &plants {
         let p = plant(name)?;
@@ -73,10 +97,17 @@ pub fn run(args: SweepArgs) -> Result<(), Error> {
             cells.push(CellSpec { config, init });
         }
     }
-    let out = args
-        .out
-        .clone()
-        .unwrap_or_else(|| PathBuf::from("results/sweep.json"));
+    // The output is checked and locked before the work starts.
+    let runs = Path::new(output::RUNS_DIR);
+    let (out, _lock) = match (&args.out, args.resume) {
+        (Some(p), _) => (p.clone(), output::prepare(p, args.force || args.resume)?),
+        (None, true) => {
+            let p = output::newest(runs, "sweep", "json");
+            let lock = output::prepare(&p, true)?;
+            (p, lock)
+        }
+        (None, false) => output::fresh(runs, "sweep", "json")?,
+    };
     let file = execute(Plan {
         kind: "sweep",
         cells,
@@ -88,7 +119,7 @@ pub fn run(args: SweepArgs) -> Result<(), Error> {
     })?;
     let mut text = table(&file);
     text.push_str(&format!("wrote {}\n", out.display()));
-    emit(&text);
+    emit(&text)?;
     Ok(())
 }
 

@@ -2,13 +2,25 @@
 #![allow(dead_code)]
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::{Command, Output, Stdio};
 
 /// Runs the program with `args`, without a backtrace on stderr.
 pub fn edhdp(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_edhdp"))
         .args(args)
         .env_remove("RUST_BACKTRACE")
+        .output()
+        .expect("the binary runs")
+}
+
+/// Runs the program with `args`, `stdin` and `stdout` given; stderr is captured.
+pub fn edhdp_with(args: &[&str], stdin: Stdio, stdout: Stdio) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_edhdp"))
+        .args(args)
+        .env_remove("RUST_BACKTRACE")
+        .stdin(stdin)
+        .stdout(stdout)
+        .stderr(Stdio::piped())
         .output()
         .expect("the binary runs")
 }
