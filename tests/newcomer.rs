@@ -75,3 +75,44 @@ fn default_outputs_go_to_runs_and_never_clash() {
     assert_eq!(json(&dir.join("runs/sweep-2.json"))["complete"], true);
     assert!(!dir.join("results").exists());
 }
+
+#[test]
+fn the_bench_table_stays_narrow_when_runs_diverge() {
+    let out = tmp("narrow.json");
+    let o = edhdp_in(
+        Path::new("."),
+        &[
+            "bench",
+            "--seeds",
+            "3",
+            "--steps",
+            "3000",
+            "--l-c",
+            "40",
+            "--l-a",
+            "40",
+            "--out",
+            out.to_str().unwrap(),
+            "--force",
+        ],
+    );
+    let text = String::from_utf8_lossy(&o.stdout).to_string();
+    let header = text.lines().nth(1).unwrap();
+    assert!(
+        header.starts_with("seed") && header.ends_with("diverged"),
+        "{header}"
+    );
+    for row in text.lines().skip(2).take(3) {
+        assert!(row.ends_with(" yes") && row.len() <= header.len(), "{row}");
+    }
+    let notes: Vec<&str> = text
+        .lines()
+        .filter(|l| l.contains(" diverged at step "))
+        .collect();
+    assert_eq!(notes.len(), 3, "{text}");
+    assert!(
+        notes[0].starts_with("seed 0 diverged at step "),
+        "{}",
+        notes[0]
+    );
+}

@@ -131,13 +131,20 @@ fn summary(cell: &Cell) -> String {
             num(m.eta),
             m.lr_violations.to_string(),
             if m.success { "yes" } else { "no" }.into(),
-            match &m.divergence {
-                Some(d) => format!("at step {}: {}", d.step, d.cause),
-                None => "no".into(),
-            },
+            if m.diverged { "yes" } else { "no" }.into(),
         ]);
     }
     s.push_str(&t.render());
+    // Under the table, so that a long cause does not widen it.
+    for o in &cell.runs {
+        if let Some(d) = &o.metrics.divergence {
+            let _ = writeln!(
+                s,
+                "seed {} diverged at step {}: {}",
+                o.seed, d.step, d.cause
+            );
+        }
+    }
     let agg = &cell.aggregate;
     let mut t = Table::new(&["metric", "mean", "median", "std", "min", "max"]);
     for (name, s) in &agg.metrics {
