@@ -22,14 +22,25 @@ fn main() {
     println!("cargo:rustc-env=EDHDP_GIT_COMMIT={commit}");
     println!("cargo:rustc-env=EDHDP_GIT_DIRTY={dirty}");
     println!("cargo:rustc-env=EDHDP_RUSTC={rustc}");
-    for path in [
-        ".git/HEAD",
-        ".git/index",
-        "src",
-        "plants/src",
-        "Cargo.toml",
-        "build.rs",
-    ] {
+    // Rerun when the commit changes: HEAD (another branch) and the ref it points to (a new
+    // commit), wherever git keeps them (a worktree has its own HEAD and shares the refs). Not
+    // the index, which every git command touches (that rebuilt the crate each time); the
+    // sources are watched below, so an edit still refreshes `git_dirty`.
+    if let Some(git_dir) = output("git", &["rev-parse", "--git-dir"]) {
+        println!("cargo:rerun-if-changed={git_dir}/HEAD");
+        let common = output("git", &["rev-parse", "--git-common-dir"]).unwrap_or(git_dir);
+        if let Some(head) = output("git", &["symbolic-ref", "-q", "HEAD"]) {
+            let loose = format!("{common}/{head}");
+            if std::path::Path::new(&loose).exists() {
+                println!("cargo:rerun-if-changed={loose}");
+            }
+        }
+        let packed = format!("{common}/packed-refs");
+        if std::path::Path::new(&packed).exists() {
+            println!("cargo:rerun-if-changed={packed}");
+        }
+    }
+    for path in ["src", "plants/src", "Cargo.toml", "build.rs"] {
         println!("cargo:rerun-if-changed={path}");
     }
 }
