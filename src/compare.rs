@@ -43,9 +43,10 @@ pub struct Change {
 /// The comparison of two files.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Comparison {
-    /// Changes of configurations and deterministic metrics: any of them is a regression.
+    /// Changes of configurations and deterministic metrics: any of them fails the comparison
+    /// (exit 3), better or worse, since the same configuration gives the same bits.
     pub changes: Vec<Change>,
-    /// Cells slower (per step) by more than the time threshold: also regressions.
+    /// Cells slower (per step) by more than the time threshold: these fail it too.
     pub slower: Vec<Change>,
     /// Cells faster by more than the time threshold (reported, not regressions).
     pub faster: Vec<Change>,
@@ -58,14 +59,54 @@ pub struct Comparison {
 }
 
 impl Comparison {
-    /// Whether anything counts as a regression.
+    /// Whether anything fails the comparison (exit 3): a change, a slowdown, a missing cell.
     pub fn regressed(&self) -> bool {
         !self.changes.is_empty() || !self.slower.is_empty() || !self.removed.is_empty()
     }
 }
 
-fn fmt(v: Option<f64>) -> String {
-    v.map_or("-".into(), |v| format!("{v}"))
+/// `v` with `digits` significant digits: plain decimals from 1e-4 to 1e6 (trailing zeros
+/// dropped), else scientific.
+fn significant(v: f64, digits: usize) -> String {
+    if v == 0.0 || !v.is_finite() {
+        return format!("{v}");
+    }
+    let magnitude = v.abs().log10().floor() as i32;
+    if (-4..6).contains(&magnitude) {
+        let decimals = (digits as i32 - 1 - magnitude).max(0) as usize;
+        let s = format!("{v:.decimals$}");
+        if s.contains('.') {
+            s.trim_end_matches('0').trim_end_matches('.').to_string()
+        } else {
+            s
+        }
+    } else {
+        format!("{v:.*e}", digits - 1)
+    }
+}
+
+/// Two figures as text for a reader: 4 significant digits, or as many more as it takes to
+/// tell them apart (up to 17, every bit). The files keep full precision.
+pub fn readable(x: Option<f64>, y: Option<f64>) -> (String, String) {
+    let show = |v: Option<f64>, d: usize| v.map_or("-".into(), |v| significant(v, d));
+    let mut d = 4;
+    loop {
+        let (a, b) = (show(x, d), show(y, d));
+        if a != b || d >= 17 {
+            return (a, b);
+        }
+        d += 1;
+    }
+}
+
+/// A relative change for a reader: two decimals, or two significant digits when smaller
+/// than 0.01 % (a change in the last bits is not `+0.00 %`).
+pub fn percent(p: f64) -> String {
+    if p.abs() >= 0.01 || p == 0.0 {
+        format!("{p:+.2} %")
+    } else {
+        format!("{p:+.1e} %")
+    }
 }
 
 /// The configuration fields (as flat JSON paths) whose values differ, with both values as
@@ -131,11 +172,12 @@ pub fn compare(base: &ResultsFile, head: &ResultsFile, time_threshold: f64) -> C
                     (Some(x), Some(y)) if x != 0.0 => Some(100.0 * (y - x) / x.abs()),
                     _ => None,
                 };
+                let (base, head) = readable(x, y);
                 c.changes.push(Change {
                     cell: key.clone(),
                     what: name.to_string(),
-                    base: fmt(x),
-                    head: fmt(y),
+                    base,
+                    head,
                     percent,
                 });
             }
@@ -172,4 +214,25 @@ pub fn compare(base: &ResultsFile, head: &ResultsFile, time_threshold: f64) -> C
         }
     }
     c
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn figures_read_short_but_never_hide_a_change() {
+        assert_eq!(
+            readable(Some(0.39075000000000004), Some(0.5)),
+            ("0.3908".into(), "0.5".into())
+        );
+        assert_eq!(readable(Some(20.0), Some(19.0)), ("20".into(), "19".into()));
+        // A change in the last bit still shows.
+        let (a, b) = readable(Some(0.1 + 0.2), Some(0.3));
+        assert_ne!(a, b);
+        assert_eq!(readable(Some(1.5e8), None), ("1.500e8".into(), "-".into()));
+        assert_eq!(percent(12.345), "+12.35 %");
+        assert_eq!(percent(-2.2e-14), "-2.2e-14 %");
+        assert_ne!(percent(1e-9), "+0.00 %");
+    }
 }

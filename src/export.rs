@@ -84,7 +84,7 @@ pub fn bencher(file: &ResultsFile) -> Value {
                 m["lower_value"] = json!(lo);
                 m["upper_value"] = json!(hi);
             }
-            measures.insert(f.name.replace('_', "-"), m);
+            measures.insert(f.name.to_string(), m);
         }
         out.insert(bench_name(cell), Value::Object(measures));
     }

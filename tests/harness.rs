@@ -93,7 +93,8 @@ fn compare_reports_a_changed_config_with_the_regression_code() {
         assert_eq!(o.status.code(), Some(3));
         let text = String::from_utf8_lossy(&o.stdout);
         assert!(text.contains("config.l_a"), "{text}");
-        assert!(text.contains("regression"));
+        assert!(text.contains(": changed"), "{text}");
+        assert!(!text.contains("regression"), "{text}");
     }
 }
 

@@ -116,3 +116,27 @@ fn the_bench_table_stays_narrow_when_runs_diverge() {
         notes[0]
     );
 }
+
+#[test]
+fn export_has_one_spelling_of_each_metric_and_a_simpler_option() {
+    let run = |args: &[&str]| {
+        let o = edhdp_in(Path::new("."), args);
+        serde_json::from_slice::<serde_json::Value>(&o.stdout).unwrap()
+    };
+    let new = run(&["export", "results/sweep.json", "--format", "bencher"]);
+    let old = run(&["export", "results/sweep.json", "--export", "bencher"]);
+    assert_eq!(new, old);
+    assert!(new["cartpole/beta=0"]["failure_rate"]["value"].is_number());
+    let github = run(&["export", "results/sweep.json", "--format", "github"]);
+    assert!(github
+        .as_array()
+        .unwrap()
+        .iter()
+        .any(|e| e["name"] == "cartpole/beta=0 failure_rate"));
+    // Every name is spelled the same way in both formats.
+    for e in github.as_array().unwrap() {
+        let name = e["name"].as_str().unwrap();
+        let (bench, measure) = name.split_once(' ').unwrap();
+        assert!(new[bench][measure].is_object(), "{name}");
+    }
+}

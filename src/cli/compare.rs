@@ -96,7 +96,7 @@ fn report(s: &mut String, c: &Comparison, md: bool, threshold: f64) {
         }
         let mut t = super::table::Table::new(&["cell", "what", "base", "head", "change"]);
         for ch in rows {
-            let pct = ch.percent.map_or(String::new(), |p| format!("{p:+.2} %"));
+            let pct = ch.percent.map_or(String::new(), crate::compare::percent);
             if md {
                 let _ = writeln!(
                     s,
@@ -133,7 +133,7 @@ fn report(s: &mut String, c: &Comparison, md: bool, threshold: f64) {
     }
     let verdict = if c.regressed() {
         format!(
-            "{} change(s), {} slower cell(s), {} missing cell(s) in {} common cell(s): regression",
+            "{} change(s), {} slower cell(s), {} missing cell(s) in {} common cell(s): changed",
             c.changes.len(),
             c.slower.len(),
             c.removed.len(),

@@ -33,7 +33,7 @@ enum Command {
     Sweep(Box<sweep::SweepArgs>),
     /// Combine shard files (or any results over the same cells) into one results file.
     Merge(merge::MergeArgs),
-    /// Compare two results files: changed configurations and metrics; exit 3 on a regression.
+    /// Compare two results files: changed configurations and metrics; exit 3 on any change.
     Compare(compare::CompareArgs),
     /// Write a results file in github-action-benchmark's or Bencher's format.
     Export(export::ExportArgs),
