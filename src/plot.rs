@@ -40,6 +40,19 @@ fn tick(v: &f64) -> String {
     }
 }
 
+/// `v`, or 0 when it is a rounding residue of 0 on an axis spanning `span` (a tick at
+/// `-2e-16` reads 0).
+fn snap(v: f64, span: f64) -> f64 {
+    if v.abs() < 1e-9 * span {
+        0.0
+    } else {
+        v
+    }
+}
+
+/// Width of the legend column to the right of the curves, outside the data.
+const LEGEND_WIDTH: u32 = 200;
+
 fn err<E: std::fmt::Display>(e: E) -> String {
     e.to_string()
 }
@@ -64,8 +77,9 @@ fn range(values: impl Iterator<Item = f64>, log: bool) -> (f64, f64) {
 }
 
 /// A figure of curves over steps: one panel per band of the curves (a state component, or
-/// η), the median of each β as a line and its interquartile range shaded. `dt` converts steps
-/// to seconds on the x axis when given; `log_y` uses a logarithmic y axis.
+/// η), the median of each β as a line and its interquartile range shaded, the legend in a
+/// column of its own. `dt` converts steps to seconds on the x axis when given; `log_y` uses a
+/// logarithmic y axis.
 pub fn curves(
     fig: &CurveFigure,
     title: &str,
@@ -76,6 +90,135 @@ pub fn curves(
     let mut svg = String::new();
     draw_curves(&mut svg, fig, title, y_labels, dt, log_y)?;
     Ok(svg)
+}
+
+/// The first band of every curve as small multiples: one panel per β (two columns, a shared
+/// y axis), each with its median and interquartile range and, for reference, the first
+/// curve's median dashed. For figures whose bands would hide each other on one axis.
+pub fn small_multiples(
+    fig: &CurveFigure,
+    title: &str,
+    y_label: &str,
+    dt: Option<f64>,
+    log_y: bool,
+) -> Result<String, String> {
+    let mut svg = String::new();
+    draw_small_multiples(&mut svg, fig, title, y_label, dt, log_y)?;
+    Ok(svg)
+}
+
+fn draw_small_multiples(
+    svg: &mut String,
+    fig: &CurveFigure,
+    title: &str,
+    y_label: &str,
+    dt: Option<f64>,
+    log_y: bool,
+) -> PlotResult {
+    let n = fig.curves.len().max(1);
+    let rows = n.div_ceil(2);
+    let height = 60 + 210 * rows as u32;
+    let root = SVGBackend::with_string(svg, (WIDTH, height)).into_drawing_area();
+    root.fill(&WHITE).map_err(err)?;
+    let (top, body) = root.split_vertically(40);
+    top.titled(title, ("sans-serif", 18)).map_err(err)?;
+    let areas = body.split_evenly((rows, 2));
+    let scale = dt.unwrap_or(1.0);
+    let x_label = if dt.is_some() { "time (s)" } else { "step k" };
+    let len = fig
+        .curves
+        .iter()
+        .map(|c| c.bands.first().map_or(0, |b| b.median.len()))
+        .max()
+        .unwrap_or(1)
+        .max(2);
+    let ys = fig.curves.iter().flat_map(|c| {
+        c.bands
+            .first()
+            .into_iter()
+            .flat_map(|b| b.q25.iter().chain(&b.q75).chain(&b.median).copied())
+    });
+    let (lo, hi) = range(ys, log_y);
+    let x_max = (len - 1) as f64 * scale;
+    let ok = |v: f64| v.is_finite() && (!log_y || v > 0.0);
+    for (i, (c, area)) in fig.curves.iter().zip(areas.iter()).enumerate() {
+        let col = colour(i);
+        let mut builder = ChartBuilder::on(area);
+        builder
+            .caption(
+                if i == 0 {
+                    label(c)
+                } else {
+                    format!("{} (dashed: β = {})", label(c), fig.curves[0].beta)
+                },
+                ("sans-serif", 13),
+            )
+            .margin(6)
+            .x_label_area_size(32)
+            .y_label_area_size(56);
+        // One β per panel: the reference (the first curve's median) and this curve's band.
+        let one = CurveFigure {
+            curves: vec![c.clone()],
+            ..fig.clone()
+        };
+        let reference: Vec<(f64, f64)> = fig
+            .curves
+            .first()
+            .and_then(|r| r.bands.first())
+            .map(|b| {
+                b.median
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, v)| ok(**v))
+                    .map(|(k, v)| (k as f64 * scale, *v))
+                    .collect()
+            })
+            .unwrap_or_default();
+        macro_rules! draw {
+            ($chart:expr, $span:expr) => {{
+                let mut chart = $chart;
+                let span: Option<f64> = $span;
+                let y_tick = |v: &f64| tick(&span.map_or(*v, |s| snap(*v, s)));
+                chart
+                    .configure_mesh()
+                    .x_desc(x_label)
+                    .y_desc(y_label)
+                    .x_label_formatter(&tick)
+                    .y_label_formatter(&y_tick)
+                    .x_labels(6)
+                    .y_labels(6)
+                    .draw()
+                    .map_err(err)?;
+                if i > 0 && reference.len() > 1 {
+                    chart
+                        .draw_series(DashedLineSeries::new(
+                            reference.clone(),
+                            5,
+                            4,
+                            colour(0).mix(0.6).stroke_width(1),
+                        ))
+                        .map_err(err)?;
+                }
+                draw_coloured(&mut chart, &one, 0, scale, log_y, &|_| col, 0.15)?;
+            }};
+        }
+        if log_y {
+            draw!(
+                builder
+                    .build_cartesian_2d(0f64..x_max, (lo..hi).log_scale())
+                    .map_err(err)?,
+                None
+            );
+        } else {
+            draw!(
+                builder
+                    .build_cartesian_2d(0f64..x_max, lo..hi)
+                    .map_err(err)?,
+                Some(hi - lo)
+            );
+        }
+    }
+    root.present().map_err(err)
 }
 
 fn draw_curves(
@@ -92,6 +235,9 @@ fn draw_curves(
     root.fill(&WHITE).map_err(err)?;
     let (top, body) = root.split_vertically(40);
     top.titled(title, ("sans-serif", 18)).map_err(err)?;
+    // The legend has a column of its own, so that it never hides a curve.
+    let (body, key) = body.split_horizontally(WIDTH - LEGEND_WIDTH);
+    curve_legend(&key, fig)?;
     let areas = body.split_evenly((panels, 1));
     let scale = dt.unwrap_or(1.0);
     let x_label = if dt.is_some() { "time (s)" } else { "step k" };
@@ -121,24 +267,25 @@ fn draw_curves(
             let mut chart = builder
                 .build_cartesian_2d(0f64..x_max, (lo..hi).log_scale())
                 .map_err(err)?;
-            panel(&mut chart, fig, p, scale, true, x_label, y_label)?;
+            panel(&mut chart, fig, p, scale, None, x_label, y_label)?;
         } else {
             let mut chart = builder
                 .build_cartesian_2d(0f64..x_max, lo..hi)
                 .map_err(err)?;
-            panel(&mut chart, fig, p, scale, false, x_label, y_label)?;
+            panel(&mut chart, fig, p, scale, Some(hi - lo), x_label, y_label)?;
         }
     }
     root.present().map_err(err)
 }
 
-/// The mesh, the bands of panel `p` and the legend, on a chart of either y scale.
+/// The mesh and the bands of panel `p`, on a chart of either y scale: `y_span` is the span
+/// of a linear y axis (its ticks snap to 0), `None` for a logarithmic one.
 fn panel<'a, DB: DrawingBackend + 'a, X, Y>(
     chart: &mut ChartContext<'a, DB, Cartesian2d<X, Y>>,
     fig: &CurveFigure,
     p: usize,
     scale: f64,
-    log_y: bool,
+    y_span: Option<f64>,
     x_label: &str,
     y_label: &str,
 ) -> PlotResult
@@ -146,16 +293,55 @@ where
     X: Ranged<ValueType = f64> + ValueFormatter<f64>,
     Y: Ranged<ValueType = f64> + ValueFormatter<f64>,
 {
+    let y_tick = |v: &f64| tick(&y_span.map_or(*v, |span| snap(*v, span)));
     chart
         .configure_mesh()
         .x_desc(x_label)
         .y_desc(y_label)
         .x_label_formatter(&tick)
-        .y_label_formatter(&tick)
+        .y_label_formatter(&y_tick)
         .draw()
         .map_err(err)?;
-    draw_bands(chart, fig, p, scale, log_y)?;
-    legend(chart, SeriesLabelPosition::UpperRight)
+    draw_bands(chart, fig, p, scale, y_span.is_none())
+}
+
+/// The legend of a curve figure, in its own column: one line per β, in the curve's colour.
+fn curve_legend<DB: DrawingBackend>(
+    area: &DrawingArea<DB, plotters::coord::Shift>,
+    fig: &CurveFigure,
+) -> PlotResult {
+    let font = ("sans-serif", 12).into_font().color(&BLACK);
+    area.draw(&Text::new("median, quartiles", (8, 12), font.clone()))
+        .map_err(err)?;
+    for (i, c) in fig.curves.iter().enumerate() {
+        let y = 34 + 20 * i as i32;
+        let col = colour(i);
+        area.draw(&Rectangle::new(
+            [(8, y - 6), (30, y + 6)],
+            col.mix(BAND_OPACITY).filled(),
+        ))
+        .map_err(err)?;
+        area.draw(&PathElement::new(
+            vec![(8, y), (30, y)],
+            col.stroke_width(2),
+        ))
+        .map_err(err)?;
+        area.draw(&Text::new(label(c), (36, y - 6), font.clone()))
+            .map_err(err)?;
+    }
+    Ok(())
+}
+
+/// Opacity of an interquartile band: light, so that overlapping bands stay readable.
+const BAND_OPACITY: f64 = 0.06;
+
+/// The legend label of a curve: its β, and how many of its runs diverged.
+fn label(c: &crate::figures::Curves) -> String {
+    if c.diverged > 0 {
+        format!("β = {} ({} of {} diverged)", c.beta, c.diverged, c.runs)
+    } else {
+        format!("β = {}", c.beta)
+    }
 }
 
 fn draw_bands<'a, DB: DrawingBackend + 'a, X, Y>(
@@ -169,12 +355,28 @@ where
     X: Ranged<ValueType = f64>,
     Y: Ranged<ValueType = f64>,
 {
+    draw_coloured(chart, fig, panel, scale, log_y, &colour, BAND_OPACITY)
+}
+
+fn draw_coloured<'a, DB: DrawingBackend + 'a, X, Y>(
+    chart: &mut ChartContext<'a, DB, Cartesian2d<X, Y>>,
+    fig: &CurveFigure,
+    panel: usize,
+    scale: f64,
+    log_y: bool,
+    colour_of: &dyn Fn(usize) -> RGBColor,
+    opacity: f64,
+) -> PlotResult
+where
+    X: Ranged<ValueType = f64>,
+    Y: Ranged<ValueType = f64>,
+{
     let ok = |v: f64| v.is_finite() && (!log_y || v > 0.0);
     for (i, c) in fig.curves.iter().enumerate() {
         let Some(b) = c.bands.get(panel) else {
             continue;
         };
-        let col = colour(i);
+        let col = colour_of(i);
         let upper: Vec<(f64, f64)> = b
             .q75
             .iter()
@@ -194,14 +396,12 @@ where
         poly.extend(lower);
         if poly.len() > 2 {
             chart
-                .draw_series(std::iter::once(Polygon::new(poly, col.mix(0.08).filled())))
+                .draw_series(std::iter::once(Polygon::new(
+                    poly,
+                    col.mix(opacity).filled(),
+                )))
                 .map_err(err)?;
         }
-        let label = if c.diverged > 0 {
-            format!("β = {} ({} of {} diverged)", c.beta, c.diverged, c.runs)
-        } else {
-            format!("β = {}", c.beta)
-        };
         chart
             .draw_series(LineSeries::new(
                 b.median
@@ -211,9 +411,7 @@ where
                     .map(|(k, v)| (k as f64 * scale, *v)),
                 col.stroke_width(2),
             ))
-            .map_err(err)?
-            .label(label)
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], col.stroke_width(2)));
+            .map_err(err)?;
     }
     Ok(())
 }
@@ -355,4 +553,123 @@ fn draw_events(svg: &mut String, fig: &EventsFigure, title: &str) -> PlotResult 
     }
     legend(&mut chart, SeriesLabelPosition::LowerLeft)?;
     root.present().map_err(err)
+}
+
+/// One run of a single-β file, for [`runs`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct RunPoint {
+    /// The run's seed.
+    pub seed: u64,
+    /// Its learning events.
+    pub events: f64,
+    /// Whether it succeeded.
+    pub success: bool,
+    /// Whether it diverged.
+    pub diverged: bool,
+}
+
+/// The learning events of every run of one cell (a bench file, a single β): one point per
+/// seed, coloured by outcome, with the median over the runs that did not diverge.
+pub fn runs(points: &[RunPoint], title: &str) -> Result<String, String> {
+    let mut svg = String::new();
+    draw_runs(&mut svg, points, title)?;
+    Ok(svg)
+}
+
+fn draw_runs(svg: &mut String, points: &[RunPoint], title: &str) -> PlotResult {
+    let root = SVGBackend::with_string(svg, (WIDTH, 420)).into_drawing_area();
+    root.fill(&WHITE).map_err(err)?;
+    let (top, body) = root.split_vertically(40);
+    top.titled(title, ("sans-serif", 18)).map_err(err)?;
+    let (first, last) = (
+        points.iter().map(|p| p.seed).min().unwrap_or(0) as f64,
+        points.iter().map(|p| p.seed).max().unwrap_or(0) as f64,
+    );
+    let top_events = points.iter().map(|p| p.events).fold(1.0f64, f64::max);
+    let mut chart = ChartBuilder::on(&body)
+        .margin(8)
+        .x_label_area_size(36)
+        .y_label_area_size(64)
+        .build_cartesian_2d(first - 0.5..last + 0.5, 0f64..top_events * 1.5)
+        .map_err(err)?;
+    // Headroom above the highest run keeps the legend off the points.
+    let span = top_events * 1.5;
+    let y_tick = |v: &f64| tick(&snap(*v, span));
+    let seed_tick = |v: &f64| {
+        if (v - v.round()).abs() < 1e-9 {
+            format!("{}", v.round() as u64)
+        } else {
+            String::new()
+        }
+    };
+    chart
+        .configure_mesh()
+        .x_desc("seed")
+        .y_desc("learning events of the run")
+        .x_label_formatter(&seed_tick)
+        .y_label_formatter(&y_tick)
+        .x_labels(points.len().clamp(2, 20))
+        .draw()
+        .map_err(err)?;
+    let mut ok: Vec<f64> = points
+        .iter()
+        .filter(|p| !p.diverged)
+        .map(|p| p.events)
+        .collect();
+    ok.sort_by(f64::total_cmp);
+    if !ok.is_empty() {
+        let n = ok.len();
+        let median = if n % 2 == 1 {
+            ok[n / 2]
+        } else {
+            0.5 * (ok[n / 2 - 1] + ok[n / 2])
+        };
+        let grey = colour(7);
+        chart
+            .draw_series(DashedLineSeries::new(
+                [(first - 0.5, median), (last + 0.5, median)],
+                6,
+                4,
+                grey.stroke_width(1),
+            ))
+            .map_err(err)?
+            .label(format!("median of the runs that did not diverge: {median}"))
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], grey));
+    }
+    for (name, col, pick) in [
+        ("succeeded", colour(3), (true, false)),
+        ("did not succeed", colour(2), (false, false)),
+        ("diverged (events before it)", colour(0), (false, true)),
+    ] {
+        let these: Vec<&RunPoint> = points
+            .iter()
+            .filter(|p| (p.success && !p.diverged, p.diverged) == pick)
+            .collect();
+        if these.is_empty() {
+            continue;
+        }
+        chart
+            .draw_series(
+                these
+                    .iter()
+                    .map(|p| Circle::new((p.seed as f64, p.events), 5, col.filled())),
+            )
+            .map_err(err)?
+            .label(format!("{name} ({})", these.len()))
+            .legend(move |(x, y)| Circle::new((x + 9, y), 5, col.filled()));
+    }
+    legend(&mut chart, SeriesLabelPosition::UpperLeft)?;
+    root.present().map_err(err)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ticks_near_zero_read_zero() {
+        assert_eq!(tick(&snap(-2.220446049250313e-16, 2.0)), "0");
+        assert_eq!(tick(&snap(0.2, 2.0)), "0.2");
+        assert_eq!(tick(&snap(1e-12, 1e-6)), "1e-12");
+    }
 }

@@ -24,6 +24,9 @@ fn reproduce_writes_deterministic_figures() {
             dir.to_str().unwrap(),
         ]);
         assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        // A line as each figure is written (a progress bar too, on a terminal).
+        let text = String::from_utf8_lossy(&o.stdout);
+        assert_eq!(text.lines().filter(|l| l.starts_with("wrote ")).count(), 4, "{text}");
     }
     for name in ["fig2", "fig3", "fig4", "fig4-small-noise"] {
         let (ja, sa) = (
@@ -34,6 +37,8 @@ fn reproduce_writes_deterministic_figures() {
         assert_eq!(v["plant"], "linear");
         let svg = read(&sa);
         assert!(svg.starts_with("<svg") && svg.contains("β = 0"), "{name}");
+        // Ticks near zero read 0, not a rounding residue like -2e-16.
+        assert!(!svg.contains("e-16") && !svg.contains("e-17"), "{name}");
         assert_eq!(
             read(&ja),
             read(&b.join(format!("linear/{name}.json"))),
@@ -80,4 +85,65 @@ fn plot_draws_a_sweep_file() {
     std::fs::write(&bad, "[1, 2]").unwrap();
     let o = edhdp(&["plot", bad.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(2));
+}
+
+#[test]
+fn plot_draws_a_single_beta_file_run_by_run() {
+    let out = tmp("single.json");
+    let o = edhdp(&[
+        "bench",
+        "--beta",
+        "0.01",
+        "--seeds",
+        "4",
+        "--steps",
+        "200",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success());
+    let dir = tmp("single-plots");
+    let o = edhdp(&[
+        "plot",
+        out.to_str().unwrap(),
+        "--out-dir",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let svg = read(&dir.join("single-linear-events.svg"));
+    assert!(
+        svg.contains("learning events per run") && svg.contains("seed"),
+        "{svg}"
+    );
+    assert!(svg.contains("succeeded (4)"));
+}
+
+#[test]
+fn small_multiples_give_each_beta_a_panel() {
+    use edhdp::figures::{Band, CurveFigure, Curves};
+    let band = |v: f64| Band {
+        name: "eta".into(),
+        median: vec![v; 10],
+        q25: vec![v / 2.0; 10],
+        q75: vec![v * 2.0; 10],
+    };
+    let fig = CurveFigure {
+        figure: "fig4".into(),
+        plant: "test".into(),
+        setting: String::new(),
+        seed: 0,
+        curves: [0.0, 0.1, 1.0]
+            .iter()
+            .map(|&beta| Curves {
+                beta,
+                runs: 3,
+                diverged: 0,
+                bands: vec![band(1.0 + beta)],
+            })
+            .collect(),
+    };
+    let svg = edhdp::plot::small_multiples(&fig, "t", "η", None, true).unwrap();
+    for caption in ["β = 0", "β = 0.1 (dashed: β = 0)", "β = 1 (dashed: β = 0)"] {
+        assert!(svg.contains(caption), "{caption}");
+    }
 }

@@ -1,9 +1,10 @@
 //! `edhdp plot`: any bench or sweep file drawn like Fig. 3, learning events and success versus
-//! β, one SVG per plant.
+//! β, one SVG per plant; a plant with a single β (a bench file) is drawn run by run.
 
 use super::emit;
 use crate::error::Error;
 use crate::figures::{events_point, EventsFigure};
+use crate::plot::RunPoint;
 use crate::results;
 use clap::Args;
 use std::path::PathBuf;
@@ -49,6 +50,30 @@ pub fn run(args: PlotArgs) -> Result<(), Error> {
             .filter(|c| c.config.plant == plant)
             .collect();
         cells.sort_by(|a, b| a.config.agent.beta.total_cmp(&b.config.agent.beta));
+        let path = dir.join(format!("{stem}-{plant}-events.svg"));
+        if let [cell] = cells[..] {
+            // One β (a bench file): the runs one by one, not a curve of one point.
+            let points: Vec<RunPoint> = cell
+                .runs
+                .iter()
+                .map(|r| RunPoint {
+                    seed: r.seed,
+                    events: r.metrics.events as f64,
+                    success: r.metrics.success,
+                    diverged: r.metrics.diverged,
+                })
+                .collect();
+            let a = &cell.aggregate;
+            let title = format!(
+                "{plant}, β = {}: learning events per run ({stem}; {} of {} succeeded, {} diverged)",
+                cell.config.agent.beta, a.successes, a.runs, a.diverged
+            );
+            let svg = crate::plot::runs(&points, &title)
+                .map_err(|e| Error::input(&path, format!("cannot draw: {e}")))?;
+            crate::results::write_atomic(&path, svg.as_bytes())?;
+            report.push_str(&format!("wrote {}\n", path.display()));
+            continue;
+        }
         let fig = EventsFigure {
             figure: "events".into(),
             plant: plant.clone(),
@@ -62,7 +87,6 @@ pub fn run(args: PlotArgs) -> Result<(), Error> {
                 })
                 .collect(),
         };
-        let path = dir.join(format!("{stem}-{plant}-events.svg"));
         let svg = crate::plot::events(&fig, &format!("{plant}: learning events versus β ({stem})"))
             .map_err(|e| Error::input(&path, format!("cannot draw: {e}")))?;
         crate::results::write_atomic(&path, svg.as_bytes())?;

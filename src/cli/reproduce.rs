@@ -401,10 +401,11 @@ fn physics(name: &str, dir: &Path, seeds: usize, report: &Report) -> Result<(), 
         "fig4",
         &fig,
         || {
-            plot::curves(
+            // Six β whose bands overlap on one log axis: one panel each.
+            plot::small_multiples(
                 &fig,
                 &format!("Fig. 4, {name}: weight variation η(k) under process noise"),
-                &["η (eq. 39)"],
+                "η (eq. 39)",
                 None,
                 true,
             )
