@@ -5,6 +5,7 @@ use super::options::RunArgs;
 use super::table::{num, Table};
 use super::{emit, plant};
 use crate::error::Error;
+use crate::output;
 use crate::results::{write_atomic, Cell};
 use crate::runner::run as run_one;
 use crate::sweep::CellSpec;
@@ -12,7 +13,7 @@ use crate::trace::Trace;
 use crate::trigger::TriggerSpec;
 use clap::Args;
 use std::fmt::Write as _;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 /// Arguments of `bench`.
 #[derive(Debug, Args)]
@@ -29,8 +30,8 @@ pub struct BenchArgs {
     /// absolute:ε, value:ρ (docs/algorithm.md). [default: paper:0]
     #[arg(long, value_parser = clap::value_parser!(TriggerSpec))]
     pub trigger: Option<TriggerSpec>,
-    /// The results file. [default: results/bench-PLANT-betaBETA.json, or
-    /// results/bench-PLANT-RULEPARAMETER.json for another rule]
+    /// The results file. [default: a new runs/bench-PLANT-betaBETA[-N].json, or
+    /// runs/bench-PLANT-RULEPARAMETER[-N].json for another rule]
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Write a per-step CSV of the first run (k, state, u, event, V, threshold, weight norms).
@@ -46,14 +47,12 @@ pub struct BenchArgs {
     pub run: RunArgs,
 }
 
-/// The default results file of a bench.
-fn default_out(plant: &str, trigger: &TriggerSpec) -> PathBuf {
+/// The stem of a bench's default results file: `bench-PLANT-betaBETA` for the paper's rule,
+/// `bench-PLANT-RULEPARAMETER` for another.
+fn default_stem(plant: &str, trigger: &TriggerSpec) -> String {
     match trigger.beta() {
-        Some(beta) => PathBuf::from(format!("results/bench-{plant}-beta{beta}.json")),
-        None => PathBuf::from(format!(
-            "results/bench-{plant}-{}{}.json",
-            trigger.rule, trigger.parameter
-        )),
+        Some(beta) => format!("bench-{plant}-beta{beta}"),
+        None => format!("bench-{plant}-{}{}", trigger.rule, trigger.parameter),
     }
 }
 
@@ -62,20 +61,31 @@ pub fn run(args: BenchArgs) -> Result<(), Error> {
     let trigger = match args.trigger {
         Some(t) => t,
         None => {
-            let t = TriggerSpec::paper(args.beta.unwrap_or(0.0));
+            // -0 is 0: one β, one spelling.
+            let t = TriggerSpec::paper(args.beta.unwrap_or(0.0) + 0.0);
             t.check()
                 .map_err(|e| Error::usage(format!("--beta: {e}")))?;
             t
         }
     };
     let (config, init) = args.run.config(plant.as_ref(), trigger)?;
-    let out = args
-        .out
-        .clone()
-        .unwrap_or_else(|| default_out(&config.plant, &config.agent.trigger));
-    super::execute::check_out(&out, args.force)?;
+    if args.trace.is_some() && args.trace == args.out {
+        return Err(Error::usage("--trace: the same file as --out"));
+    }
+    // Every output is checked and locked before the work starts.
+    let (out, _lock) = match &args.out {
+        Some(p) => (p.clone(), output::prepare(p, args.force)?),
+        None => output::fresh(
+            Path::new(output::RUNS_DIR),
+            &default_stem(&config.plant, &config.agent.trigger),
+            "json",
+        )?,
+    };
+    let _trace_lock = match &args.trace {
+        Some(p) => Some(output::prepare(p, args.force)?),
+        None => None,
+    };
     if let Some(path) = &args.trace {
-        super::execute::check_out(path, args.force)?;
         // The first run again, observed step by step: runs are deterministic, so it is the
         // run the results file records.
         let mut trace = Trace::new(plant.state_dim(), plant.control_dim(), config.steps);
@@ -99,7 +109,7 @@ pub fn run(args: BenchArgs) -> Result<(), Error> {
         threads: args.threads,
         out: out.clone(),
         resume: false,
-        force: args.force,
+        force: false,
     })?;
     let mut done = summary(&file.cells[0]);
     if let Some(note) = past_useful_range(&file.cells[0]) {
@@ -114,7 +124,7 @@ pub fn run(args: BenchArgs) -> Result<(), Error> {
             config.seed
         );
     }
-    emit(&done);
+    emit(&done)?;
     Ok(())
 }
 
@@ -188,13 +198,20 @@ fn summary(cell: &Cell) -> String {
             num(m.eta),
             m.lr_violations.to_string(),
             if m.success { "yes" } else { "no" }.into(),
-            match &m.divergence {
-                Some(d) => format!("at step {}: {}", d.step, d.cause),
-                None => "no".into(),
-            },
+            if m.diverged { "yes" } else { "no" }.into(),
         ]);
     }
     s.push_str(&t.render());
+    // Under the table, so that a long cause does not widen it.
+    for o in &cell.runs {
+        if let Some(d) = &o.metrics.divergence {
+            let _ = writeln!(
+                s,
+                "seed {} diverged at step {}: {}",
+                o.seed, d.step, d.cause
+            );
+        }
+    }
     let agg = &cell.aggregate;
     let mut t = Table::new(&["metric", "mean", "median", "std", "min", "max"]);
     for (name, s) in &agg.metrics {

@@ -1,10 +1,12 @@
 //! `edhdp plot`: any bench or sweep file drawn like Fig. 3 (learning events and success
-//! versus β, from the cells of the paper's rule), and, when the file holds other trigger rules,
-//! their frontier (success or cost versus updates per step), one SVG each per plant.
+//! versus β, from the cells of the paper's rule; a plant with a single β, a bench file, is
+//! drawn run by run), and, when the file holds other trigger rules, their frontier (success or
+//! cost versus updates per step), one SVG each per plant.
 
 use super::emit;
 use crate::error::Error;
 use crate::figures::{events_point, frontier, EventsFigure};
+use crate::plot::RunPoint;
 use crate::results;
 use clap::Args;
 use std::path::PathBuf;
@@ -26,10 +28,12 @@ pub fn run(args: PlotArgs) -> Result<(), Error> {
         None => args
             .file
             .parent()
+            .filter(|p| !p.as_os_str().is_empty())
             .map(PathBuf::from)
             .unwrap_or_else(|| PathBuf::from(".")),
     };
-    std::fs::create_dir_all(&dir).map_err(|e| Error::io(&dir, e))?;
+    // The folder is made, checked and locked before any drawing.
+    let _lock = crate::output::prepare_dir(&dir)?;
     let stem = args
         .file
         .file_stem()
@@ -52,7 +56,29 @@ pub fn run(args: PlotArgs) -> Result<(), Error> {
             .filter_map(|c| c.config.agent.trigger.beta().map(|b| (b, *c)))
             .collect();
         paper.sort_by(|a, b| a.0.total_cmp(&b.0));
-        if !paper.is_empty() {
+        let path = dir.join(format!("{stem}-{plant}-events.svg"));
+        if let [(beta, cell)] = paper[..] {
+            // One β (a bench file): the runs one by one, not a curve of one point.
+            let points: Vec<RunPoint> = cell
+                .runs
+                .iter()
+                .map(|r| RunPoint {
+                    seed: r.seed,
+                    events: r.metrics.events as f64,
+                    success: r.metrics.success,
+                    diverged: r.metrics.diverged,
+                })
+                .collect();
+            let a = &cell.aggregate;
+            let title = format!(
+                "{plant}, β = {beta}: learning events per run ({stem}; {} of {} succeeded, {} diverged)",
+                a.successes, a.runs, a.diverged
+            );
+            let svg = crate::plot::runs(&points, &title)
+                .map_err(|e| Error::input(&path, format!("cannot draw: {e}")))?;
+            crate::results::write_atomic(&path, svg.as_bytes())?;
+            report.push_str(&format!("wrote {}\n", path.display()));
+        } else if !paper.is_empty() {
             let fig = EventsFigure {
                 figure: "events".into(),
                 plant: plant.clone(),
@@ -66,27 +92,24 @@ pub fn run(args: PlotArgs) -> Result<(), Error> {
                     })
                     .collect(),
             };
-            let path = dir.join(format!("{stem}-{plant}-events.svg"));
-            crate::plot::events(
-                &fig,
-                &path,
-                &format!("{plant}: learning events versus β ({stem})"),
-            )
-            .map_err(|e| Error::input(&path, format!("cannot draw: {e}")))?;
+            let svg =
+                crate::plot::events(&fig, &format!("{plant}: learning events versus β ({stem})"))
+                    .map_err(|e| Error::input(&path, format!("cannot draw: {e}")))?;
+            crate::results::write_atomic(&path, svg.as_bytes())?;
             report.push_str(&format!("wrote {}\n", path.display()));
         }
         if of_plant.len() > paper.len() {
             let fig = frontier(&plant, &format!("from {}", args.file.display()), &of_plant);
             let path = dir.join(format!("{stem}-{plant}-frontier.svg"));
-            crate::plot::frontier(
+            let svg = crate::plot::frontier(
                 &fig,
-                &path,
                 &format!("{plant}: trigger rules at equal update budgets ({stem})"),
             )
             .map_err(|e| Error::input(&path, format!("cannot draw: {e}")))?;
+            crate::results::write_atomic(&path, svg.as_bytes())?;
             report.push_str(&format!("wrote {}\n", path.display()));
         }
     }
-    emit(&report);
+    emit(&report)?;
     Ok(())
 }

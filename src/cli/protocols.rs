@@ -34,7 +34,7 @@ pub fn run() -> Result<(), Error> {
     s.push_str(
         "Flags override single values; a results file records the protocol and every value.\n",
     );
-    super::emit(&s);
+    super::emit(&s)?;
     Ok(())
 }
 
