@@ -208,8 +208,8 @@ impl Config {
         }
         if !crate::math::quad_form(&cost.q, &self.x0).is_finite() {
             return Err(format!(
-                "x0 {:?} has a cost x0ᵀ Q x0 that is not a finite number",
-                self.x0
+                "x0 {:?} has a cost x0ᵀ Q x0 that is not a finite number (with q {:?})",
+                self.x0, self.q
             ));
         }
         if let Some(s) = &self.input_scale {

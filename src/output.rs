@@ -266,7 +266,7 @@ pub fn prepare(out: &Path, overwrite: bool) -> Result<OutputLock, Error> {
 /// creates it, takes a lock beside it, and removes temporaries killed writers left in it.
 pub fn prepare_dir(dir: &Path) -> Result<OutputLock, Error> {
     if kind(dir) == Kind::Special || kind(dir) == Kind::Regular {
-        return Err(unwritable(dir, "is a file, not a folder".into()));
+        return Err(unwritable(dir, "is not a folder".into()));
     }
     prepare_folder(dir, dir)?;
     // Probe that files can be created inside it.

@@ -88,6 +88,9 @@ pub fn run(args: SimulateArgs) -> Result<(), Error> {
     let source: Box<dyn Read> = if path.as_os_str() == "-" {
         Box::new(std::io::stdin())
     } else {
+        if path.is_dir() {
+            return Err(Error::input(path, "is a folder, not an inputs file"));
+        }
         Box::new(
             std::fs::File::open(path)
                 .map_err(|e| Error::input(path, format!("cannot read: {e}")))?,
