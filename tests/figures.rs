@@ -26,7 +26,11 @@ fn reproduce_writes_deterministic_figures() {
         assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
         // A line as each figure is written (a progress bar too, on a terminal).
         let text = String::from_utf8_lossy(&o.stdout);
-        assert_eq!(text.lines().filter(|l| l.starts_with("wrote ")).count(), 4, "{text}");
+        assert_eq!(
+            text.lines().filter(|l| l.starts_with("wrote ")).count(),
+            4,
+            "{text}"
+        );
     }
     for name in ["fig2", "fig3", "fig4", "fig4-small-noise"] {
         let (ja, sa) = (
