@@ -113,6 +113,13 @@ fn remove_stale_temporaries(path: &Path) -> usize {
         return 0;
     };
     let prefix = format!("{}.", stem(name));
+    // Earlier versions named them `.{name}.{pid}.tmp`.
+    let legacy = format!(".{}.", name.to_string_lossy());
+    let is_legacy = |n: &str| {
+        n.strip_prefix(&legacy)
+            .and_then(|rest| rest.strip_suffix(".tmp"))
+            .is_some_and(|pid| !pid.is_empty() && pid.bytes().all(|b| b.is_ascii_digit()))
+    };
     let Ok(entries) = std::fs::read_dir(folder_of(&path)) else {
         return 0;
     };
@@ -120,8 +127,7 @@ fn remove_stale_temporaries(path: &Path) -> usize {
     for entry in entries.flatten() {
         let n = entry.file_name();
         let n = n.to_string_lossy();
-        if n.starts_with(&prefix)
-            && n.ends_with(".tmp")
+        if ((n.starts_with(&prefix) && n.ends_with(".tmp")) || is_legacy(&n))
             && entry.file_type().is_ok_and(|t| t.is_file())
             && std::fs::remove_file(entry.path()).is_ok()
         {

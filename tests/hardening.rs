@@ -518,11 +518,18 @@ fn stale_temporary_files_are_removed() {
     assert!(edhdp(&a).status.success());
     let stale = edhdp::output::temp_path(&out, 999_999, 3).unwrap();
     std::fs::write(&stale, "{ half a file").unwrap();
+    // As earlier versions named them.
+    let legacy = dir.join(".sweep.json.4242.tmp");
+    std::fs::write(&legacy, "{ half").unwrap();
     let other = dir.join(".other.json.0123.1-0.tmp");
     std::fs::write(&other, "not ours").unwrap();
     a.push("--resume");
     assert!(edhdp(&a).status.success());
     assert!(!stale.exists(), "the stale temporary is still there");
+    assert!(
+        !legacy.exists(),
+        "the stale temporary of an earlier version is still there"
+    );
     assert!(other.exists());
 }
 
