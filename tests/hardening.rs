@@ -88,6 +88,10 @@ fn device_outputs_are_written_in_place() {
     // A folder is not an output.
     let o = edhdp(&["bench", "--force", "--out", s(&dir)]);
     status(&o, 2, "is a folder");
+    // Two outputs of one run may not be one file, however it is spelled.
+    let dotted = dir.join(".").join("real.json");
+    let o = edhdp(&["bench", "--force", "--out", s(&real), "--trace", s(&dotted)]);
+    status(&o, 2, "--trace: the same file as --out");
 }
 
 // 2. Two writers of one output: the second fails at once, exit 2, naming the lock; the lock

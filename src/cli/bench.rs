@@ -44,8 +44,14 @@ pub fn run(args: BenchArgs) -> Result<(), Error> {
     let mut plant = plant(&args.plant)?;
     // -0 is 0: one β, one spelling.
     let (config, init) = args.run.config(plant.as_ref(), args.beta + 0.0)?;
-    if args.trace.is_some() && args.trace == args.out {
-        return Err(Error::usage("--trace: the same file as --out"));
+    let same = |a: &Path, b: &Path| match (std::path::absolute(a), std::path::absolute(b)) {
+        (Ok(a), Ok(b)) => a == b,
+        _ => a == b,
+    };
+    if let (Some(t), Some(o)) = (&args.trace, &args.out) {
+        if same(t, o) {
+            return Err(Error::usage("--trace: the same file as --out"));
+        }
     }
     // Every output is checked and locked before the work starts.
     let (out, _lock) = match &args.out {
