@@ -73,6 +73,23 @@ fn device_outputs_are_written_in_place() {
     ]);
     assert!(o.status.success());
     assert!(null.metadata().unwrap().file_type().is_char_device());
+    // A sweep to a device writes one file there, not a checkpoint per cell.
+    let o = edhdp(&[
+        "sweep",
+        "--plant",
+        "linear",
+        "--betas",
+        "0,0.1",
+        "--seeds",
+        "1",
+        "--steps",
+        "10",
+        "--out",
+        "/dev/stdout",
+    ]);
+    assert!(o.status.success());
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert_eq!(text.matches("\"schema_version\"").count(), 1, "{text}");
 
     let dir = folder("links");
     let (real, link) = (dir.join("real.json"), dir.join("link.json"));

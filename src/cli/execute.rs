@@ -231,6 +231,8 @@ pub fn execute(plan: Plan) -> Result<ResultsFile, Error> {
         }
         (cells, complete)
     };
+    // A device (`--out /dev/stdout`) gets the final file only, not one per finished cell.
+    let checkpoints = crate::output::kind(&plan.out) != crate::output::Kind::Special;
     let on_done = |f: &Finished| {
         bar.inc(1);
         let mut p = state.lock().unwrap_or_else(|e| e.into_inner());
@@ -242,7 +244,7 @@ pub fn execute(plan: Plan) -> Result<ResultsFile, Error> {
             .expect("a job of this cell");
         slot.runs[at] = Some((f.run.clone(), f.timing.clone()));
         slot.left -= 1;
-        if slot.left == 0 && p.checkpoint_error.is_none() {
+        if slot.left == 0 && p.checkpoint_error.is_none() && checkpoints {
             let (cells, complete) = assemble(&p);
             let mut file = ResultsFile::new(plan.kind, meta.clone(), plan.shard, cells);
             file.complete = complete && plan.shard.is_none();
