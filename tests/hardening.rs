@@ -73,6 +73,23 @@ fn device_outputs_are_written_in_place() {
     ]);
     assert!(o.status.success());
     assert!(null.metadata().unwrap().file_type().is_char_device());
+    // A sweep to a device writes one file there, not a checkpoint per cell.
+    let o = edhdp(&[
+        "sweep",
+        "--plant",
+        "linear",
+        "--betas",
+        "0,0.1",
+        "--seeds",
+        "1",
+        "--steps",
+        "10",
+        "--out",
+        "/dev/stdout",
+    ]);
+    assert!(o.status.success());
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert_eq!(text.matches("\"schema_version\"").count(), 1, "{text}");
 
     let dir = folder("links");
     let (real, link) = (dir.join("real.json"), dir.join("link.json"));
@@ -88,6 +105,10 @@ fn device_outputs_are_written_in_place() {
     // A folder is not an output.
     let o = edhdp(&["bench", "--force", "--out", s(&dir)]);
     status(&o, 2, "is a folder");
+    // Two outputs of one run may not be one file, however it is spelled.
+    let dotted = dir.join(".").join("real.json");
+    let o = edhdp(&["bench", "--force", "--out", s(&real), "--trace", s(&dotted)]);
+    status(&o, 2, "--trace: the same file as --out");
 }
 
 // 2. Two writers of one output: the second fails at once, exit 2, naming the lock; the lock
@@ -518,11 +539,18 @@ fn stale_temporary_files_are_removed() {
     assert!(edhdp(&a).status.success());
     let stale = edhdp::output::temp_path(&out, 999_999, 3).unwrap();
     std::fs::write(&stale, "{ half a file").unwrap();
+    // As earlier versions named them.
+    let legacy = dir.join(".sweep.json.4242.tmp");
+    std::fs::write(&legacy, "{ half").unwrap();
     let other = dir.join(".other.json.0123.1-0.tmp");
     std::fs::write(&other, "not ours").unwrap();
     a.push("--resume");
     assert!(edhdp(&a).status.success());
     assert!(!stale.exists(), "the stale temporary is still there");
+    assert!(
+        !legacy.exists(),
+        "the stale temporary of an earlier version is still there"
+    );
     assert!(other.exists());
 }
 

@@ -69,8 +69,14 @@ pub fn run(args: BenchArgs) -> Result<(), Error> {
         }
     };
     let (config, init) = args.run.config(plant.as_ref(), trigger)?;
-    if args.trace.is_some() && args.trace == args.out {
-        return Err(Error::usage("--trace: the same file as --out"));
+    let same = |a: &Path, b: &Path| match (std::path::absolute(a), std::path::absolute(b)) {
+        (Ok(a), Ok(b)) => a == b,
+        _ => a == b,
+    };
+    if let (Some(t), Some(o)) = (&args.trace, &args.out) {
+        if same(t, o) {
+            return Err(Error::usage("--trace: the same file as --out"));
+        }
     }
     // Every output is checked and locked before the work starts.
     let (out, _lock) = match &args.out {
