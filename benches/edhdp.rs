@@ -1,5 +1,5 @@
 //! Criterion benches, one binary with topic groups: the plant step alone, the agent alone (an
-//! event step and a non-event step), and closed loops of every plant across β, with each
+//! event step and a non-event step), the non-event step of every trigger rule, and closed loops of every plant across β, with each
 //! episode's step and update counts printed next to its timing. Inputs are seeded.
 //!
 //! `cargo bench` measures; `cargo bench -- --test` runs every bench once, unmeasured.
@@ -229,13 +229,25 @@ fn overhead(c: &mut Criterion) {
 }
 
 /// Criterion's point estimate of the mean time of `group/id` in this run, in ns.
+/// When this bench process started: estimates written before it are another run's.
+static STARTED: std::sync::OnceLock<std::time::SystemTime> = std::sync::OnceLock::new();
+
+/// The estimate criterion prints on its `time:` line (the slope when it has one, else the
+/// mean) of `group/id`, if that bench was measured by this invocation.
 fn estimate(group: &str, id: &str) -> Option<f64> {
     let path = format!("target/criterion/{group}/{id}/new/estimates.json");
+    let written = std::fs::metadata(&path).ok()?.modified().ok()?;
+    if written < *STARTED.get()? {
+        return None;
+    }
     let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(path).ok()?).ok()?;
-    v["mean"]["point_estimate"].as_f64()
+    v["slope"]["point_estimate"]
+        .as_f64()
+        .or_else(|| v["mean"]["point_estimate"].as_f64())
 }
 
-/// The ratios `docs/performance.md` quotes, from this run's estimates.
+/// The ratios `docs/performance.md` quotes, from this invocation's estimates only (a ratio
+/// whose benches were not both measured now is left out).
 fn ratios() {
     let r = |a: &str, b: &str| Some(estimate("overhead", a)? / estimate("overhead", b)?);
     let mut lines = Vec::new();
@@ -262,9 +274,48 @@ fn ratios() {
     }
 }
 
-criterion_group!(benches, plant_step, agent_step, overhead, closed_loop);
+/// The non-event step of every trigger rule on the linear plant: the rule's test alone (each
+/// parameter is far past its range, so after k = 0 no step is an event; `value` evaluates the
+/// critic twice a step to decide).
+fn trigger_rules(c: &mut Criterion) {
+    let mut g = c.benchmark_group("trigger_non_event");
+    let p = by_name("linear").unwrap();
+    let xs = states("linear", 1024);
+    for rule in edhdp::trigger::RULES {
+        let parameter = if rule.name == "periodic" { 1e9 } else { 1e12 };
+        let trigger = format!("{}:{parameter}", rule.name).parse().unwrap();
+        let mut a = agent_with(
+            p.as_ref(),
+            AgentConfig {
+                trigger,
+                ..AgentConfig::default()
+            },
+        );
+        a.step(&xs[0]);
+        let mut i = 0;
+        g.bench_function(rule.name, |b| {
+            b.iter(|| {
+                i = (i + 1) % xs.len();
+                let info = a.step(black_box(&xs[i]));
+                debug_assert!(!info.event);
+                black_box(a.control()[0])
+            })
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(
+    benches,
+    plant_step,
+    agent_step,
+    trigger_rules,
+    overhead,
+    closed_loop
+);
 
 fn main() {
+    let _ = STARTED.set(std::time::SystemTime::now());
     benches();
     Criterion::default().configure_from_args().final_summary();
     if !std::env::args().any(|a| a == "--test" || a == "--list") {

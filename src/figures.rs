@@ -8,6 +8,7 @@ use crate::networks::Weights;
 use crate::noise::NoiseSpec;
 use crate::runner::{run, Observer, RunError, RunOutcome, Silent};
 use crate::stats::wilson_interval;
+use crate::trigger::TriggerSpec;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
@@ -174,18 +175,30 @@ fn per_beta<T: Send>(
     seeds: usize,
     one: &(dyn Fn(&Config, u64, usize) -> Result<T, RunError> + Sync),
 ) -> Result<Vec<Vec<T>>, RunError> {
-    let jobs: Vec<(usize, usize)> = (0..betas.len())
+    let triggers: Vec<TriggerSpec> = betas.iter().map(|b| TriggerSpec::paper(*b)).collect();
+    per_trigger(config, &triggers, seeds, one)
+}
+
+/// Runs `one(config with the trigger, seed, trigger index)` for every trigger of `triggers`
+/// and `seeds` seeds of `config`, in parallel; results grouped by trigger, in seed order.
+fn per_trigger<T: Send>(
+    config: &Config,
+    triggers: &[TriggerSpec],
+    seeds: usize,
+    one: &(dyn Fn(&Config, u64, usize) -> Result<T, RunError> + Sync),
+) -> Result<Vec<Vec<T>>, RunError> {
+    let jobs: Vec<(usize, usize)> = (0..triggers.len())
         .flat_map(|b| (0..seeds).map(move |s| (b, s)))
         .collect();
     let done: Vec<T> = jobs
         .par_iter()
         .map(|&(b, s)| {
             let mut c = config.clone();
-            c.agent.trigger = crate::trigger::TriggerSpec::paper(betas[b]);
+            c.agent.trigger = triggers[b];
             one(&c, config.seed + s as u64, b)
         })
         .collect::<Result<_, RunError>>()?;
-    let mut out: Vec<Vec<T>> = (0..betas.len()).map(|_| Vec::new()).collect();
+    let mut out: Vec<Vec<T>> = (0..triggers.len()).map(|_| Vec::new()).collect();
     for ((b, _), r) in jobs.into_iter().zip(done) {
         out[b].push(r);
     }
@@ -216,6 +229,19 @@ pub fn plain_runs(
     seeds: usize,
 ) -> Result<Vec<Vec<RunOutcome>>, RunError> {
     per_beta(config, betas, seeds, &|c, seed, _| {
+        let mut plant = crate::plants::by_name(&c.plant).expect("a known plant");
+        run(c, plant.as_mut(), seed, None, &mut Silent)
+    })
+}
+
+/// Runs `config` with every trigger of `triggers` for `seeds` seeds without recording;
+/// (trigger, seed) order.
+pub fn trigger_runs(
+    config: &Config,
+    triggers: &[TriggerSpec],
+    seeds: usize,
+) -> Result<Vec<Vec<RunOutcome>>, RunError> {
+    per_trigger(config, triggers, seeds, &|c, seed, _| {
         let mut plant = crate::plants::by_name(&c.plant).expect("a known plant");
         run(c, plant.as_mut(), seed, None, &mut Silent)
     })
@@ -489,16 +515,32 @@ pub fn frontier_point(parameter: f64, runs: &[&RunMetrics]) -> FrontierPoint {
 }
 
 /// The frontier of `cells` (results cells of one plant, any rules), curves in the order
-/// rules first appear, points in the cells' order. The metric is success on a plant that can
-/// fail (one whose trials restart from a spread of states), median cost otherwise.
+/// rules first appear, points in the cells' order.
 pub fn frontier(plant: &str, setting: &str, cells: &[&crate::results::Cell]) -> FrontierFigure {
+    let of: Vec<(TriggerSpec, Vec<&RunMetrics>)> = cells
+        .iter()
+        .map(|c| {
+            (
+                c.config.agent.trigger,
+                c.runs.iter().map(|r| &r.metrics).collect(),
+            )
+        })
+        .collect();
+    frontier_of(plant, setting, &of)
+}
+
+/// The frontier of `(trigger, runs)` pairs of one plant. The metric is success on a plant that
+/// can fail (one whose trials restart from a spread of states), median cost otherwise.
+pub fn frontier_of(
+    plant: &str,
+    setting: &str,
+    cells: &[(TriggerSpec, Vec<&RunMetrics>)],
+) -> FrontierFigure {
     let can_fail =
         edhdp_plants::by_name(plant).is_some_and(|p| p.initial_spread().iter().any(|h| *h > 0.0));
     let mut curves: Vec<FrontierCurve> = Vec::new();
-    for c in cells {
-        let t = c.config.agent.trigger;
-        let metrics: Vec<&RunMetrics> = c.runs.iter().map(|r| &r.metrics).collect();
-        let point = frontier_point(t.parameter, &metrics);
+    for (t, metrics) in cells {
+        let point = frontier_point(t.parameter, metrics);
         match curves.iter_mut().find(|k| k.rule == t.rule) {
             Some(k) => k.points.push(point),
             None => curves.push(FrontierCurve {
@@ -513,5 +555,103 @@ pub fn frontier(plant: &str, setting: &str, cells: &[&crate::results::Cell]) -> 
         setting: setting.into(),
         metric: if can_fail { "success" } else { "cost" }.into(),
         curves,
+    }
+}
+
+impl FrontierFigure {
+    /// The verdict at matched budgets, as a markdown table: one row per point of the
+    /// `periodic` rule (the baseline), holding every other rule's point whose updates per step
+    /// are within ±10 % of it, and the best of them (highest success rate, or lowest median
+    /// cost), with its margin over periodic.
+    pub fn verdict_markdown(&self) -> String {
+        let success = self.metric == "success";
+        let Some(periodic) = self.curves.iter().find(|c| c.rule == "periodic") else {
+            return String::new();
+        };
+        let others: Vec<&FrontierCurve> = self
+            .curves
+            .iter()
+            .filter(|c| c.rule != "periodic")
+            .collect();
+        let score = |p: &FrontierPoint| {
+            if success {
+                p.successes as f64 / p.runs.max(1) as f64
+            } else {
+                -p.cost_median
+            }
+        };
+        let show = |rule: &str, p: &FrontierPoint| {
+            if success {
+                format!(
+                    "{rule}:{} {}/{} [{:.2}, {:.2}] at {:.3}",
+                    p.parameter,
+                    p.successes,
+                    p.runs,
+                    p.success_ci95[0],
+                    p.success_ci95[1],
+                    p.updates_per_step
+                )
+            } else {
+                let diverged = if p.diverged > 0 {
+                    format!(", {} of {} diverged", p.diverged, p.runs)
+                } else {
+                    String::new()
+                };
+                format!(
+                    "{rule}:{} J {:.0} [{:.0}, {:.0}] at {:.3}{diverged}",
+                    p.parameter, p.cost_median, p.cost_q25, p.cost_q75, p.updates_per_step
+                )
+            }
+        };
+        let mut s = String::new();
+        s.push_str("| budget (periodic) | periodic |");
+        for c in &others {
+            s.push_str(&format!(" {} |", c.rule));
+        }
+        s.push_str(
+            " best at this budget |
+|---|---|",
+        );
+        for _ in &others {
+            s.push_str("---|");
+        }
+        s.push_str(
+            "---|
+",
+        );
+        for base in &periodic.points {
+            let b = base.updates_per_step;
+            let mut best: (&str, &FrontierPoint) = ("periodic", base);
+            let mut row = format!("| {b:.3} | {} |", show("periodic", base));
+            for c in &others {
+                let near = c
+                    .points
+                    .iter()
+                    .filter(|p| (p.updates_per_step - b).abs() <= 0.1 * b)
+                    .filter(|p| success || p.diverged < p.runs)
+                    .max_by(|x, y| score(x).total_cmp(&score(y)));
+                match near {
+                    Some(p) => {
+                        row.push_str(&format!(" {} |", show(&c.rule, p)));
+                        if score(p) > score(best.1) {
+                            best = (&c.rule, p);
+                        }
+                    }
+                    None => row.push_str(" – |"),
+                }
+            }
+            if best.0 == "periodic" {
+                row.push_str(" periodic (the baseline) |\n");
+            } else {
+                let margin = if success {
+                    format!("{:+.2} success rate", score(best.1) - score(base))
+                } else {
+                    format!("{:+.0} median J", -(score(best.1) - score(base)))
+                };
+                row.push_str(&format!(" {} ({margin} vs periodic) |\n", best.0));
+            }
+            s.push_str(&row);
+        }
+        s
     }
 }

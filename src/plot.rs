@@ -662,18 +662,6 @@ fn draw_runs(svg: &mut String, points: &[RunPoint], title: &str) -> PlotResult {
     root.present().map_err(err)
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn ticks_near_zero_read_zero() {
-        assert_eq!(tick(&snap(-2.220446049250313e-16, 2.0)), "0");
-        assert_eq!(tick(&snap(0.2, 2.0)), "0.2");
-        assert_eq!(tick(&snap(1e-12, 1e-6)), "1e-12");
-    }
-}
-
 /// The frontier of trigger rules: success rate with its Wilson interval (or median cost with
 /// its interquartile range) versus updates per step on a log axis, one curve per rule.
 pub fn frontier(fig: &FrontierFigure, title: &str) -> Result<String, String> {
@@ -760,4 +748,16 @@ fn draw_frontier(svg: &mut String, fig: &FrontierFigure, title: &str) -> PlotRes
     )?;
     root.present().map_err(err)?;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ticks_near_zero_read_zero() {
+        assert_eq!(tick(&snap(-2.220446049250313e-16, 2.0)), "0");
+        assert_eq!(tick(&snap(0.2, 2.0)), "0.2");
+        assert_eq!(tick(&snap(1e-12, 1e-6)), "1e-12");
+    }
 }

@@ -28,11 +28,11 @@ fn reproduce_writes_deterministic_figures() {
         let text = String::from_utf8_lossy(&o.stdout);
         assert_eq!(
             text.lines().filter(|l| l.starts_with("wrote ")).count(),
-            4,
+            5,
             "{text}"
         );
     }
-    for name in ["fig2", "fig3", "fig4", "fig4-small-noise"] {
+    for name in ["fig2", "fig3", "fig4", "fig4-small-noise", "frontier"] {
         let (ja, sa) = (
             a.join(format!("linear/{name}.json")),
             a.join(format!("linear/{name}.svg")),
@@ -40,7 +40,12 @@ fn reproduce_writes_deterministic_figures() {
         let v: serde_json::Value = serde_json::from_str(&read(&ja)).unwrap();
         assert_eq!(v["plant"], "linear");
         let svg = read(&sa);
-        assert!(svg.starts_with("<svg") && svg.contains("β = 0"), "{name}");
+        let legend = if name == "frontier" {
+            "periodic"
+        } else {
+            "β = 0"
+        };
+        assert!(svg.starts_with("<svg") && svg.contains(legend), "{name}");
         // Ticks near zero read 0, not a rounding residue like -2e-16.
         assert!(!svg.contains("e-16") && !svg.contains("e-17"), "{name}");
         assert_eq!(

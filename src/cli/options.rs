@@ -16,7 +16,8 @@ use std::path::{Path, PathBuf};
 #[derive(Debug, Args)]
 pub struct RunArgs {
     /// Start from this protocol's defaults (paper, physics); flags below override single
-    /// values. [default: paper on linear, physics on the rapier plants]
+    /// values; `edhdp protocols` prints every value on every plant. [default: paper on
+    /// linear, physics on the rapier plants]
     #[arg(long)]
     pub protocol: Option<Protocol>,
     /// Number of independent runs, seeded SEED, SEED+1, … [default: 10]

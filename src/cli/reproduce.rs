@@ -5,8 +5,8 @@ use super::emit;
 use crate::config::Config;
 use crate::error::Error;
 use crate::figures::{
-    eta_curves, events_point, plain_runs, record_runs, state_curves, table_row, CurveFigure,
-    EventsFigure, Table,
+    eta_curves, events_point, frontier_of, plain_runs, record_runs, state_curves, table_row,
+    trigger_runs, CurveFigure, EventsFigure, Table,
 };
 use crate::networks::Weights;
 use crate::noise::NoiseSpec;
@@ -29,6 +29,10 @@ pub struct ReproduceArgs {
     /// Seeds per β on the physics plants (each run learns over up to 1000 trials).
     #[arg(long, allow_negative_numbers = true, default_value_t = 20)]
     pub physics_seeds: usize,
+    /// Seeds per trigger rule and parameter in the physics plants' frontier (the linear plant's
+    /// uses --seeds).
+    #[arg(long, allow_negative_numbers = true, default_value_t = 100)]
+    pub frontier_seeds: usize,
     /// Plants, comma-separated: linear, cartpole, pendulum.
     #[arg(long, default_value = "linear,cartpole,pendulum")]
     pub plants: String,
@@ -47,6 +51,32 @@ const PHYSICS_CURVE_BETAS: &[f64] = &[0.0, 1e-3, 1e-2, 3e-2];
 /// β values of the physics plants' drift figure: with learned weights `‖ω_a‖ L_a` is large,
 /// so the threshold of eq. 25 is small and useful β values are larger than from scratch.
 const DRIFT_BETAS: &[f64] = &[0.0, 0.01, 0.1, 1.0, 10.0, 100.0];
+/// The frontier's cells per plant: each trigger rule at parameters spanning about 1 down to
+/// 0.02 updates per step (found over seeds 0-19), and periodic densely, as the baseline every
+/// budget is matched against.
+fn frontier_grid(plant: &str) -> &'static str {
+    const PERIODIC: &str = "periodic:2,3,4,5,6,8,10,13,16,20,25,32,40,50";
+    match plant {
+        "linear" => concat!(
+            "paper:0,0.0001,0.001,0.003,0.01,0.1 ",
+            "periodic:2,3,4,5,6,8,10,13,16,20,25,32,40,50 ",
+            "relative:0.01,0.03,0.1,0.3,1,3 absolute:0.01,0.1,0.2,0.3,0.5 ",
+            "value:0.01,0.1,0.3,1,3"
+        ),
+        "cartpole" => concat!(
+            "paper:0,0.001,0.003,0.01,0.03,0.1 ",
+            "periodic:2,3,4,5,6,8,10,13,16,20,25,32,40,50 ",
+            "relative:0.01,0.1,0.3,0.5,1 absolute:0.01,0.1,0.3,1,3 value:0.01,0.1,0.3,1,3"
+        ),
+        "pendulum" => concat!(
+            "paper:0,0.001,0.003,0.01,0.02,0.03 ",
+            "periodic:2,3,4,5,6,8,10,13,16,20,25,32,40,50 ",
+            "relative:0.03,0.1,0.3,0.5,1 absolute:0.01,0.1,0.3,1,3 value:0.01,0.1,0.3,1,3"
+        ),
+        _ => PERIODIC,
+    }
+}
+
 /// β columns of Table II.
 const TABLE_BETAS: &[f64] = &[0.0, 3e-3, 1e-2];
 
@@ -132,18 +162,18 @@ fn noise(specs: &[&str]) -> Vec<NoiseSpec> {
 }
 
 pub fn run(args: ReproduceArgs) -> Result<(), Error> {
-    if args.seeds == 0 || args.physics_seeds == 0 {
+    if args.seeds == 0 || args.physics_seeds == 0 || args.frontier_seeds == 0 {
         return Err(Error::usage(
-            "--seeds and --physics-seeds must be at least 1",
+            "--seeds, --physics-seeds and --frontier-seeds must be at least 1",
         ));
     }
     let plants: Vec<&str> = args.plants.split(',').map(str::trim).collect();
     let mut stages = 0;
     for (i, name) in plants.iter().enumerate() {
         stages += match *name {
-            "linear" => 4,
-            "cartpole" => 3 + 7,
-            "pendulum" => 3,
+            "linear" => 4 + 1,
+            "cartpole" => 3 + 7 + 1,
+            "pendulum" => 3 + 1,
             other => {
                 return Err(Error::usage(format!(
                     "--plants: '{other}' is not one of linear, cartpole, pendulum"
@@ -168,6 +198,12 @@ pub fn run(args: ReproduceArgs) -> Result<(), Error> {
             "linear" => linear(dir, args.seeds, &report)?,
             _ => physics(name, dir, args.physics_seeds, &report)?,
         }
+        let seeds = if *name == "linear" {
+            args.seeds
+        } else {
+            args.frontier_seeds
+        };
+        frontier(name, dir, seeds, &report)?;
     }
     Ok(())
 }
@@ -476,4 +512,39 @@ fn table2(dir: &Path, base: &Config, seeds: usize, report: &Report) -> Result<()
     crate::results::write_atomic(&md, table.markdown().as_bytes())?;
     report.say(format!("wrote {} and {}", j.display(), md.display()))?;
     Ok(())
+}
+
+/// The frontier of trigger rules on `name`: `frontier.json` and `.svg` (success or cost
+/// versus updates per step, one curve per rule) and `frontier.md`, the verdict at matched
+/// budgets.
+fn frontier(name: &str, dir: &Path, seeds: usize, report: &Report) -> Result<(), Error> {
+    report.stage(format!("{name}: frontier of trigger rules"));
+    let p = super::plant(name)?;
+    let base = Config::for_plant(p.as_ref());
+    let triggers = super::sweep::parse_triggers(frontier_grid(name))?;
+    let runs = trigger_runs(&base, &triggers, seeds).map_err(fail)?;
+    let cells: Vec<_> = triggers
+        .iter()
+        .zip(&runs)
+        .map(|(t, r)| (*t, r.iter().map(|o| &o.metrics).collect::<Vec<_>>()))
+        .collect();
+    let setting = format!(
+        "{name}, the {} protocol, {seeds} seeds per cell; x = all updates over all steps of a cell",
+        base.protocol
+    );
+    let fig = frontier_of(name, &setting, &cells);
+    let md = dir.join("frontier.md");
+    crate::results::write_atomic(&md, fig.verdict_markdown().as_bytes())?;
+    figure(
+        dir,
+        "frontier",
+        &fig,
+        || {
+            plot::frontier(
+                &fig,
+                &format!("{name}: trigger rules at equal update budgets ({seeds} seeds)"),
+            )
+        },
+        report,
+    )
 }

@@ -28,7 +28,7 @@ impl Rule for Periodic {
     #[inline]
     fn test(&self, s: &Situation<'_>) -> Verdict {
         Verdict {
-            event: s.k % self.h == 0,
+            event: s.k.is_multiple_of(self.h),
             threshold: 0.0,
         }
     }
