@@ -717,3 +717,24 @@ fn traces_spell_non_finite_numbers_one_way() {
     }
     assert!(seen > 0);
 }
+
+#[test]
+fn help_into_a_closed_pipe_is_not_an_error() {
+    // `edhdp bench --help | head -3`: the reader closes the pipe early; the program must not
+    // report that as a write error (a full device still is one: write_errors_on_stdout_exit_1).
+    use std::process::{Command, Stdio};
+    let mut child = Command::new(env!("CARGO_BIN_EXE_edhdp"))
+        .args(["bench", "--help"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    let o = child.wait_with_output().unwrap();
+    assert_eq!(o.status.code(), Some(0));
+    assert!(
+        o.stderr.is_empty(),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+}

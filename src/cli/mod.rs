@@ -63,8 +63,12 @@ where
             use clap::error::ErrorKind;
             if matches!(e.kind(), ErrorKind::DisplayHelp | ErrorKind::DisplayVersion) {
                 // Help and version go to stdout, which may be unwritable (`> /dev/full`).
+                // A closed pipe (`edhdp --help | head`) is not an error, as in `emit`.
                 return match e.print() {
                     Ok(()) => ExitCode::from(EXIT_OK),
+                    Err(err) if err.kind() == std::io::ErrorKind::BrokenPipe => {
+                        ExitCode::from(EXIT_OK)
+                    }
                     Err(err) => {
                         eprintln!("error: {}", Error::io(std::path::Path::new(STDOUT), err));
                         ExitCode::from(crate::error::EXIT_FAILURE)
