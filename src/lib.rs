@@ -3,6 +3,27 @@
 //!
 //! Data flows plant → [`runner`] (noise, divergence checks, trials) → [`agent`] (trigger,
 //! networks, updates) → [`metrics`] → [`results`]. The algorithm modules do no I/O.
+//!
+//! One run of event-driven dHDP on the paper's linear plant, with the paper's protocol and
+//! the event condition of eq. 25 at β = 0.01:
+//!
+//! ```
+//! use edhdp::config::Config;
+//! use edhdp::plants::by_name;
+//! use edhdp::runner::{run, Silent};
+//! use edhdp::trigger::TriggerSpec;
+//!
+//! let mut plant = by_name("linear").unwrap();
+//! let mut config = Config::for_plant(plant.as_ref());
+//! config.agent.trigger = TriggerSpec::paper(0.01);
+//! let outcome = run(&config, plant.as_mut(), 0, None, &mut Silent).unwrap();
+//! let m = &outcome.metrics;
+//! assert_eq!(m.steps, 1000);
+//! assert!(m.events < 100, "eq. 25 keeps only a few per cent of the steps as events");
+//! assert_eq!(m.updates, m.events - 1);
+//! ```
+
+#![warn(missing_docs)]
 
 pub mod agent;
 pub mod cli;

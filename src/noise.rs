@@ -24,9 +24,19 @@ pub enum Site {
 #[serde(rename_all = "lowercase", tag = "law")]
 pub enum Law {
     /// `ρ ~ N(mean, std²)`.
-    Gaussian { mean: f64, std: f64 },
+    Gaussian {
+        /// The mean.
+        mean: f64,
+        /// The standard deviation.
+        std: f64,
+    },
     /// `ρ ~ U[low, high]`.
-    Uniform { low: f64, high: f64 },
+    Uniform {
+        /// The lower bound.
+        low: f64,
+        /// The upper bound.
+        high: f64,
+    },
 }
 
 /// One noise source: `v ← v + ρ` (additive) or `v ← v (1 + ρ)` (multiplicative) for the chosen

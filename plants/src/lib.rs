@@ -3,7 +3,10 @@
 //! A plant is a discrete-time system `x(k+1) = f(x(k), u(k))` with its equilibrium at the
 //! origin (`f(0, 0) = 0`, paper Assumption 1). It owns its state, so that a physics plant can
 //! keep its simulation world between steps; [`Plant::reset`] puts it in an exact state.
-//! Stepping never allocates.
+//! The linear plant and the analytic twins never allocate in a step; the rapier plants do
+//! (rapier's solver manages its own buffers).
+
+#![warn(missing_docs)]
 
 mod cartpole;
 mod integrator;
@@ -49,7 +52,12 @@ impl Cost {
 #[derive(Clone, Debug, PartialEq)]
 pub enum PlantError {
     /// A state of the wrong length.
-    StateDim { expected: usize, got: usize },
+    StateDim {
+        /// The plant's state dimension.
+        expected: usize,
+        /// The length given.
+        got: usize,
+    },
     /// A state with a NaN or an infinity.
     NonFinite,
 }
@@ -105,7 +113,8 @@ pub trait Plant: Send {
 
     /// Advances one step under the control `u` (length [`Plant::control_dim`]).
     ///
-    /// Must not allocate: it runs inside the learning loop.
+    /// It runs inside the learning loop: a plant should not allocate here (the linear plant
+    /// and the analytic twins do not, `tests/alloc.rs`; rapier's step does).
     fn step(&mut self, u: &[f64]);
 
     /// The control the actuator applies for the command `u`, after saturation, into `out`

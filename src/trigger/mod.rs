@@ -120,6 +120,16 @@ impl Clone for Box<dyn Rule> {
 
 /// A rule and its parameter, as written on the command line and in results files:
 /// `paper:0.001`, `periodic:4`, … (`RULE:PARAMETER`).
+///
+/// ```
+/// use edhdp::trigger::TriggerSpec;
+///
+/// let t: TriggerSpec = "periodic:4".parse().unwrap();
+/// assert_eq!((t.rule, t.parameter), ("periodic", 4.0));
+/// assert_eq!(t.to_string(), "periodic:4");
+/// assert_eq!(TriggerSpec::paper(0.001).beta(), Some(0.001));
+/// assert!("periodic:0".parse::<TriggerSpec>().is_err()); // h must be >= 1
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct TriggerSpec {
     /// The rule's registry row.
