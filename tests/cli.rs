@@ -533,6 +533,7 @@ fn trigger_rules_run_from_bench_and_sweep() {
             "--beta",
         ),
         (vec!["sweep", "--triggers", "periodic"], "--triggers"),
+        (vec!["sweep", "--triggers", "paper:0,-0"], "given twice"),
     ] {
         let o = edhdp(&args);
         assert_eq!(o.status.code(), Some(2), "{args:?}");

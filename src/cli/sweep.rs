@@ -164,6 +164,11 @@ pub fn parse_triggers(s: &str) -> Result<Vec<TriggerSpec>, Error> {
             let spec: TriggerSpec = format!("{rule}:{}", v.trim())
                 .parse()
                 .map_err(|e| Error::usage(format!("--triggers: {e}")))?;
+            if out.contains(&spec) {
+                return Err(Error::usage(format!(
+                    "--triggers: {spec} is given twice (a sweep runs each cell once)"
+                )));
+            }
             out.push(spec);
         }
     }

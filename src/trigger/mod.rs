@@ -204,9 +204,10 @@ impl FromStr for TriggerSpec {
             .trim()
             .parse()
             .map_err(|_| format!("'{value}' is not a number (in '{s}')"))?;
+        // -0 is 0: one parameter, one spelling.
         let spec = TriggerSpec {
             rule: row.name,
-            parameter,
+            parameter: parameter + 0.0,
         };
         spec.check()?;
         Ok(spec)
@@ -247,6 +248,10 @@ mod tests {
             let spec: TriggerSpec = format!("{}:2", row.name).parse().unwrap();
             assert_eq!(spec.to_string(), format!("{}:2", row.name));
         }
+        assert_eq!(
+            "paper:-0".parse::<TriggerSpec>().unwrap().to_string(),
+            "paper:0"
+        );
         assert!("paper".parse::<TriggerSpec>().is_err());
         assert!("nope:1".parse::<TriggerSpec>().is_err());
         assert!("paper:-1".parse::<TriggerSpec>().is_err());
