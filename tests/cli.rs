@@ -541,3 +541,41 @@ fn trigger_rules_run_from_bench_and_sweep() {
         assert!(err.contains(needle), "{args:?}: {err}");
     }
 }
+
+#[test]
+fn bench_says_when_beta_is_past_the_plants_useful_range() {
+    // The design card's `bench --plant cartpole --beta 0.5`: eq. 25's threshold is so large
+    // that only trial starts are events; bench says so in one line and names the useful grid.
+    let out = tmp("past-range.json");
+    let o = edhdp(&[
+        "bench",
+        "--plant",
+        "cartpole",
+        "--beta",
+        "0.5",
+        "--seeds",
+        "1",
+        "--max-trials",
+        "20",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = String::from_utf8_lossy(&o.stdout);
+    let notes: Vec<&str> = text.lines().filter(|l| l.starts_with("note: ")).collect();
+    assert_eq!(notes.len(), 1, "{text}");
+    assert!(notes[0].contains("past the useful range") && notes[0].contains("0.001"));
+    // Within the useful range there is no note.
+    let o = edhdp(&[
+        "bench",
+        "--plant",
+        "linear",
+        "--beta",
+        "0.01",
+        "--seeds",
+        "1",
+        "--out",
+        tmp("in-range.json").to_str().unwrap(),
+    ]);
+    assert!(!String::from_utf8_lossy(&o.stdout).contains("note: "));
+}

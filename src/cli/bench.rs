@@ -154,9 +154,10 @@ fn past_useful_range(cell: &Cell) -> Option<String> {
         .map(f64::to_string)
         .collect();
     Some(format!(
-        "note: {} is past the useful range on {} under the {} protocol: {:.2} events per \
-         trial, essentially only trial starts, so the networks barely learn; its sweep grid \
-         spans paper:beta for beta = {} (edhdp protocols)\n",
+        "note: {} is past the useful range on {} ({} protocol): {:.2} events per trial, \
+         essentially only trial starts, so the networks barely learn; the protocol's sweep grid \
+         spans where eq. 25 still learns and where it stops: paper:beta for beta = {} (edhdp \
+         protocols)\n",
         c.agent.trigger,
         c.plant,
         c.protocol,
