@@ -40,6 +40,9 @@ struct Slot {
     left: usize,
     /// Reused from the previous output.
     reused: Option<Cell>,
+    /// Built once its last run finished (its statistics are computed once, not at every
+    /// checkpoint).
+    built: Option<Cell>,
 }
 
 struct Progress {
@@ -136,6 +139,7 @@ pub fn execute(plan: Plan) -> Result<ResultsFile, Error> {
             runs: Vec::new(),
             left: 0,
             reused: None,
+            built: None,
         })
         .collect();
     for job in &all_jobs {
@@ -202,31 +206,44 @@ pub fn execute(plan: Plan) -> Result<ResultsFile, Error> {
         slots,
         checkpoint_error: None,
     });
+    // A finished cell, with its aggregate: computed once per cell.
+    let build = |i: usize, slot: &Slot| -> Cell {
+        let mut timing = Timing::default();
+        let runs = slot
+            .runs
+            .iter()
+            .flatten()
+            .map(|(r, t)| {
+                timing = timing.plus(t);
+                r.clone()
+            })
+            .collect();
+        Cell::new(
+            plants[i].clone(),
+            plan.cells[i].config.clone(),
+            runs,
+            timing,
+        )
+    };
+    // A cell with no seed in this shard is finished before any run.
+    for (i, slot) in state
+        .lock()
+        .unwrap_or_else(|e| e.into_inner())
+        .slots
+        .iter_mut()
+        .enumerate()
+    {
+        if slot.reused.is_none() && slot.expected.is_empty() {
+            slot.built = Some(build(i, slot));
+        }
+    }
     let assemble = |p: &Progress| -> (Vec<Cell>, bool) {
         let mut cells = Vec::new();
         let mut complete = true;
-        for (i, slot) in p.slots.iter().enumerate() {
-            if let Some(c) = &slot.reused {
-                cells.push(c.clone());
-            } else if slot.left == 0 {
-                let mut timing = Timing::default();
-                let runs = slot
-                    .runs
-                    .iter()
-                    .flatten()
-                    .map(|(r, t)| {
-                        timing = timing.plus(t);
-                        r.clone()
-                    })
-                    .collect();
-                cells.push(Cell::new(
-                    plants[i].clone(),
-                    plan.cells[i].config.clone(),
-                    runs,
-                    timing,
-                ));
-            } else {
-                complete = false;
+        for slot in &p.slots {
+            match slot.reused.as_ref().or(slot.built.as_ref()) {
+                Some(c) => cells.push(c.clone()),
+                None => complete = false,
             }
         }
         (cells, complete)
@@ -244,6 +261,9 @@ pub fn execute(plan: Plan) -> Result<ResultsFile, Error> {
             .expect("a job of this cell");
         slot.runs[at] = Some((f.run.clone(), f.timing.clone()));
         slot.left -= 1;
+        if slot.left == 0 {
+            slot.built = Some(build(f.job.cell, slot));
+        }
         if slot.left == 0 && p.checkpoint_error.is_none() && checkpoints {
             let (cells, complete) = assemble(&p);
             let mut file = ResultsFile::new(plan.kind, meta.clone(), plan.shard, cells);
