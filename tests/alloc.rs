@@ -44,10 +44,10 @@ unsafe impl GlobalAlloc for Counting {
 #[global_allocator]
 static GLOBAL: Counting = Counting;
 
-fn allocations(plant: &str, beta: f64, steps: usize, noise: &[&str]) -> usize {
+fn allocations(plant: &str, trigger: &str, steps: usize, noise: &[&str]) -> usize {
     let mut p = by_name(plant).unwrap();
     let mut c = Config::for_plant(p.as_ref());
-    c.agent.trigger = edhdp::trigger::TriggerSpec::paper(beta);
+    c.agent.trigger = trigger.parse().unwrap();
     c.steps = steps;
     c.max_trials = 3;
     c.noise = noise.iter().map(|s| s.parse().unwrap()).collect();
@@ -56,7 +56,7 @@ fn allocations(plant: &str, beta: f64, steps: usize, noise: &[&str]) -> usize {
     let o = run(&c, p.as_mut(), 4, None, &mut Silent).unwrap();
     let after = ALLOCATIONS.load(Ordering::Relaxed);
     COUNTING.with(|c| c.set(false));
-    assert!(!o.metrics.diverged, "{plant} beta {beta} diverged");
+    assert!(!o.metrics.diverged, "{plant} {trigger} diverged");
     assert!(
         o.metrics.steps >= steps.min(40),
         "{plant}: {} steps",
@@ -79,12 +79,22 @@ fn the_step_loop_does_not_allocate() {
         "pendulum-analytic",
         "pendulum-rk4",
     ];
+    // Every trigger rule; on the analytic twins the physics protocol learns the input weights,
+    // so eq. 25's L_a is recomputed after every update (allocation-free Jacobi).
+    let triggers = [
+        "paper:0",
+        "paper:0.01",
+        "periodic:3",
+        "relative:0.1",
+        "absolute:0.01",
+        "value:0.1",
+    ];
     for plant in plants {
-        for beta in [0.0, 0.01] {
+        for trigger in triggers {
             for noise in [&[][..], &noise[..]] {
-                let short = allocations(plant, beta, 10, noise);
-                let long = allocations(plant, beta, 5000, noise);
-                assert_eq!(short, long, "{plant} beta {beta} noise {noise:?}");
+                let short = allocations(plant, trigger, 10, noise);
+                let long = allocations(plant, trigger, 5000, noise);
+                assert_eq!(short, long, "{plant} {trigger} noise {noise:?}");
             }
         }
     }
