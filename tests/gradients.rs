@@ -77,6 +77,38 @@ fn value_gradient_in_u_matches_finite_differences() {
     }
 }
 
+/// Asserts that `after - before = -rate ∂loss/∂w` entry by entry, the derivative taken by central
+/// differences of `loss` at `before`, within `tol · (1 + |fd|)`; `what` names the weights.
+fn assert_gradient_step(
+    what: &str,
+    before: &[f64],
+    after: &[f64],
+    rate: f64,
+    tol: f64,
+    loss: impl Fn(&[f64]) -> f64,
+) {
+    for idx in 0..before.len() {
+        let eps = 1e-6;
+        let (mut up, mut dn) = (before.to_vec(), before.to_vec());
+        up[idx] += eps;
+        dn[idx] -= eps;
+        let fd = (loss(&up) - loss(&dn)) / (2.0 * eps);
+        let step = after[idx] - before[idx];
+        assert!(
+            (step + rate * fd).abs() < tol * (1.0 + fd.abs()),
+            "{what} {idx}: step {step}, -rate fd {}",
+            -rate * fd
+        );
+    }
+}
+
+/// `m` with its entries replaced by `v` (row-major).
+fn with_entries(m: &Mat, v: &[f64]) -> Mat {
+    let mut out = m.clone();
+    out.as_mut_slice().copy_from_slice(v);
+    out
+}
+
 /// Runs two steps of an agent from `w` at `x0`, then `x1`, and returns the agent.
 fn two_steps(w: &Weights, x0: &[f64], x1: &[f64]) -> Agent {
     two_steps_with(w, x0, x1, false)
@@ -123,19 +155,8 @@ fn critic_update_descends_the_td_error() {
         };
         let agent = two_steps(&w, &x0, &x1);
         let after = agent.weights().critic_output;
-        for l in 0..critic.hidden_units() {
-            let eps = 1e-6;
-            let (mut up, mut dn) = (critic.output.clone(), critic.output.clone());
-            up[l] += eps;
-            dn[l] -= eps;
-            let fd = (e_c(&up) - e_c(&dn)) / (2.0 * eps);
-            let step = after[l] - critic.output[l];
-            assert!(
-                (step + 0.05 * fd).abs() < 1e-8 * (1.0 + fd.abs()),
-                "seed {seed} unit {l}: step {step}, -l_c fd {}",
-                -0.05 * fd
-            );
-        }
+        let what = format!("seed {seed} unit");
+        assert_gradient_step(&what, &critic.output, &after, 0.05, 1e-8, e_c);
     }
 }
 
@@ -148,28 +169,24 @@ fn actor_update_descends_half_the_squared_value() {
         let w = weights(seed);
         let (critic, actor) = w.networks().unwrap();
         let (x0, x1) = (state(&mut rng), state(&mut rng));
-        let e_a = |wa: &Mat| {
+        let e_a = |wa: &[f64]| {
             let a = Actor {
                 input: actor.input.clone(),
-                output: wa.clone(),
+                output: with_entries(&actor.output, wa),
             };
             0.5 * value(&critic, &x1, &control(&a, &x1)).powi(2)
         };
         let agent = two_steps(&w, &x0, &x1);
         let after = Mat::from_rows(&agent.weights().actor_output).unwrap();
-        for idx in 0..actor.output.as_slice().len() {
-            let eps = 1e-6;
-            let (mut up, mut dn) = (actor.output.clone(), actor.output.clone());
-            up.as_mut_slice()[idx] += eps;
-            dn.as_mut_slice()[idx] -= eps;
-            let fd = (e_a(&up) - e_a(&dn)) / (2.0 * eps);
-            let step = after.as_slice()[idx] - actor.output.as_slice()[idx];
-            assert!(
-                (step + 0.07 * fd).abs() < 1e-9 * (1.0 + fd.abs()),
-                "seed {seed} weight {idx}: step {step}, -l_a fd {}",
-                -0.07 * fd
-            );
-        }
+        let what = format!("seed {seed} weight");
+        assert_gradient_step(
+            &what,
+            actor.output.as_slice(),
+            after.as_slice(),
+            0.07,
+            1e-9,
+            e_a,
+        );
     }
 }
 
@@ -240,28 +257,24 @@ fn learned_critic_input_weights_descend_the_td_error() {
         let v0 = value(&critic, &x0, &u0);
         let c = cost();
         let r0 = edhdp::math::quad_form(&c.q, &x0) + edhdp::math::quad_form(&c.r, &u0);
-        let e_c = |tau: &Mat| {
+        let e_c = |tau: &[f64]| {
             let cr = Critic {
-                input: tau.clone(),
+                input: with_entries(&critic.input, tau),
                 output: critic.output.clone(),
             };
             0.5 * (value(&cr, &x1, &u1) + r0 - v0).powi(2)
         };
         let agent = two_steps_with(&w, &x0, &x1, true);
         let after = Mat::from_rows(&agent.weights().critic_input).unwrap();
-        for idx in 0..critic.input.as_slice().len() {
-            let eps = 1e-6;
-            let (mut up, mut dn) = (critic.input.clone(), critic.input.clone());
-            up.as_mut_slice()[idx] += eps;
-            dn.as_mut_slice()[idx] -= eps;
-            let fd = (e_c(&up) - e_c(&dn)) / (2.0 * eps);
-            let step = after.as_slice()[idx] - critic.input.as_slice()[idx];
-            assert!(
-                (step + 0.05 * fd).abs() < 1e-8 * (1.0 + fd.abs()),
-                "seed {seed} tau_c {idx}: step {step}, -l_c fd {}",
-                -0.05 * fd
-            );
-        }
+        let what = format!("seed {seed} tau_c");
+        assert_gradient_step(
+            &what,
+            critic.input.as_slice(),
+            after.as_slice(),
+            0.05,
+            1e-8,
+            e_c,
+        );
     }
 }
 
@@ -274,28 +287,24 @@ fn learned_actor_input_weights_descend_half_the_squared_value() {
         let w = weights(seed);
         let (critic, actor) = w.networks().unwrap();
         let (x0, x1) = (state(&mut rng), state(&mut rng));
-        let e_a = |tau: &Mat| {
+        let e_a = |tau: &[f64]| {
             let a = Actor {
-                input: tau.clone(),
+                input: with_entries(&actor.input, tau),
                 output: actor.output.clone(),
             };
             0.5 * value(&critic, &x1, &control(&a, &x1)).powi(2)
         };
         let agent = two_steps_with(&w, &x0, &x1, true);
         let after = Mat::from_rows(&agent.weights().actor_input).unwrap();
-        for idx in 0..actor.input.as_slice().len() {
-            let eps = 1e-6;
-            let (mut up, mut dn) = (actor.input.clone(), actor.input.clone());
-            up.as_mut_slice()[idx] += eps;
-            dn.as_mut_slice()[idx] -= eps;
-            let fd = (e_a(&up) - e_a(&dn)) / (2.0 * eps);
-            let step = after.as_slice()[idx] - actor.input.as_slice()[idx];
-            assert!(
-                (step + 0.07 * fd).abs() < 1e-9 * (1.0 + fd.abs()),
-                "seed {seed} tau_a {idx}: step {step}, -l_a fd {}",
-                -0.07 * fd
-            );
-        }
+        let what = format!("seed {seed} tau_a");
+        assert_gradient_step(
+            &what,
+            actor.input.as_slice(),
+            after.as_slice(),
+            0.07,
+            1e-9,
+            e_a,
+        );
     }
 }
 
