@@ -1,4 +1,4 @@
-//! The event-driven dHDP agent: one step of SPEC §3 (paper eqs. 2, 7, 14, 17, 18, 25, 26).
+//! The event-driven dHDP agent: one step of `docs/algorithm.md` (paper eqs. 2, 7, 14, 17, 18, 25, 26).
 
 use crate::math::{dist_sq, dot, norm_sq, quad_form, spectral_norm_in, symmetric_eigen_range};
 use crate::networks::{Actor, Critic, Weights};
@@ -7,7 +7,7 @@ use edhdp_plants::Cost;
 use serde::{Deserialize, Serialize};
 use std::fmt;
 
-/// A learning-rate schedule shared by the critic and the actor (SPEC §8).
+/// A learning-rate schedule shared by the critic and the actor (`docs/algorithm.md`, options).
 ///
 /// At step `k` of a trial the rate is `max(floor, initial - decrement · ⌊k / every⌋)`; with
 /// `decrement = 0` (the default) it is the constant initial rate, as in the paper. Si & Wang 2001
@@ -88,7 +88,7 @@ pub struct AgentConfig {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub input_scale: Option<Vec<f64>>,
     /// Learn the input weights `τ_c`, `τ_a` too, by the same gradients as the output weights
-    /// (Si & Wang 2001; SPEC §8.1 in `docs/algorithm.md`). The trigger's `L_a` then follows
+    /// (Si & Wang 2001; `docs/algorithm.md`). The trigger's `L_a` then follows
     /// `τ_a`. Default false (the paper: `τ` fixed).
     #[serde(default)]
     pub learn_input_weights: bool,
@@ -371,7 +371,7 @@ impl Agent {
         self.v_prev = None;
     }
 
-    /// One step at the observed state `x(k)` (SPEC §3, steps 1-3). The control to apply is then
+    /// One step at the observed state `x(k)` (`docs/algorithm.md`, one step, 1-3). The control to apply is then
     /// [`Agent::control`].
     pub fn step(&mut self, x: &[f64]) -> StepInfo {
         let k = self.k;
@@ -508,7 +508,7 @@ impl Agent {
             }
             let n = self.grad.len();
             if learn {
-                // τ_a ← τ_a - l_a V ((ω_a ∂V/∂u) ⊙ ½(1 - φ_a²)) xᵀ   (SPEC §8.1), with the
+                // τ_a ← τ_a - l_a V ((ω_a ∂V/∂u) ⊙ ½(1 - φ_a²)) xᵀ   (learned input weights), with the
                 // ω_a of this cycle, before its own update below.
                 let rows = self.actor.output.as_slice().chunks_exact(n);
                 for ((b, row), &h) in self.back.iter_mut().zip(rows).zip(&self.phi_a) {
@@ -545,7 +545,7 @@ impl Agent {
                 break;
             }
             if learn {
-                // τ_c ← τ_c - l_c e_c (ω_c ⊙ ½(1 - φ_c²)) zᵀ, z = [x; u(k)]   (SPEC §8.1)
+                // τ_c ← τ_c - l_c e_c (ω_c ⊙ ½(1 - φ_c²)) zᵀ, z = [x; u(k)]   (learned input weights)
                 descend_critic_input(&mut self.critic, &self.phi_c, &self.xn, &self.un, l_c * e_c);
             }
             for (w, h) in self.critic.output.iter_mut().zip(&self.phi_c) {
@@ -601,7 +601,7 @@ impl Agent {
             self.counters.lr_violations += 1;
         }
         if self.config.learn_input_weights {
-            // The same descent through V(k) for τ_c (SPEC §8.1), with ω_c before its update.
+            // The same descent through V(k) for τ_c (learned input weights), with ω_c before its update.
             descend_critic_input(
                 &mut self.critic,
                 &self.phi_scratch,
@@ -708,7 +708,7 @@ impl Agent {
 
 /// `τ_c ← τ_c - s (ω_c ⊙ ½(1 - φ_c²)) zᵀ` with `z = [x; u]` (and a trailing 1 with a bias
 /// input), `φ_c` the hidden layer at `z` and `ω_c` as it is before its own update: the input
-/// weights' share of a critic step of size `s = l_c e_c` (SPEC §8.1).
+/// weights' share of a critic step of size `s = l_c e_c` (`docs/algorithm.md`, learned input weights).
 #[inline]
 fn descend_critic_input(critic: &mut Critic, phi_c: &[f64], x: &[f64], u: &[f64], s: f64) {
     let cols = critic.input.cols();

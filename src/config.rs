@@ -27,7 +27,7 @@ pub struct Config {
     /// Steps per run `K`; on a plant that can fail, the steps a trial must last to succeed,
     /// which ends the run. Default: the protocol's (paper 1000, physics 5000).
     pub steps: usize,
-    /// On a plant that can fail: the most trials a run may take (SPEC §8). After a failure the
+    /// On a plant that can fail: the most trials a run may take (`docs/algorithm.md`). After a failure the
     /// plant restarts from a seeded random state near the equilibrium (the plant's
     /// `initial_spread`) and learning goes on with the same weights. Default: the protocol's
     /// (paper 100, physics 1000).

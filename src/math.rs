@@ -2,7 +2,7 @@
 
 use nalgebra::DMatrix;
 
-/// A dense row-major matrix. Row `l` is hidden unit `l` wherever it holds network weights (SPEC §1).
+/// A dense row-major matrix. Row `l` is hidden unit `l` wherever it holds network weights (`docs/algorithm.md`).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Mat {
     rows: usize,
@@ -169,7 +169,7 @@ pub fn spectral_norm_in(tau: &[f64], cols: usize, col_scale: &[f64], gram: &mut 
     symmetric_max_eigen_in_place(gram, cols).max(0.0).sqrt()
 }
 
-/// The bipolar sigmoid `φ(s) = (1 - e^-s) / (1 + e^-s) = tanh(s/2)` of SPEC §1.
+/// The bipolar sigmoid `φ(s) = (1 - e^-s) / (1 + e^-s) = tanh(s/2)` (`docs/algorithm.md`).
 ///
 /// Computed as the paper writes it, on `|s|` so that `e^-|s|` never overflows, then signed:
 /// one `exp` is less than half the cost of libm's `tanh`, and this is the loop's hot spot

@@ -1,4 +1,4 @@
-//! What a run measured (SPEC §7), and summaries of a metric over seeds.
+//! What a run measured (`docs/algorithm.md`, metrics), and summaries of a metric over seeds.
 
 use serde::{Deserialize, Serialize};
 

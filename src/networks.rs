@@ -1,5 +1,5 @@
 //! The critic and actor networks of paper eqs. 10-11: one bipolar-sigmoid hidden layer with fixed
-//! random input weights `τ` and learned linear output weights `ω` (SPEC §1).
+//! random input weights `τ` and learned linear output weights `ω` (`docs/algorithm.md`).
 
 use crate::math::{bipolar_sigmoid, dot, Mat};
 use rand::{Rng, RngExt};

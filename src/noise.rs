@@ -1,4 +1,4 @@
-//! Seeded noise on the process, the sensor or the actuator, in a window of steps (SPEC §6).
+//! Seeded noise on the process, the sensor or the actuator, in a window of steps (`docs/algorithm.md`, noise).
 
 use rand::rngs::Xoshiro256PlusPlus;
 use rand::SeedableRng;

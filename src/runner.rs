@@ -1,5 +1,5 @@
 //! One run: plant and agent in closed loop for `K` steps, with noise and divergence checks
-//! (SPEC §3 step 4, §6, §7). No I/O; an [`Observer`] sees every step.
+//! (`docs/algorithm.md`: one step, 4; noise; metrics). No I/O; an [`Observer`] sees every step.
 
 use crate::agent::{Agent, AgentError, StepInfo};
 use crate::config::Config;
@@ -35,7 +35,7 @@ pub fn stream_seed(seed: u64, stream: Stream) -> u64 {
     splitmix64(seed ^ splitmix64(stream as u64))
 }
 
-/// The initial weights of the run seeded `seed`, drawn as SPEC §1 says.
+/// The initial weights of the run seeded `seed`, drawn as `docs/algorithm.md` says (networks).
 pub fn initial_weights(config: &Config, m: usize, n: usize, seed: u64) -> Weights {
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(stream_seed(seed, Stream::Weights));
     let dims = Dims {

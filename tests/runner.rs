@@ -14,7 +14,7 @@ fn config(beta: f64, steps: usize) -> (Box<dyn Plant>, Config) {
 
 #[test]
 fn time_driven_has_an_event_every_step() {
-    // SPEC §3: with β = 0 over K steps, K events and K - 1 updates.
+    // docs/algorithm.md: with β = 0 over K steps, K events and K - 1 updates.
     let (mut plant, c) = config(0.0, 40);
     let o = run(&c, plant.as_mut(), 1, None, &mut Silent).unwrap();
     assert!(!o.metrics.diverged);
