@@ -39,16 +39,22 @@ impl Paper {
     }
 
     /// The threshold `T(k)` of eq. 25 for `‖ω_a(k)‖_F²` and `x(k)`; `+∞` when
-    /// `‖ω_a‖ L_a = 0` and `β > 0`, `0` when `β = 0`.
+    /// `‖ω_a‖ L_a = 0` and `β > 0` (or the weights are NaN: a diverged run), `0` when `β = 0`
+    /// or when infinite weights meet an infinite `‖x‖²` (never NaN).
     #[inline]
     pub fn threshold(&self, actor_output_norm_sq: f64, x: &[f64]) -> f64 {
         if self.beta == 0.0 {
             return 0.0;
         }
-        if actor_output_norm_sq == 0.0 || !self.gain.is_finite() {
+        if actor_output_norm_sq == 0.0 || actor_output_norm_sq.is_nan() || !self.gain.is_finite() {
             return f64::INFINITY;
         }
-        self.gain / actor_output_norm_sq * norm_sq(x)
+        let t = self.gain / actor_output_norm_sq * norm_sq(x);
+        if t.is_nan() {
+            0.0
+        } else {
+            t
+        }
     }
 }
 
@@ -133,6 +139,17 @@ mod tests {
         let t = Paper::new(0.5, &setup(0.3));
         let v = t.test(&at(&[1.0, 0.0], &[100.0, 0.0], 0.0));
         assert!(!v.event && v.threshold == f64::INFINITY);
+    }
+
+    #[test]
+    fn diverged_weights_give_a_threshold_never_nan() {
+        // A found counter-example (proptest, seed 739): states of 1e2-1e3 drove the weights to
+        // NaN, and T(k) = gain/‖ω_a‖² ‖x‖² became NaN. NaN weights give +∞ (no event), infinite
+        // weights with an infinite ‖x‖² give 0.
+        let t = Paper::new(1e-9, &setup(0.3));
+        assert_eq!(t.threshold(f64::NAN, &[1.0, 2.0]), f64::INFINITY);
+        assert_eq!(t.threshold(f64::INFINITY, &[1e200, 0.0]), 0.0);
+        assert_eq!(t.threshold(f64::INFINITY, &[1.0, 0.0]), 0.0);
     }
 
     #[test]

@@ -29,6 +29,10 @@ impl Rule for Value {
         }
         let (now, at_event) = s.values;
         let threshold = self.rho * at_event.abs();
+        if threshold.is_nan() || now.is_nan() {
+            // NaN critic weights (a diverged run): an event, so the runner sees the update.
+            return Verdict::ALWAYS;
+        }
         Verdict {
             event: (now - at_event).abs() > threshold,
             threshold,
