@@ -26,7 +26,13 @@ fn weights(seed: u64, range: f64, m: usize) -> Weights {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 64, ..ProptestConfig::default() })]
+    // A fixed seed: the same cases on every run, so that CI is reproducible (a failure found
+    // by a random seed once is kept in tests/properties.proptest-regressions and rerun first).
+    #![proptest_config(ProptestConfig {
+        cases: 64,
+        rng_seed: proptest::test_runner::RngSeed::Fixed(20_261_213),
+        ..ProptestConfig::default()
+    })]
 
     #[test]
     fn agent_steps_never_panic_thresholds_are_nonnegative_and_eta_grows(
