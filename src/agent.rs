@@ -1,6 +1,8 @@
 //! The event-driven dHDP agent: one step of `docs/algorithm.md` (paper eqs. 2, 7, 14, 17, 18, 25, 26).
 
-use crate::math::{dist_sq, dot, norm_sq, quad_form, spectral_norm_in, symmetric_eigen_range};
+use crate::math::{
+    bipolar_sigmoid, dist_sq, dot, norm_sq, quad_form, spectral_norm_in, symmetric_eigen_range,
+};
 use crate::networks::{Actor, Critic, Weights};
 use crate::trigger::{actor_lipschitz, Rule, Setup, Situation, TriggerSpec, Verdict};
 use edhdp_plants::Cost;
@@ -96,6 +98,27 @@ pub struct AgentConfig {
     /// `|ω_c|` exceeds this, `ω_c` is divided by that largest magnitude. 0 is off. Default 0.
     #[serde(default)]
     pub critic_rescale: f64,
+    /// The actor's output goes through the bipolar sigmoid too, `u = φ(ω_aᵀ φ_a)` in
+    /// `(-1, 1)` (Si & Wang 2001's action network); the actor's gradients then carry its slope
+    /// `½(1 - u²)`. Default false (the paper's linear output, eq. 11).
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub bipolar_output: bool,
+    /// Si & Wang 2001's order within an update: the critic trains first, then the actor
+    /// against the trained critic, and the control applied at the step is the actor's output
+    /// after its training; `V(k-1)` is then the current critic's value of `x(k-1)` and the
+    /// control applied there. Default false (the paper's order, `docs/algorithm.md`: the actor
+    /// against `ω_c(k)`, the control from the weights before the update).
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub critic_first: bool,
+    /// A bang-bang actuator: when `> 0` the plant receives `+bang_bang` for a control
+    /// component `u ≥ 0` and `-bang_bang` otherwise (Si & Wang 2001: ±10 N); the networks and
+    /// the cost still see `u`. Default 0 (the plant receives `u`).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub bang_bang: f64,
+}
+
+fn is_zero(v: &f64) -> bool {
+    *v == 0.0
 }
 
 impl Default for AgentConfig {
@@ -118,6 +141,9 @@ impl Default for AgentConfig {
             input_scale: None,
             learn_input_weights: false,
             critic_rescale: 0.0,
+            bipolar_output: false,
+            critic_first: false,
+            bang_bang: 0.0,
         }
     }
 }
@@ -140,6 +166,7 @@ impl AgentConfig {
         nonneg("critic_tolerance", self.critic_tolerance)?;
         nonneg("actor_tolerance", self.actor_tolerance)?;
         nonneg("critic_rescale", self.critic_rescale)?;
+        nonneg("bang_bang", self.bang_bang)?;
         if let Some(s) = &self.input_scale {
             if s.iter().any(|v| !v.is_finite() || *v <= 0.0) {
                 return Err(format!(
@@ -261,6 +288,8 @@ pub struct Agent {
     back: Vec<f64>,
     /// `τ_aᵀ τ_a`, for `L_a` when `τ_a` learns.
     gram: Vec<f64>,
+    /// `∂u/∂(ω_aᵀ φ_a)`: all 1, or `½(1 - u²)` with a bipolar output.
+    slope: Vec<f64>,
 }
 
 impl Agent {
@@ -296,10 +325,17 @@ impl Agent {
                 "Q must be positive semi-definite, its smallest eigenvalue is {lq}"
             )));
         }
-        if lr_min <= 0.0 {
+        if lr_min < 0.0 {
             return Err(AgentError::Cost(format!(
-                "R must be positive definite, its smallest eigenvalue is {lr_min}"
+                "R must be positive semi-definite, its smallest eigenvalue is {lr_min}"
             )));
+        }
+        if lr == 0.0 && config.trigger.beta().is_some_and(|b| b > 0.0) {
+            return Err(AgentError::Cost(
+                "R = 0 leaves eq. 25's threshold undefined (it divides by λ_max(R)): use \
+                 paper:0 or another trigger rule"
+                    .into(),
+            ));
         }
         let (critic, actor) = weights
             .networks()
@@ -361,6 +397,7 @@ impl Agent {
             un: vec![0.0; n],
             x_scratch: vec![0.0; m],
             gram: vec![0.0; m * m],
+            slope: vec![1.0; n],
         })
     }
 
@@ -409,7 +446,12 @@ impl Agent {
             let (inv_x, inv_u) = self.inv_scale.split_at(self.m);
             scale_into(x, inv_x, &mut self.xn);
             self.actor.hidden(&self.xn, &mut self.phi_a);
-            self.actor.control_of(&self.phi_a, &mut self.u);
+            act(
+                &self.actor,
+                self.config.bipolar_output,
+                &self.phi_a,
+                &mut self.u,
+            );
             scale_into(&self.u, inv_u, &mut self.un);
             self.critic.hidden(&self.xn, &self.un, &mut self.phi_c);
             let v = self.critic.value_of(&self.phi_c);
@@ -417,8 +459,21 @@ impl Agent {
             if k > 0 {
                 self.update(v);
                 info.updated = true;
+                if self.config.critic_first {
+                    // Si & Wang: the control applied is the trained actor's.
+                    if self.config.learn_input_weights {
+                        self.actor.hidden(&self.xn, &mut self.phi_a);
+                    }
+                    act(
+                        &self.actor,
+                        self.config.bipolar_output,
+                        &self.phi_a,
+                        &mut self.u,
+                    );
+                }
             }
-            self.v_prev = Some(v);
+            // Critic first, V(k-1) is recomputed at the next step with the critic as it is then.
+            self.v_prev = (!self.config.critic_first).then_some(v);
         } else {
             self.v_prev = None;
         }
@@ -473,14 +528,57 @@ impl Agent {
         self.actor_before
             .copy_from_slice(self.actor.output.as_slice());
 
-        // Actor first: eq. 17 uses ω_c(k) from before the critic update, so the actor cycles
-        // all train against the critic as it was at the start of the step.
+        if self.config.critic_first {
+            // Si & Wang: the critic first; the actor then trains against the trained critic,
+            // from φ_c, V and ∂V/∂u re-evaluated with it.
+            self.train_critic(v, v_prev, r_prev, l_c);
+            self.guard_critic();
+            if self.config.learn_input_weights {
+                self.critic.hidden(&self.xn, &self.un, &mut self.phi_c);
+            }
+            let v_trained = self.critic.value_of(&self.phi_c);
+            self.train_actor(v_trained, l_a);
+        } else {
+            // Actor first: eq. 17 uses ω_c(k) from before the critic update, so the actor
+            // cycles all train against the critic as it was at the start of the step.
+            self.train_actor(v, l_a);
+            self.train_critic(v, v_prev, r_prev, l_c);
+            self.guard_critic();
+        }
+
+        let dc = dist_sq(&self.critic.output, &self.critic_before);
+        let da = dist_sq(self.actor.output.as_slice(), &self.actor_before);
+        self.counters.weight_variation += dc + da;
+        self.counters.updates += 1;
+        self.actor_norm_sq = norm_sq(self.actor.output.as_slice());
+        if self.config.learn_input_weights && self.trigger.uses_lipschitz() {
+            // L_a of eq. 25 follows τ_a: the next step's threshold uses τ_a as it is now.
+            let sigma = spectral_norm_in(
+                self.actor.input.as_slice(),
+                m,
+                &self.inv_scale[..m],
+                &mut self.gram,
+            );
+            self.trigger.set_lipschitz(0.5 * sigma);
+        }
+    }
+
+    /// The actor's cycles (eq. 17, and τ_a with learned input weights) from `V = v` with the
+    /// scaled `x(k)`, `u(k)`, `φ_a`, `φ_c` in scratch.
+    fn train_actor(&mut self, v: f64, l_a: f64) {
+        let m = self.m;
         let learn = self.config.learn_input_weights;
+        let bipolar = self.config.bipolar_output;
         let mut v_a = v;
         let inv_u = &self.inv_scale[m..];
         // ∂V/∂u in the plant's units: the critic sees u / scale.
         self.critic.value_gradient_u(&self.phi_c, m, &mut self.grad);
         scale_in_place(&mut self.grad, inv_u);
+        if bipolar {
+            // ∂V/∂(ω_aᵀφ_a) = ∂V/∂u ⊙ ½(1 - u²)
+            output_slope(&self.u, &mut self.slope);
+            scale_in_place(&mut self.grad, &self.slope);
+        }
         if self.config.actor_cycles > 1 {
             self.critic.state_part(&self.xn, &mut self.critic_base);
         }
@@ -490,7 +588,10 @@ impl Agent {
                 if learn {
                     self.actor.hidden(&self.xn, &mut self.phi_a);
                 }
-                self.actor.control_of(&self.phi_a, &mut self.u_scratch);
+                act(&self.actor, bipolar, &self.phi_a, &mut self.u_scratch);
+                if bipolar {
+                    output_slope(&self.u_scratch, &mut self.slope);
+                }
                 scale_in_place(&mut self.u_scratch, inv_u);
                 self.critic.hidden_from(
                     &self.critic_base,
@@ -502,6 +603,9 @@ impl Agent {
                 self.critic
                     .value_gradient_u(&self.phi_scratch, m, &mut self.grad);
                 scale_in_place(&mut self.grad, inv_u);
+                if bipolar {
+                    scale_in_place(&mut self.grad, &self.slope);
+                }
             }
             if 0.5 * v_a * v_a < self.config.actor_tolerance {
                 break;
@@ -530,8 +634,12 @@ impl Agent {
                 }
             }
         }
+    }
 
+    /// The critic's cycles (eq. 14, and τ_c with learned input weights) from `V(k) = v`.
+    fn train_critic(&mut self, v: f64, v_prev: f64, r_prev: f64, l_c: f64) {
         // Critic: e_c = α V(k) + r(k-1) - V(k-1); ω_c ← ω_c - l_c φ_c e_c   (eq. 14)
+        let learn = self.config.learn_input_weights;
         let mut v_c = v;
         for cycle in 0..self.config.critic_cycles {
             if cycle > 0 {
@@ -551,23 +659,6 @@ impl Agent {
             for (w, h) in self.critic.output.iter_mut().zip(&self.phi_c) {
                 *w -= l_c * h * e_c;
             }
-        }
-        self.guard_critic();
-
-        let dc = dist_sq(&self.critic.output, &self.critic_before);
-        let da = dist_sq(self.actor.output.as_slice(), &self.actor_before);
-        self.counters.weight_variation += dc + da;
-        self.counters.updates += 1;
-        self.actor_norm_sq = norm_sq(self.actor.output.as_slice());
-        if learn && self.trigger.uses_lipschitz() {
-            // L_a of eq. 25 follows τ_a: the next step's threshold uses τ_a as it is now.
-            let sigma = spectral_norm_in(
-                self.actor.input.as_slice(),
-                m,
-                &self.inv_scale[..m],
-                &mut self.gram,
-            );
-            self.trigger.set_lipschitz(0.5 * sigma);
         }
     }
 
@@ -625,6 +716,53 @@ impl Agent {
             threshold: 0.0,
             value: Some(v),
         }
+    }
+
+    /// What the plant receives for the control `u(k)`: `u(k)` itself, or `±bang_bang` by the
+    /// sign of each component ([`AgentConfig::bang_bang`]).
+    #[inline]
+    pub fn command(&self, out: &mut [f64]) {
+        let b = self.config.bang_bang;
+        if b > 0.0 {
+            for (o, u) in out.iter_mut().zip(&self.u) {
+                *o = if *u >= 0.0 { b } else { -b };
+            }
+        } else {
+            out.copy_from_slice(&self.u);
+        }
+    }
+
+    /// Replaces every weight with `weights` (Si & Wang's re-draw), keeping the counters; the
+    /// next step starts a trial. Allocates (it happens between trials).
+    pub fn set_weights(&mut self, weights: &Weights) -> Result<(), AgentError> {
+        let dims = weights
+            .check(self.m, self.u.len())
+            .map_err(AgentError::Weights)?;
+        if dims.critic_hidden != self.critic.hidden_units()
+            || dims.actor_hidden != self.actor.hidden_units()
+            || dims.critic_bias != self.config.critic_bias
+        {
+            return Err(AgentError::Weights(
+                "new weights must have the shapes of the old".into(),
+            ));
+        }
+        let (critic, actor) = weights
+            .networks()
+            .ok_or_else(|| AgentError::Weights("ragged weight rows".into()))?;
+        self.critic = critic;
+        self.actor = actor;
+        self.actor_norm_sq = norm_sq(self.actor.output.as_slice());
+        if self.trigger.uses_lipschitz() {
+            let sigma = spectral_norm_in(
+                self.actor.input.as_slice(),
+                self.m,
+                &self.inv_scale[..self.m],
+                &mut self.gram,
+            );
+            self.trigger.set_lipschitz(0.5 * sigma);
+        }
+        self.new_trial();
+        Ok(())
     }
 
     /// The control `u(k)` of the last step (held between events).
@@ -753,5 +891,24 @@ fn scale_into(src: &[f64], inv: &[f64], dst: &mut [f64]) {
 fn scale_in_place(v: &mut [f64], inv: &[f64]) {
     for (x, i) in v.iter_mut().zip(inv) {
         *x *= i;
+    }
+}
+
+/// `u = ω_aᵀ φ_a`, through the bipolar sigmoid when `bipolar`.
+#[inline]
+fn act(actor: &Actor, bipolar: bool, phi_a: &[f64], u: &mut [f64]) {
+    actor.control_of(phi_a, u);
+    if bipolar {
+        for v in u.iter_mut() {
+            *v = bipolar_sigmoid(*v);
+        }
+    }
+}
+
+/// The bipolar output's slope `½(1 - u²)` at each output `u`.
+#[inline]
+fn output_slope(u: &[f64], slope: &mut [f64]) {
+    for (d, v) in slope.iter_mut().zip(u) {
+        *d = 0.5 * (1.0 - v * v);
     }
 }

@@ -6,6 +6,7 @@ use crate::noise::NoiseSpec;
 use crate::protocol::Protocol;
 use edhdp_plants::{Cost, Plant};
 use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
 
 /// A benchmark configuration; a results file records it in full.
 ///
@@ -53,6 +54,30 @@ pub struct Config {
     /// The file the initial weights were read from, when not drawn at random.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub init_file: Option<String>,
+    /// Physical parameters set on the plant, name → value ([`Plant::set_parameter`]), e.g.
+    /// `saturate = 0` for an ideal actuator. Default: none (the plant's own values).
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub plant_parameters: BTreeMap<String, f64>,
+    /// Half-widths of the uniform draw of every trial's start after the first: component `i`
+    /// of the start is uniform in `[-h_i, h_i]`, 0 where `h_i = 0`. Default: the plant's
+    /// `initial_spread` (Si & Wang 2001: all 0, every trial starts at the origin).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub trial_spread: Option<Vec<f64>>,
+    /// Si & Wang 2001's re-draw: all weights are drawn afresh when the last few trials all
+    /// failed quickly at about the same step. Default: off.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub redraw: Option<Redraw>,
+}
+
+/// When a run draws all its weights afresh (Si & Wang 2001: after 6 failed trials whose
+/// lengths lie within 5 steps of each other, a sign of a stuck start).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Redraw {
+    /// How many consecutive failed trials, at least 2. Si & Wang: 6.
+    pub failures: usize,
+    /// Their lengths (steps) differ by at most this. Si & Wang: 5.
+    pub within: usize,
 }
 
 /// Most trials a run may have.
@@ -79,7 +104,7 @@ impl Config {
         Self {
             plant: plant.name().to_string(),
             protocol,
-            agent: preset.agent,
+            agent: preset.agent.clone(),
             steps: preset.steps,
             max_trials: preset.max_trials,
             failure_cost: preset.failure_cost,
@@ -91,7 +116,52 @@ impl Config {
             noise: Vec::new(),
             divergence_limit: DEFAULT_DIVERGENCE_LIMIT,
             init_file: None,
+            plant_parameters: BTreeMap::new(),
+            trial_spread: None,
+            redraw: None,
         }
+        .with_preset_extras(&preset)
+    }
+
+    /// The run-level values a preset sets beyond the agent and the trials.
+    fn with_preset_extras(mut self, preset: &crate::protocol::Preset) -> Self {
+        if let Some(cost) = &preset.cost {
+            self.q = rows(&cost.q, self.q.len());
+            self.r = rows(&cost.r, self.r.len());
+        }
+        if let Some(x0) = &preset.x0 {
+            self.x0 = x0.clone();
+        }
+        self.plant_parameters = preset.plant_parameters.clone();
+        self.trial_spread = preset.trial_spread.clone();
+        self.redraw = preset.redraw;
+        self
+    }
+
+    /// A fresh plant of this configuration: [`Config::plant`] by name, with
+    /// [`Config::plant_parameters`] set; the error names the plant or the parameter.
+    pub fn build_plant(&self) -> Result<Box<dyn Plant>, String> {
+        let mut plant = crate::plants::by_name(&self.plant).ok_or_else(|| {
+            format!(
+                "unknown plant '{}' (known: {})",
+                self.plant,
+                crate::plants::NAMES.join(", ")
+            )
+        })?;
+        for (name, value) in &self.plant_parameters {
+            plant
+                .set_parameter(name, *value)
+                .map_err(|e| format!("plant_parameters: {e}"))?;
+        }
+        Ok(plant)
+    }
+
+    /// The half-widths of trial starts after the first ([`Config::trial_spread`] or the
+    /// plant's).
+    pub fn spread(&self, plant: &dyn Plant) -> Vec<f64> {
+        self.trial_spread
+            .clone()
+            .unwrap_or_else(|| plant.initial_spread())
     }
 
     /// The cost `Q`, `R` as the plants crate holds it.
@@ -105,6 +175,14 @@ impl Config {
     /// Checks the configuration against `plant`; the error names the field.
     pub fn check(&self, plant: &dyn Plant) -> Result<(), String> {
         let (m, n) = (plant.state_dim(), plant.control_dim());
+        if !self.protocol.supports(plant.name()) {
+            return Err(format!(
+                "protocol {} is defined for the cart-pole plants only (cartpole, \
+                 cartpole-analytic, cartpole-rk4), not {}",
+                self.protocol,
+                plant.name()
+            ));
+        }
         self.agent.check()?;
         if self.steps == 0 || self.steps > MAX_STEPS {
             return Err(format!(
@@ -147,8 +225,15 @@ impl Config {
             _ => return Err("q must be symmetric positive semi-definite".into()),
         }
         match symmetric_eigen_range(&cost.r, n) {
-            Some((lo, _)) if lo > 0.0 => {}
-            _ => return Err("r must be symmetric positive definite".into()),
+            Some((lo, _)) if lo >= 0.0 => {}
+            _ => return Err("r must be symmetric positive semi-definite".into()),
+        }
+        if cost.r.iter().all(|v| *v == 0.0) && self.agent.trigger.beta().is_some_and(|b| b > 0.0) {
+            return Err(
+                "r = 0 leaves eq. 25's threshold undefined (it divides by λ_max(R)): use \
+                 paper:0 or another trigger rule"
+                    .into(),
+            );
         }
         if !self.divergence_limit.is_finite() || self.divergence_limit <= 0.0 {
             return Err(format!(
@@ -190,6 +275,22 @@ impl Config {
             spec.check(m, n)
                 .map_err(|e| format!("noise '{spec}': {e}"))?;
         }
+        if let Some(h) = &self.trial_spread {
+            if h.len() != m || h.iter().any(|v| !v.is_finite() || *v < 0.0) {
+                return Err(format!(
+                    "trial_spread must be {m} finite numbers >= 0, got {h:?}"
+                ));
+            }
+        }
+        if let Some(r) = &self.redraw {
+            if r.failures < 2 {
+                return Err(format!(
+                    "redraw.failures must be at least 2, got {}",
+                    r.failures
+                ));
+            }
+        }
+        self.build_plant()?;
         Ok(())
     }
 }

@@ -214,7 +214,7 @@ pub fn record_runs(
     init: &(dyn Fn(usize, u64) -> Option<Weights> + Sync),
 ) -> Result<Vec<Vec<Recorded>>, RunError> {
     per_beta(config, betas, seeds, &|c, seed, b| {
-        let mut plant = crate::plants::by_name(&c.plant).expect("a known plant");
+        let mut plant = c.build_plant().expect("a checked configuration");
         let mut record = Recorder::default();
         let w = init(b, seed);
         let outcome = run(c, plant.as_mut(), seed, w.as_ref(), &mut record)?;
@@ -229,7 +229,7 @@ pub fn plain_runs(
     seeds: usize,
 ) -> Result<Vec<Vec<RunOutcome>>, RunError> {
     per_beta(config, betas, seeds, &|c, seed, _| {
-        let mut plant = crate::plants::by_name(&c.plant).expect("a known plant");
+        let mut plant = c.build_plant().expect("a checked configuration");
         run(c, plant.as_mut(), seed, None, &mut Silent)
     })
 }
@@ -242,7 +242,7 @@ pub fn trigger_runs(
     seeds: usize,
 ) -> Result<Vec<Vec<RunOutcome>>, RunError> {
     per_trigger(config, triggers, seeds, &|c, seed, _| {
-        let mut plant = crate::plants::by_name(&c.plant).expect("a known plant");
+        let mut plant = c.build_plant().expect("a checked configuration");
         run(c, plant.as_mut(), seed, None, &mut Silent)
     })
 }
@@ -335,6 +335,9 @@ pub struct TableRow {
     pub noise: Vec<NoiseSpec>,
     /// One cell per β.
     pub cells: Vec<TableCell>,
+    /// What the reproduced paper reports for this condition, if it does.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub reference: Option<String>,
 }
 
 /// The row of `runs` (per β, β = 0 first) under `condition`.
@@ -352,6 +355,7 @@ pub fn table_row(
     };
     let base = mean_updates(&runs[0]);
     TableRow {
+        reference: None,
         condition: condition.into(),
         noise: noise.to_vec(),
         cells: betas
@@ -400,12 +404,16 @@ pub struct Table {
 impl Table {
     /// The table as Markdown.
     pub fn markdown(&self) -> String {
+        let reference = self.rows.iter().any(|r| r.reference.is_some());
         let mut s = String::from("| noise |");
         for b in &self.betas {
             s.push_str(&format!(" β = {b} |"));
         }
+        if reference {
+            s.push_str(" reported |");
+        }
         s.push_str("\n|---|");
-        for _ in &self.betas {
+        for _ in 0..self.betas.len() + usize::from(reference) {
             s.push_str("---|");
         }
         s.push('\n');
@@ -424,6 +432,9 @@ impl Table {
                     trials,
                     100.0 * c.updates_vs_time_driven
                 ));
+            }
+            if reference {
+                s.push_str(&format!(" {} |", row.reference.as_deref().unwrap_or("–")));
             }
             s.push('\n');
         }

@@ -45,6 +45,9 @@ pub struct RunMetrics {
     /// Where and why it diverged.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub divergence: Option<Divergence>,
+    /// How many times the weights were drawn afresh ([`crate::config::Redraw`]; 0 without).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub redraws: u64,
 }
 
 /// Mean, median and spread of one metric over runs.
@@ -221,6 +224,10 @@ impl Aggregate {
             metrics,
         }
     }
+}
+
+fn is_zero(v: &u64) -> bool {
+    *v == 0
 }
 
 #[cfg(test)]

@@ -5,7 +5,10 @@
 //! results file records the protocol's name beside every resolved value.
 
 use crate::agent::{AgentConfig, RateSchedule};
+use crate::config::Redraw;
+use edhdp_plants::Cost;
 use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
 use std::fmt;
 use std::str::FromStr;
 
@@ -21,10 +24,16 @@ pub enum Protocol {
     /// normalised per component, chosen so that the cart-pole and the pendulum learn
     /// (docs/algorithm.md). The default of `cartpole*` and `pendulum*`.
     Physics,
+    /// Si & Wang 2001's cart-pole protocol, as their paper and released code state it: binary
+    /// reinforcement (a cost of 1 at failure, 0 otherwise), a bipolar action output driving a
+    /// bang-bang ±10 N force through an ideal actuator, critic first, every trial from the
+    /// origin, weights re-drawn after 6 quick failures alike, success at 600,000 steps.
+    /// Cart-pole plants only.
+    SiWang,
 }
 
 /// Every protocol, in listing order.
-pub const ALL: &[Protocol] = &[Protocol::Paper, Protocol::Physics];
+pub const ALL: &[Protocol] = &[Protocol::Paper, Protocol::Physics, Protocol::SiWang];
 
 impl Protocol {
     /// The command-line name.
@@ -32,6 +41,15 @@ impl Protocol {
         match self {
             Protocol::Paper => "paper",
             Protocol::Physics => "physics",
+            Protocol::SiWang => "si-wang",
+        }
+    }
+
+    /// Whether the protocol is defined for `plant` (`si-wang`: the cart-pole and its twins).
+    pub fn supports(self, plant: &str) -> bool {
+        match self {
+            Protocol::Paper | Protocol::Physics => true,
+            Protocol::SiWang => plant.starts_with("cartpole"),
         }
     }
 
@@ -43,6 +61,9 @@ impl Protocol {
             }
             Protocol::Physics => {
                 "this suite's physics setting: Si & Wang 2001's dHDP (learned input weights, cycles, falling rates, critic guard), tuned per plant over seeds 0-19 and measured over 100"
+            }
+            Protocol::SiWang => {
+                "Si & Wang 2001's cart-pole protocol (their paper and code): binary reinforcement, bang-bang +-10 N, critic first, re-draws, 600,000-step success"
             }
         }
     }
@@ -65,9 +86,21 @@ impl Protocol {
             max_trials: 100,
             failure_cost: 0.0,
             betas: vec![0.0, 1e-4, 1e-3, 1e-2, 0.1],
+            cost: None,
+            x0: None,
+            trial_spread: None,
+            plant_parameters: BTreeMap::new(),
+            redraw: None,
         };
+        if self == Protocol::SiWang {
+            return if self.supports(plant) {
+                si_wang()
+            } else {
+                paper
+            };
+        }
         match (self, physics_setting(plant)) {
-            (Protocol::Paper, _) | (Protocol::Physics, None) => paper,
+            (Protocol::Paper, _) | (Protocol::Physics, None) | (Protocol::SiWang, _) => paper,
             (Protocol::Physics, Some(s)) => Preset {
                 agent: AgentConfig {
                     critic_hidden: s.hidden.0,
@@ -93,6 +126,7 @@ impl Protocol {
                 max_trials: 1000,
                 failure_cost: 1.0,
                 betas: s.betas.to_vec(),
+                ..paper
             },
         }
     }
@@ -144,7 +178,101 @@ impl Protocol {
                 ),
                 ("betas", "this suite: the plant's useful range of eq. 25"),
             ],
+            Protocol::SiWang => &[
+                (
+                    "q, r, failure_cost",
+                    "Si & Wang 2001: binary reinforcement r = -1 at failure, 0 otherwise (here a cost: 0, and 1 at failure)",
+                ),
+                (
+                    "bipolar_output, bang_bang, saturate",
+                    "Si & Wang 2001: the action network's bipolar output u; the cart gets +10 N if u >= 0, else -10 N, exactly",
+                ),
+                (
+                    "critic_first",
+                    "Si & Wang 2001 (code): the critic trains first, then the actor; the action applied is the actor's after its update",
+                ),
+                (
+                    "input_scale",
+                    "Si & Wang 2001 (code): inputs divided by 2.4 m, 1.5 m/s, 12 deg, 120 deg/s; u as it is",
+                ),
+                (
+                    "hidden, init_range, learn_input_weights",
+                    "Si & Wang 2001: 6 hidden units, both layers learn, weights uniform in [-1, 1]",
+                ),
+                (
+                    "alpha, cycles, tolerances",
+                    "Si & Wang 2001: 0.95, N_c 50, N_a 100, T_c 0.05, T_a 0.005",
+                ),
+                (
+                    "l_c, l_a, schedule",
+                    "Si & Wang 2001: 0.3 at every trial start, -0.05 every 5 steps, floor 0.005",
+                ),
+                ("critic_rescale", "Si & Wang 2001: 1.5"),
+                (
+                    "x0, trial_spread",
+                    "Si & Wang 2001 (code): every trial starts at x = 0",
+                ),
+                (
+                    "redraw",
+                    "Si & Wang 2001 (code): all weights re-drawn after 6 failed trials within 5 steps of each other",
+                ),
+                (
+                    "steps, max_trials",
+                    "Si & Wang 2001: success is a trial of 600,000 steps within 1000 trials",
+                ),
+                (
+                    "betas",
+                    "time-driven only: eq. 25 divides by lambda_max(R), which is 0 here",
+                ),
+            ],
         }
+    }
+}
+
+/// The `si-wang` preset on the cart-pole (state `[x, ẋ, θ, θ̇]`, one force).
+fn si_wang() -> Preset {
+    let zero = Cost {
+        q: vec![0.0; 16],
+        r: vec![0.0],
+    };
+    Preset {
+        agent: AgentConfig {
+            critic_hidden: 6,
+            actor_hidden: 6,
+            init_range: 1.0,
+            l_c: 0.3,
+            l_a: 0.3,
+            rate_schedule: RateSchedule {
+                decrement: 0.05,
+                every: 5,
+                floor: 0.005,
+            },
+            alpha: 0.95,
+            critic_cycles: 50,
+            actor_cycles: 100,
+            critic_tolerance: 0.05,
+            actor_tolerance: 0.005,
+            // x 2.4 m, ẋ 1.5 m/s, θ 12°, θ̇ 120°/s; u ∈ (-1, 1) as it is.
+            input_scale: Some(vec![2.4, 1.5, 12f64.to_radians(), 120f64.to_radians(), 1.0]),
+            learn_input_weights: true,
+            critic_rescale: 1.5,
+            bipolar_output: true,
+            critic_first: true,
+            bang_bang: 10.0,
+            ..AgentConfig::default()
+        },
+        steps: 600_000,
+        max_trials: 1000,
+        failure_cost: 1.0,
+        betas: vec![0.0],
+        cost: Some(zero),
+        x0: Some(vec![0.0; 4]),
+        trial_spread: Some(vec![0.0; 4]),
+        plant_parameters: BTreeMap::from([("saturate".to_string(), 0.0)]),
+        redraw: Some(Redraw {
+            failures: 6,
+            within: 5,
+        }),
     }
 }
 
@@ -161,6 +289,16 @@ pub struct Preset {
     pub failure_cost: f64,
     /// The β values `sweep` runs when `--betas` is not given.
     pub betas: Vec<f64>,
+    /// `Q`, `R` in place of the plant's, if the protocol sets them.
+    pub cost: Option<Cost>,
+    /// `x(0)` in place of the plant's.
+    pub x0: Option<Vec<f64>>,
+    /// Trial-start half-widths in place of the plant's.
+    pub trial_spread: Option<Vec<f64>>,
+    /// Physical parameters set on the plant.
+    pub plant_parameters: BTreeMap<String, f64>,
+    /// Weight re-draws after quick failures.
+    pub redraw: Option<Redraw>,
 }
 
 /// The per-plant values of the physics protocol.

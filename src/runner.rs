@@ -21,6 +21,8 @@ pub enum Stream {
     Noise = 2,
     /// Random initial states of trials.
     Resets = 3,
+    /// Weights drawn afresh ([`crate::config::Redraw`]).
+    Redraws = 4,
 }
 
 /// The seed of `stream` for the run seeded `seed` (SplitMix64 mixing, so that neighbouring
@@ -46,6 +48,17 @@ pub fn initial_weights(config: &Config, m: usize, n: usize, seed: u64) -> Weight
         critic_bias: config.agent.critic_bias,
     };
     Weights::random(&mut rng, dims, config.agent.init_range)
+}
+
+/// The network shapes of `config` on `plant`.
+fn weight_dims(config: &Config, plant: &dyn Plant) -> Dims {
+    Dims {
+        m: plant.state_dim(),
+        n: plant.control_dim(),
+        critic_hidden: config.agent.critic_hidden,
+        actor_hidden: config.agent.actor_hidden,
+        critic_bias: config.agent.critic_bias,
+    }
 }
 
 /// Sees every step of a run, after the agent's step and before the plant's.
@@ -154,7 +167,7 @@ impl<'c> Episode<'c> {
             agent,
             noise: Noise::new(&config.noise, stream_seed(seed, Stream::Noise)),
             resets: Xoshiro256PlusPlus::seed_from_u64(stream_seed(seed, Stream::Resets)),
-            spread: plant.initial_spread(),
+            spread: config.spread(plant),
             x_seen: vec![0.0; m],
             u_applied: vec![0.0; n],
             x_next: vec![0.0; m],
@@ -200,6 +213,10 @@ impl<'c> Episode<'c> {
         let mut trials = 0;
         let mut last_trial_steps = 0;
         let mut success = false;
+        // Si & Wang's re-draw: the lengths of the latest failed trials, oldest first.
+        let mut redraws = 0;
+        let mut redraw_rng = Xoshiro256PlusPlus::seed_from_u64(stream_seed(seed, Stream::Redraws));
+        let mut recent: Vec<usize> = Vec::with_capacity(config.redraw.map_or(0, |r| r.failures));
         // η as of the last update whose weights passed the checks.
         let mut eta = 0.0;
 
@@ -244,7 +261,7 @@ impl<'c> Episode<'c> {
                 }
                 cost += r;
 
-                u_applied.copy_from_slice(agent.control());
+                agent.command(&mut u_applied);
                 if actuator {
                     noise.apply(Site::Actuator, k, &mut u_applied);
                 }
@@ -280,6 +297,25 @@ impl<'c> Episode<'c> {
                         divergence = Some(d);
                         break 'trials;
                     }
+                    if let Some(rule) = config.redraw {
+                        if recent.len() == rule.failures {
+                            recent.remove(0);
+                        }
+                        recent.push(t + 1);
+                        let (lo, hi) = recent
+                            .iter()
+                            .fold((usize::MAX, 0), |(lo, hi), &n| (lo.min(n), hi.max(n)));
+                        if recent.len() == rule.failures && hi - lo <= rule.within {
+                            let weights = Weights::random(
+                                &mut redraw_rng,
+                                weight_dims(config, plant),
+                                config.agent.init_range,
+                            );
+                            agent.set_weights(&weights).map_err(RunError::Agent)?;
+                            redraws += 1;
+                            recent.clear();
+                        }
+                    }
                     continue 'trials;
                 }
             }
@@ -308,6 +344,7 @@ impl<'c> Episode<'c> {
             lr_violations: counters.lr_violations,
             diverged: divergence.is_some(),
             divergence,
+            redraws,
         };
         Ok(RunOutcome {
             seed,

@@ -70,7 +70,8 @@ pub fn run_jobs(
             .map(|job| {
                 let spec = &cells[job.cell];
                 let config = &spec.config;
-                let mut plant = crate::plants::by_name(&config.plant)
+                let mut plant = config
+                    .build_plant()
                     .expect("cell plants are checked before a sweep starts");
                 let seed = config.seed + job.seed_index as u64;
                 let start = Instant::now();

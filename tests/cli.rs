@@ -255,6 +255,72 @@ fn bad_arguments_get_one_line_and_exit_2() {
     );
     fails(&["bench", "--l-c", "-0.1", "--out", o], "l_c");
     fails(&["bench", "--frobnicate"], "frobnicate");
+    fails(
+        &[
+            "bench",
+            "--plant",
+            "pendulum",
+            "--protocol",
+            "si-wang",
+            "--out",
+            o,
+        ],
+        "cart-pole plants only",
+    );
+    fails(
+        &[
+            "bench",
+            "--plant",
+            "cartpole",
+            "--protocol",
+            "si-wang",
+            "--beta",
+            "0.1",
+            "--out",
+            o,
+        ],
+        "λ_max(R)",
+    );
+    fails(
+        &[
+            "bench",
+            "--plant",
+            "cartpole",
+            "--plant-param",
+            "colour=1",
+            "--out",
+            o,
+        ],
+        "colour",
+    );
+    fails(
+        &[
+            "bench",
+            "--plant",
+            "cartpole",
+            "--plant-param",
+            "saturate",
+            "--out",
+            o,
+        ],
+        "--plant-param",
+    );
+    fails(
+        &["bench", "--plant", "cartpole", "--redraw", "6", "--out", o],
+        "--redraw",
+    );
+    fails(
+        &[
+            "bench",
+            "--plant",
+            "cartpole",
+            "--trial-spread",
+            "1,2",
+            "--out",
+            o,
+        ],
+        "trial_spread",
+    );
     assert!(!out.exists());
 }
 

@@ -116,8 +116,17 @@ fn two_steps(w: &Weights, x0: &[f64], x1: &[f64]) -> Agent {
 
 /// [`two_steps`], with the input weights learning too (§8.1) when `learn`.
 fn two_steps_with(w: &Weights, x0: &[f64], x1: &[f64], learn: bool) -> Agent {
-    let config = AgentConfig {
-        learn_input_weights: learn,
+    two_steps_configured(w, x0, x1, |c| c.learn_input_weights = learn)
+}
+
+/// [`two_steps`] with the configuration changed by `change`.
+fn two_steps_configured(
+    w: &Weights,
+    x0: &[f64],
+    x1: &[f64],
+    change: impl Fn(&mut AgentConfig),
+) -> Agent {
+    let mut config = AgentConfig {
         critic_hidden: 5,
         actor_hidden: 4,
         critic_bias: w.critic_input[0].len() == M + N + 1,
@@ -125,6 +134,7 @@ fn two_steps_with(w: &Weights, x0: &[f64], x1: &[f64], learn: bool) -> Agent {
         l_a: 0.07,
         ..AgentConfig::default()
     };
+    change(&mut config);
     let mut agent = Agent::new(&config, &cost(), w, M, N).unwrap();
     agent.step(x0);
     let info = agent.step(x1);
@@ -454,4 +464,122 @@ fn lipschitz_constant_is_taken_in_the_plants_units() {
         .unwrap(),
     );
     assert!((t / unscaled - expected_ratio).abs() < 1e-12 * expected_ratio);
+}
+
+/// The bipolar output `φ(ω_aᵀ φ_a)` of `actor` at `x` (Si & Wang's action network).
+fn bipolar_control(actor: &Actor, x: &[f64]) -> Vec<f64> {
+    control(actor, x)
+        .into_iter()
+        .map(edhdp::math::bipolar_sigmoid)
+        .collect()
+}
+
+#[test]
+fn bipolar_actor_output_descends_half_the_squared_value() {
+    // With u = φ(ω_aᵀ φ_a) the actor's steps are still gradient steps on ½ V̂(x, u(x))²: the
+    // chain rule through the output adds its slope ½(1 - u²), for ω_a and for τ_a.
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(9);
+    for seed in 0..20 {
+        let w = weights(seed);
+        let (critic, actor) = w.networks().unwrap();
+        let (x0, x1) = (state(&mut rng), state(&mut rng));
+        let agent = two_steps_configured(&w, &x0, &x1, |c| {
+            c.bipolar_output = true;
+            c.learn_input_weights = true;
+        });
+        let e_out = |wa: &[f64]| {
+            let a = Actor {
+                input: actor.input.clone(),
+                output: with_entries(&actor.output, wa),
+            };
+            0.5 * value(&critic, &x1, &bipolar_control(&a, &x1)).powi(2)
+        };
+        let after = Mat::from_rows(&agent.weights().actor_output).unwrap();
+        let what = format!("seed {seed} omega_a");
+        assert_gradient_step(
+            &what,
+            actor.output.as_slice(),
+            after.as_slice(),
+            0.07,
+            1e-9,
+            e_out,
+        );
+        let e_in = |tau: &[f64]| {
+            let a = Actor {
+                input: with_entries(&actor.input, tau),
+                output: actor.output.clone(),
+            };
+            0.5 * value(&critic, &x1, &bipolar_control(&a, &x1)).powi(2)
+        };
+        let after = Mat::from_rows(&agent.weights().actor_input).unwrap();
+        let what = format!("seed {seed} tau_a");
+        assert_gradient_step(
+            &what,
+            actor.input.as_slice(),
+            after.as_slice(),
+            0.07,
+            1e-9,
+            e_in,
+        );
+    }
+}
+
+#[test]
+fn critic_first_trains_the_actor_against_the_trained_critic() {
+    // Si & Wang's order: eq. 14 first (V(k-1) is the critic's value of x(k-1) and the control
+    // applied there, unchanged since no update happened in between), then eq. 17 against the
+    // critic as it is after its step; the control applied is the trained actor's output.
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(10);
+    for seed in 0..20 {
+        let w = weights(seed);
+        let (critic, actor) = w.networks().unwrap();
+        let (x0, x1) = (state(&mut rng), state(&mut rng));
+        let agent = two_steps_configured(&w, &x0, &x1, |c| {
+            c.critic_first = true;
+            c.bipolar_output = true;
+        });
+        let (u0, u1) = (bipolar_control(&actor, &x0), bipolar_control(&actor, &x1));
+        let v0 = value(&critic, &x0, &u0);
+        let c = cost();
+        let r0 = edhdp::math::quad_form(&c.q, &x0) + edhdp::math::quad_form(&c.r, &u0);
+        let e_c = |wc: &[f64]| {
+            let cr = Critic {
+                input: critic.input.clone(),
+                output: wc.to_vec(),
+            };
+            0.5 * (value(&cr, &x1, &u1) + r0 - v0).powi(2)
+        };
+        let after = agent.weights();
+        let what = format!("seed {seed} omega_c");
+        assert_gradient_step(&what, &critic.output, &after.critic_output, 0.05, 1e-8, e_c);
+        let trained = Critic {
+            input: critic.input.clone(),
+            output: after.critic_output.clone(),
+        };
+        let e_a = |wa: &[f64]| {
+            let a = Actor {
+                input: actor.input.clone(),
+                output: with_entries(&actor.output, wa),
+            };
+            0.5 * value(&trained, &x1, &bipolar_control(&a, &x1)).powi(2)
+        };
+        let actor_after = Mat::from_rows(&after.actor_output).unwrap();
+        let what = format!("seed {seed} omega_a");
+        assert_gradient_step(
+            &what,
+            actor.output.as_slice(),
+            actor_after.as_slice(),
+            0.07,
+            1e-9,
+            e_a,
+        );
+        let applied = bipolar_control(
+            &Actor {
+                input: actor.input.clone(),
+                output: actor_after,
+            },
+            &x1,
+        );
+        assert_eq!(agent.control(), &applied[..], "seed {seed}");
+    }
 }

@@ -193,3 +193,70 @@ fn a_non_finite_state_is_recorded_as_divergence() {
     assert_eq!((d.step, d.cause.as_str()), (0, "state is not finite"));
     assert_eq!(o.final_state, c.x0);
 }
+
+/// The si-wang protocol on the cart-pole, with trials of `steps` steps.
+fn si_wang(steps: usize) -> (Box<dyn Plant>, Config) {
+    let p = by_name("cartpole").unwrap();
+    let mut c = Config::with_protocol(p.as_ref(), edhdp::protocol::Protocol::SiWang);
+    c.steps = steps;
+    (c.build_plant().unwrap(), c)
+}
+
+#[test]
+fn si_wang_trials_start_at_the_origin_and_push_with_full_force() {
+    // Si & Wang 2001: every trial starts at x = 0 and the cart gets exactly ±10 N (a
+    // bang-bang force through an ideal actuator), so every step's force is ±10 N.
+    struct Starts(Vec<Vec<f64>>, bool);
+    impl edhdp::runner::Observer for Starts {
+        fn observe(
+            &mut self,
+            _: usize,
+            x: &[f64],
+            agent: &edhdp::agent::Agent,
+            info: &edhdp::agent::StepInfo,
+        ) {
+            let mut f = [0.0];
+            agent.command(&mut f);
+            self.1 &= f[0].abs() == 10.0 && agent.control()[0].abs() < 1.0;
+            if info.event && !info.updated {
+                self.0.push(x.to_vec());
+            }
+        }
+    }
+    let (mut plant, c) = si_wang(2000);
+    let mut seen = Starts(Vec::new(), true);
+    let o = run(&c, plant.as_mut(), 3, None, &mut seen).unwrap();
+    assert!(
+        seen.1,
+        "a force other than ±10 N, or a control outside (-1, 1)"
+    );
+    assert_eq!(seen.0.len(), o.metrics.trials);
+    assert!(seen.0.iter().all(|x| x.iter().all(|v| *v == 0.0)));
+    assert_eq!(
+        o.metrics.cost, 0.0,
+        "binary reinforcement: no cost but failures"
+    );
+}
+
+#[test]
+fn quick_alike_failures_redraw_the_weights() {
+    // Si & Wang's re-draw: after `failures` failed trials whose lengths lie within `within`
+    // steps, every weight is drawn afresh. With a window of 2 and any spread allowed, every
+    // second failure re-draws; with re-draws off, the same run has none.
+    let (mut plant, mut c) = si_wang(2000);
+    c.max_trials = 9;
+    c.redraw = Some(edhdp::config::Redraw {
+        failures: 2,
+        within: usize::MAX,
+    });
+    let o = run(&c, plant.as_mut(), 5, None, &mut Silent).unwrap();
+    if !o.metrics.success {
+        assert_eq!(o.metrics.redraws, 4, "8 failures, one re-draw every 2");
+    } else {
+        assert_eq!(o.metrics.redraws, (o.metrics.trials as u64 - 1) / 2);
+    }
+    assert_eq!(o, run(&c, plant.as_mut(), 5, None, &mut Silent).unwrap());
+    c.redraw = None;
+    let none = run(&c, plant.as_mut(), 5, None, &mut Silent).unwrap();
+    assert_eq!(none.metrics.redraws, 0);
+}

@@ -26,6 +26,10 @@ pub struct CartPoleParams {
     pub dt: f64,
     /// The actuator saturates at `±force_limit`, N: `F = F_max tanh(u / F_max)`. Default 10.
     pub force_limit: f64,
+    /// Whether the actuator saturates (`F = F_max tanh(u / F_max)`); when false it is ideal,
+    /// `F = u` (Si & Wang's bang-bang ±10 N plus actuator noise reach the cart unchanged).
+    /// A parameter of value 1 or 0. Default true.
+    pub saturate: bool,
     /// A trial fails when `|θ|` exceeds this, rad. Default 12° = 0.2094.
     pub angle_limit: f64,
     /// A trial fails when `|x|` exceeds this, m. Default 2.4.
@@ -43,6 +47,7 @@ impl Default for CartPoleParams {
             pole_friction: 0.000002,
             dt: 0.02,
             force_limit: 10.0,
+            saturate: true,
             angle_limit: 12f64.to_radians(),
             position_limit: 2.4,
         }
@@ -62,10 +67,46 @@ fn sgn(v: f64) -> f64 {
 }
 
 impl CartPoleParams {
-    /// The force on the cart for a control `u`: `F_max tanh(u / F_max)`.
+    /// The force on the cart for a control `u`: `F_max tanh(u / F_max)`, or `u` with an ideal
+    /// actuator.
     #[inline]
     pub fn force(&self, u: f64) -> f64 {
-        self.force_limit * (u / self.force_limit).tanh()
+        if self.saturate {
+            self.force_limit * (u / self.force_limit).tanh()
+        } else {
+            u
+        }
+    }
+
+    /// Sets the parameter `name` ([`CartPoleParams::parameters`]) to `value`.
+    pub fn set(&mut self, name: &str, value: f64) -> Result<(), PlantError> {
+        use crate::check_parameter as check;
+        match name {
+            "gravity" => self.gravity = check(name, value, false)?,
+            "cart_mass" => self.cart_mass = check(name, value, true)?,
+            "pole_mass" => self.pole_mass = check(name, value, true)?,
+            "pole_half_length" => self.pole_half_length = check(name, value, true)?,
+            "cart_friction" => self.cart_friction = check(name, value, false)?,
+            "pole_friction" => self.pole_friction = check(name, value, false)?,
+            "dt" => self.dt = check(name, value, true)?,
+            "force_limit" => self.force_limit = check(name, value, true)?,
+            "saturate" if value == 0.0 || value == 1.0 => self.saturate = value == 1.0,
+            "saturate" => {
+                return Err(PlantError::Parameter(format!(
+                    "parameter saturate must be 1 (tanh) or 0 (an ideal actuator), got {value}"
+                )))
+            }
+            "angle_limit" => self.angle_limit = check(name, value, true)?,
+            "position_limit" => self.position_limit = check(name, value, true)?,
+            _ => {
+                return Err(crate::unknown_parameter(
+                    "cartpole",
+                    name,
+                    &self.parameters(),
+                ))
+            }
+        }
+        Ok(())
     }
 
     /// The accelerations `(ẍ, θ̈)` of Barto et al. (1983) at `θ` (0 upright, positive leaning
@@ -105,6 +146,7 @@ impl CartPoleParams {
             p("pole_friction", self.pole_friction, "N m s/rad"),
             p("dt", self.dt, "s"),
             p("force_limit", self.force_limit, "N"),
+            p("saturate", f64::from(u8::from(self.saturate)), ""),
             p("angle_limit", self.angle_limit, "rad"),
             p("position_limit", self.position_limit, "m"),
         ]
@@ -236,6 +278,13 @@ impl Plant for CartPole {
     fn parameters(&self) -> Vec<Parameter> {
         self.params.parameters()
     }
+
+    fn set_parameter(&mut self, name: &str, value: f64) -> Result<(), PlantError> {
+        let mut params = self.params;
+        params.set(name, value)?;
+        *self = Self::new(params);
+        Ok(())
+    }
 }
 
 /// The cart-pole's equations of motion ([`CartPoleParams::acceleration`]) integrated directly.
@@ -327,5 +376,11 @@ impl Plant for CartPoleModel {
 
     fn parameters(&self) -> Vec<Parameter> {
         self.params.parameters()
+    }
+
+    fn set_parameter(&mut self, name: &str, value: f64) -> Result<(), PlantError> {
+        self.params.set(name, value)?;
+        self.x = [0.0; 4];
+        Ok(())
     }
 }

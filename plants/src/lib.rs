@@ -60,6 +60,8 @@ pub enum PlantError {
     },
     /// A state with a NaN or an infinity.
     NonFinite,
+    /// A parameter the plant does not have, or a value out of its range.
+    Parameter(String),
 }
 
 impl fmt::Display for PlantError {
@@ -69,6 +71,7 @@ impl fmt::Display for PlantError {
                 write!(f, "state has {got} components, the plant has {expected}")
             }
             PlantError::NonFinite => write!(f, "state is not finite"),
+            PlantError::Parameter(msg) => f.write_str(msg),
         }
     }
 }
@@ -144,6 +147,17 @@ pub trait Plant: Send {
 
     /// The plant's physical parameters, for listings and results files.
     fn parameters(&self) -> Vec<Parameter>;
+
+    /// Sets the physical parameter `name` (one of [`Plant::parameters`]) to `value` and puts
+    /// the plant at rest at the origin; an unknown name or a value out of range is an error
+    /// that names it. Default: the plant has no settable parameters.
+    fn set_parameter(&mut self, name: &str, value: f64) -> Result<(), PlantError> {
+        let _ = value;
+        Err(PlantError::Parameter(format!(
+            "{}: no settable parameter '{name}'",
+            self.name()
+        )))
+    }
 }
 
 /// Names of every plant [`by_name`] knows, in listing order.
@@ -186,4 +200,24 @@ pub fn check_state(x: &[f64], m: usize) -> Result<(), PlantError> {
         return Err(PlantError::NonFinite);
     }
     Ok(())
+}
+
+/// Checks a parameter value: finite, and positive (`positive`) or non-negative.
+pub(crate) fn check_parameter(name: &str, value: f64, positive: bool) -> Result<f64, PlantError> {
+    if !value.is_finite() || value < 0.0 || (positive && value == 0.0) {
+        let want = if positive { "> 0" } else { ">= 0" };
+        return Err(PlantError::Parameter(format!(
+            "parameter {name} must be a finite number {want}, got {value}"
+        )));
+    }
+    Ok(value)
+}
+
+/// The error for a parameter name a plant does not have, listing the ones it has.
+pub(crate) fn unknown_parameter(plant: &str, name: &str, known: &[Parameter]) -> PlantError {
+    let names: Vec<&str> = known.iter().map(|p| p.name).collect();
+    PlantError::Parameter(format!(
+        "{plant}: unknown parameter '{name}' (known: {})",
+        names.join(", ")
+    ))
 }

@@ -57,6 +57,30 @@ impl PendulumParams {
             / (4.0 / 3.0 * self.mass * l * l)
     }
 
+    /// Sets the parameter `name` ([`Plant::parameters`]) to `value`.
+    ///
+    /// [`Plant::parameters`]: crate::Plant::parameters
+    pub fn set(&mut self, name: &str, value: f64) -> Result<(), PlantError> {
+        use crate::check_parameter as check;
+        match name {
+            "gravity" => self.gravity = check(name, value, false)?,
+            "mass" => self.mass = check(name, value, true)?,
+            "half_length" => self.half_length = check(name, value, true)?,
+            "friction" => self.friction = check(name, value, false)?,
+            "dt" => self.dt = check(name, value, true)?,
+            "torque_limit" => self.torque_limit = check(name, value, true)?,
+            "angle_limit" => self.angle_limit = check(name, value, true)?,
+            _ => {
+                return Err(crate::unknown_parameter(
+                    "pendulum",
+                    name,
+                    &self.parameters(),
+                ))
+            }
+        }
+        Ok(())
+    }
+
     fn parameters(&self) -> Vec<Parameter> {
         let p = |name, value, unit| Parameter { name, value, unit };
         vec![
@@ -179,6 +203,13 @@ impl Plant for Pendulum {
     fn parameters(&self) -> Vec<Parameter> {
         self.params.parameters()
     }
+
+    fn set_parameter(&mut self, name: &str, value: f64) -> Result<(), PlantError> {
+        let mut params = self.params;
+        params.set(name, value)?;
+        *self = Self::new(params);
+        Ok(())
+    }
 }
 
 /// The pendulum's equation of motion ([`PendulumParams::acceleration`]) integrated directly.
@@ -267,5 +298,11 @@ impl Plant for PendulumModel {
 
     fn parameters(&self) -> Vec<Parameter> {
         self.params.parameters()
+    }
+
+    fn set_parameter(&mut self, name: &str, value: f64) -> Result<(), PlantError> {
+        self.params.set(name, value)?;
+        self.x = [0.0; 2];
+        Ok(())
     }
 }

@@ -189,3 +189,45 @@ fn accuracy_against_rk4() {
         );
     }
 }
+
+#[test]
+fn set_parameter_changes_the_physics_and_names_bad_input() {
+    // An ideal actuator (saturate = 0) passes the command through: F = u, so 10 N gives the
+    // cart-pole's free-body acceleration; the tanh actuator gives F_max tanh(1) instead. Both
+    // twins agree, and unknown names or out-of-range values are errors that name them.
+    for name in ["cartpole", "cartpole-analytic"] {
+        let mut p = edhdp_plants::by_name(name).unwrap();
+        let mut f = [0.0];
+        p.applied(&[10.0], &mut f);
+        assert!((f[0] - 10.0 * 1f64.tanh()).abs() < 1e-12, "{name}");
+        p.set_parameter("saturate", 0.0).unwrap();
+        p.applied(&[10.0], &mut f);
+        assert_eq!(f[0], 10.0, "{name}");
+        assert!(p
+            .parameters()
+            .iter()
+            .any(|q| q.name == "saturate" && q.value == 0.0));
+        assert_eq!(
+            p.state(),
+            &[0.0; 4],
+            "{name}: a set parameter puts the plant at rest"
+        );
+        let e = p.set_parameter("saturate", 0.5).unwrap_err().to_string();
+        assert!(e.contains("saturate"), "{e}");
+        let e = p.set_parameter("pole_mass", -1.0).unwrap_err().to_string();
+        assert!(e.contains("pole_mass") && e.contains("> 0"), "{e}");
+        let e = p.set_parameter("colour", 1.0).unwrap_err().to_string();
+        assert!(e.contains("colour") && e.contains("known: gravity"), "{e}");
+    }
+    let mut p = edhdp_plants::by_name("pendulum").unwrap();
+    p.set_parameter("mass", 2.0).unwrap();
+    assert!(p
+        .parameters()
+        .iter()
+        .any(|q| q.name == "mass" && q.value == 2.0));
+    let e = edhdp_plants::by_name("linear")
+        .unwrap()
+        .set_parameter("a", 1.0)
+        .unwrap_err();
+    assert!(e.to_string().contains("no settable parameter"), "{e}");
+}

@@ -69,6 +69,8 @@ pub fn run(args: BenchArgs) -> Result<(), Error> {
         }
     };
     let (config, init) = args.run.config(plant.as_ref(), trigger)?;
+    // The plant with the configuration's parameters (checked by `config`).
+    plant = config.build_plant().map_err(Error::usage)?;
     let same = |a: &Path, b: &Path| match (std::path::absolute(a), std::path::absolute(b)) {
         (Ok(a), Ok(b)) => a == b,
         _ => a == b,

@@ -103,6 +103,24 @@ pub struct RunArgs {
     /// Divide ω_c by its largest |entry| whenever that exceeds this (Si & Wang's guard); 0 is off. [default: the protocol's]
     #[arg(long, allow_negative_numbers = true)]
     pub critic_rescale: Option<f64>,
+    /// The actor's output through the bipolar sigmoid, u in (-1, 1) (Si & Wang 2001). [default: the protocol's]
+    #[arg(long)]
+    pub bipolar_output: Option<bool>,
+    /// Si & Wang's order: critic first, then the actor; the control applied is the trained actor's. [default: the protocol's]
+    #[arg(long)]
+    pub critic_first: Option<bool>,
+    /// A bang-bang actuator: the plant receives +B if u >= 0, else -B; 0 is off. [default: the protocol's]
+    #[arg(long, allow_negative_numbers = true)]
+    pub bang_bang: Option<f64>,
+    /// Physical parameters of the plant, NAME=VALUE comma-separated (`edhdp plants` lists them), e.g. saturate=0. [default: the protocol's]
+    #[arg(long, allow_hyphen_values = true)]
+    pub plant_param: Option<String>,
+    /// Half-widths of the uniform draw of each trial's start after a failure (m values). [default: the protocol's, else the plant's]
+    #[arg(long, allow_hyphen_values = true)]
+    pub trial_spread: Option<String>,
+    /// Draw all weights afresh after F failed trials whose lengths lie within W steps: F,W, or off (Si & Wang: 6,5). [default: the protocol's]
+    #[arg(long)]
+    pub redraw: Option<String>,
     /// A run diverges when ‖x‖ or a weight norm exceeds this (a finite number > 0). [default: 1e6]
     #[arg(long, allow_negative_numbers = true)]
     pub divergence_limit: Option<f64>,
@@ -140,6 +158,20 @@ impl RunArgs {
         set(&mut c.agent.actor_tolerance, self.actor_tolerance);
         set(&mut c.agent.learn_input_weights, self.learn_input_weights);
         set(&mut c.agent.critic_rescale, self.critic_rescale);
+        set(&mut c.agent.bipolar_output, self.bipolar_output);
+        set(&mut c.agent.critic_first, self.critic_first);
+        set(&mut c.agent.bang_bang, self.bang_bang);
+        if let Some(s) = &self.plant_param {
+            for (name, value) in parse_assignments("--plant-param", s)? {
+                c.plant_parameters.insert(name, value);
+            }
+        }
+        if let Some(s) = &self.trial_spread {
+            c.trial_spread = Some(parse_list("--trial-spread", s)?);
+        }
+        if let Some(s) = &self.redraw {
+            c.redraw = parse_redraw(s)?;
+        }
         set(&mut c.divergence_limit, self.divergence_limit);
         if let Some(s) = &self.input_scale {
             c.agent.input_scale = Some(parse_list("--input-scale", s)?);
@@ -246,6 +278,10 @@ const FLAGS: &[(&str, &str)] = &[
     ("r", "--r"),
     ("x0", "--x0"),
     ("input_scale", "--input-scale"),
+    ("bang_bang", "--bang-bang"),
+    ("plant_parameters", "--plant-param"),
+    ("trial_spread", "--trial-spread"),
+    ("redraw.failures", "--redraw"),
     ("noise", "--noise"),
     ("divergence_limit", "--divergence-limit"),
 ];
@@ -268,6 +304,44 @@ impl RunArgs {
         self.protocol
             .unwrap_or_else(|| Protocol::default_for(plant))
     }
+}
+
+/// `NAME=VALUE,...` for `flag`.
+fn parse_assignments(flag: &str, s: &str) -> Result<Vec<(String, f64)>, Error> {
+    s.split(',')
+        .map(|item| {
+            let (name, value) = item.split_once('=').ok_or_else(|| {
+                Error::usage(format!(
+                    "{flag}: '{}' is not NAME=VALUE (e.g. saturate=0)",
+                    item.trim()
+                ))
+            })?;
+            let v: f64 = value.trim().parse().map_err(|_| {
+                Error::usage(format!(
+                    "{flag}: '{}' is not a number (in '{}')",
+                    value.trim(),
+                    item.trim()
+                ))
+            })?;
+            Ok((name.trim().to_string(), v))
+        })
+        .collect()
+}
+
+/// `F,W` or `off` for `--redraw`.
+fn parse_redraw(s: &str) -> Result<Option<crate::config::Redraw>, Error> {
+    if s.trim() == "off" {
+        return Ok(None);
+    }
+    let bad = || {
+        Error::usage(format!(
+            "--redraw: '{s}' is not F,W (failed trials, steps apart; e.g. 6,5) or off"
+        ))
+    };
+    let (f, w) = s.split_once(',').ok_or_else(bad)?;
+    let failures = f.trim().parse().map_err(|_| bad())?;
+    let within = w.trim().parse().map_err(|_| bad())?;
+    Ok(Some(crate::config::Redraw { failures, within }))
 }
 
 fn set<T>(field: &mut T, value: Option<T>) {

@@ -15,9 +15,9 @@ pub fn run() -> Result<(), Error> {
         let _ = writeln!(s, "{protocol}: {}", protocol.summary());
         let _ = writeln!(s, "  sources:");
         for (field, source) in protocol.sources() {
-            let _ = writeln!(s, "    {field:<34} {source}");
+            let _ = writeln!(s, "    {field:<40} {source}");
         }
-        for name in LISTED {
+        for name in LISTED.iter().filter(|n| protocol.supports(n)) {
             let plant = super::plant(name)?;
             let c = Config::with_protocol(plant.as_ref(), protocol);
             let default = if Protocol::default_for(name) == protocol {
@@ -27,7 +27,7 @@ pub fn run() -> Result<(), Error> {
             };
             let _ = writeln!(s, "  {name}{default}:");
             for (key, value) in values(&c, &protocol.preset(name).betas) {
-                let _ = writeln!(s, "    {key:<34} {value}");
+                let _ = writeln!(s, "    {key:<40} {value}");
             }
         }
     }
@@ -56,6 +56,16 @@ fn values(c: &Config, betas: &[f64]) -> Vec<(&'static str, String)> {
         ),
         ("learn_input_weights", a.learn_input_weights.to_string()),
         ("critic_rescale", a.critic_rescale.to_string()),
+        ("bipolar_output", a.bipolar_output.to_string()),
+        ("critic_first", a.critic_first.to_string()),
+        (
+            "bang_bang",
+            if a.bang_bang > 0.0 {
+                format!("+-{}", a.bang_bang)
+            } else {
+                "off".into()
+            },
+        ),
         ("l_c, l_a", format!("{}, {}", a.l_c, a.l_a)),
         (
             "rate decrement / every / floor",
@@ -79,6 +89,28 @@ fn values(c: &Config, betas: &[f64]) -> Vec<(&'static str, String)> {
         ("q (rows)", format!("{:?}", c.q)),
         ("r (rows)", format!("{:?}", c.r)),
         ("x0", list(&c.x0)),
+        (
+            "trial_spread",
+            c.trial_spread.as_deref().map_or("the plant's".into(), list),
+        ),
+        (
+            "redraw (failures, within)",
+            c.redraw.map_or("off".into(), |r| {
+                format!("{}, {} steps", r.failures, r.within)
+            }),
+        ),
+        (
+            "plant_parameters",
+            if c.plant_parameters.is_empty() {
+                "the plant's".into()
+            } else {
+                c.plant_parameters
+                    .iter()
+                    .map(|(k, v)| format!("{k}={v}"))
+                    .collect::<Vec<_>>()
+                    .join(",")
+            },
+        ),
         ("seeds", c.seeds.to_string()),
         ("divergence_limit", c.divergence_limit.to_string()),
     ]

@@ -33,6 +33,12 @@ pub struct ReproduceArgs {
     /// uses --seeds).
     #[arg(long, allow_negative_numbers = true, default_value_t = 100)]
     pub frontier_seeds: usize,
+    /// Seeds per row of Si & Wang's Table II reproduced with `--protocol si-wang` (cart-pole).
+    #[arg(long, allow_negative_numbers = true, default_value_t = 100)]
+    pub si_wang_seeds: usize,
+    /// Steps of a successful trial in that table (Si & Wang 2001: 600,000).
+    #[arg(long, allow_negative_numbers = true, default_value_t = 600_000)]
+    pub si_wang_steps: usize,
     /// Plants, comma-separated: linear, cartpole, pendulum.
     #[arg(long, default_value = "linear,cartpole,pendulum")]
     pub plants: String,
@@ -162,17 +168,28 @@ fn noise(specs: &[&str]) -> Vec<NoiseSpec> {
 }
 
 pub fn run(args: ReproduceArgs) -> Result<(), Error> {
-    if args.seeds == 0 || args.physics_seeds == 0 || args.frontier_seeds == 0 {
+    if args.seeds == 0
+        || args.physics_seeds == 0
+        || args.frontier_seeds == 0
+        || args.si_wang_seeds == 0
+    {
         return Err(Error::usage(
-            "--seeds, --physics-seeds and --frontier-seeds must be at least 1",
+            "--seeds, --physics-seeds, --frontier-seeds and --si-wang-seeds must be at least 1",
         ));
+    }
+    if args.si_wang_steps == 0 || args.si_wang_steps > crate::config::MAX_STEPS {
+        return Err(Error::usage(format!(
+            "--si-wang-steps must be between 1 and {}, got {}",
+            crate::config::MAX_STEPS,
+            args.si_wang_steps
+        )));
     }
     let plants: Vec<&str> = args.plants.split(',').map(str::trim).collect();
     let mut stages = 0;
     for (i, name) in plants.iter().enumerate() {
         stages += match *name {
             "linear" => 4 + 1,
-            "cartpole" => 3 + 7 + 1,
+            "cartpole" => 3 + 7 + SI_WANG_ROWS as u64 + 1,
             "pendulum" => 3 + 1,
             other => {
                 return Err(Error::usage(format!(
@@ -204,7 +221,95 @@ pub fn run(args: ReproduceArgs) -> Result<(), Error> {
             args.frontier_seeds
         };
         frontier(name, dir, seeds, &report)?;
+        if *name == "cartpole" {
+            table2_si_wang(dir, args.si_wang_seeds, args.si_wang_steps, &report)?;
+        }
     }
+    Ok(())
+}
+
+/// Rows of Si & Wang's Table II reproduced.
+const SI_WANG_ROWS: usize = 9;
+
+/// Si & Wang 2001's Table II with their own protocol (`--protocol si-wang`): every noise
+/// condition beside the success rate and mean trials they report (100 runs each). Their
+/// Gaussian sensor noise is read both as a variance in rad² and in deg².
+fn table2_si_wang(dir: &Path, seeds: usize, steps: usize, report: &Report) -> Result<(), Error> {
+    let p = super::plant("cartpole")?;
+    let mut base = Config::with_protocol(p.as_ref(), crate::protocol::Protocol::SiWang);
+    base.steps = steps;
+    let deg = 1f64.to_radians();
+    let gauss = |var: f64| format!("sensor.2:gauss:0,{}", var.sqrt());
+    let conditions: [(&str, Vec<String>, &str); SI_WANG_ROWS] = [
+        ("none", vec![], "100 %, 6 trials"),
+        (
+            "actuator uniform ±5 % of F_max",
+            vec!["actuator:uniform:-0.5,0.5".into()],
+            "100 %, 8 trials",
+        ),
+        (
+            "actuator uniform ±10 % of F_max",
+            vec!["actuator:uniform:-1,1".into()],
+            "100 %, 14 trials",
+        ),
+        (
+            "sensor θ(1+ρ), ρ uniform ±5 %",
+            vec!["sensor.2:mul-uniform:-0.05,0.05".into()],
+            "100 %, 32 trials",
+        ),
+        (
+            "sensor θ(1+ρ), ρ uniform ±10 %",
+            vec!["sensor.2:mul-uniform:-0.1,0.1".into()],
+            "100 %, 54 trials",
+        ),
+        (
+            "sensor θ + Gaussian, variance 0.1 rad²",
+            vec![gauss(0.1)],
+            "100 %, 164 trials",
+        ),
+        (
+            "sensor θ + Gaussian, variance 0.2 rad²",
+            vec![gauss(0.2)],
+            "100 %, 193 trials",
+        ),
+        (
+            "sensor θ + Gaussian, variance 0.1 deg²",
+            vec![gauss(0.1 * deg * deg)],
+            "100 %, 164 trials (variance 0.1)",
+        ),
+        (
+            "sensor θ + Gaussian, variance 0.2 deg²",
+            vec![gauss(0.2 * deg * deg)],
+            "100 %, 193 trials (variance 0.2)",
+        ),
+    ];
+    let mut rows = Vec::new();
+    for (i, (condition, specs, reported)) in conditions.iter().enumerate() {
+        report.stage(format!(
+            "cartpole: Si & Wang's Table II, noise {} of {SI_WANG_ROWS}",
+            i + 1
+        ));
+        let mut c = base.clone();
+        c.noise = noise(&specs.iter().map(String::as_str).collect::<Vec<_>>());
+        let runs = plain_runs(&c, &[0.0], seeds).map_err(fail)?;
+        let mut row = table_row(condition, &c.noise, &[0.0], &runs);
+        row.reference = Some((*reported).into());
+        rows.push(row);
+        report.step();
+    }
+    let table = Table {
+        table: "table2-si-wang".into(),
+        plant: "cartpole".into(),
+        setting: format!(
+            "cartpole, the si-wang protocol (Si & Wang 2001), {seeds} seeds, success = a trial of {steps} steps within 1000; each cell: successes, mean trials of the successful runs; 'reported' is Si & Wang's Table II (100 runs)"
+        ),
+        betas: vec![0.0],
+        rows,
+    };
+    let j = save(dir, "table2-si-wang", &table)?;
+    let md = dir.join("table2-si-wang.md");
+    crate::results::write_atomic(&md, table.markdown().as_bytes())?;
+    report.say(format!("wrote {} and {}", j.display(), md.display()))?;
     Ok(())
 }
 
