@@ -14,15 +14,13 @@ use rand::{RngExt, SeedableRng};
 use std::hint::black_box;
 use std::time::Duration;
 
-const PLANTS: &[&str] = &[
-    "linear",
-    "cartpole",
-    "pendulum",
-    "cartpole-analytic",
-    "pendulum-analytic",
-    "cartpole-rk4",
-    "pendulum-rk4",
-];
+/// Every registered plant, twins included.
+const PLANTS: &[&str] = edhdp::plants::NAMES;
+
+/// The primary plants (no twins), in registry order.
+fn primary() -> Vec<&'static str> {
+    edhdp::plants::primary().map(|r| r.name).collect()
+}
 const BETAS: &[f64] = &[0.0, 0.001, 0.01, 0.1, 0.5];
 /// The seed of every closed-loop episode (seed 0 diverges at β = 0 on the linear plant).
 const SEED: u64 = 1;
@@ -93,7 +91,7 @@ fn agent_with(plant: &dyn Plant, agent: AgentConfig) -> Agent {
 
 fn agent_step(c: &mut Criterion) {
     let mut g = c.benchmark_group("agent_step");
-    for name in ["linear", "cartpole"] {
+    for name in primary() {
         let p = by_name(name).unwrap();
         let xs = states(name, 1024);
         // β = 0: every step is an event (actor, critic, both updates).
@@ -137,7 +135,7 @@ fn episode(name: &str, beta: f64) -> Config {
 fn closed_loop(c: &mut Criterion) {
     let mut g = c.benchmark_group("closed_loop");
     g.sample_size(10).measurement_time(Duration::from_secs(2));
-    for name in ["linear", "cartpole", "pendulum"] {
+    for name in primary() {
         for &beta in BETAS {
             let config = episode(name, beta);
             let mut p = by_name(name).unwrap();
@@ -191,7 +189,7 @@ fn batch(p: &mut dyn Plant, a: &mut Agent, x: &mut [f64], x0: &[f64]) {
 fn overhead(c: &mut Criterion) {
     let mut g = c.benchmark_group("overhead");
     g.throughput(Throughput::Elements(BATCH as u64));
-    for name in ["linear", "cartpole", "pendulum"] {
+    for name in primary() {
         let mut p = by_name(name).unwrap();
         let x0 = p.default_x0();
         let us = controls(BATCH);
@@ -256,7 +254,7 @@ fn ratios() {
             "linear: a non-event step costs {q:.3} of an event step (plant included)"
         ));
     }
-    for name in ["cartpole", "pendulum"] {
+    for name in primary().into_iter().filter(|n| *n != "linear") {
         for what in ["event", "non_event", "protocol"] {
             if let Some(q) = r(&format!("{what}/{name}"), &format!("plant/{name}")) {
                 lines.push(format!(

@@ -6,7 +6,7 @@
 
 use crate::agent::{AgentConfig, RateSchedule};
 use crate::config::Redraw;
-use edhdp_plants::Cost;
+use edhdp_plants::{Cost, LearningDefaults};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::fmt;
@@ -301,43 +301,9 @@ pub struct Preset {
     pub redraw: Option<Redraw>,
 }
 
-/// The per-plant values of the physics protocol.
-struct PhysicsSetting {
-    /// Typical magnitudes of the state components, then the control.
-    input_scale: &'static [f64],
-    /// `(N_hc, N_ha)`.
-    hidden: (usize, usize),
-    /// `(l_c, l_a)` at the start of a trial.
-    rates: (f64, f64),
-    /// How much both rates fall every 50 steps of a trial (down to 0.005).
-    decrement: f64,
-    /// The default β grid: the range where eq. 25 saves updates and still learns.
-    betas: &'static [f64],
-}
-
-fn physics_setting(plant: &str) -> Option<PhysicsSetting> {
-    if plant.starts_with("cartpole") {
-        Some(PhysicsSetting {
-            // x 2.4 m, ẋ 2 m/s, θ 12° = 0.21 rad, θ̇ 2 rad/s; force 10 N.
-            input_scale: &[2.4, 2.0, 0.21, 2.0, 10.0],
-            hidden: (12, 12),
-            rates: (0.08, 0.3),
-            decrement: 0.01,
-            betas: &[0.0, 1e-3, 3e-3, 1e-2, 3e-2, 0.1],
-        })
-    } else if plant.starts_with("pendulum") {
-        Some(PhysicsSetting {
-            // θ 0.5 rad, θ̇ 2 rad/s; torque 3 N·m.
-            input_scale: &[0.5, 2.0, 3.0],
-            hidden: (6, 6),
-            // 0.15 keeps eq. 26 true at every update (l < 1/N_h).
-            rates: (0.15, 0.15),
-            decrement: 0.05,
-            betas: &[0.0, 1e-3, 3e-3, 1e-2, 3e-2, 0.1],
-        })
-    } else {
-        None
-    }
+/// The plant's learning defaults, from its registry row (`None`: the paper's protocol).
+fn physics_setting(plant: &str) -> Option<&'static LearningDefaults> {
+    edhdp_plants::row(plant).and_then(|r| r.learning)
 }
 
 impl fmt::Display for Protocol {

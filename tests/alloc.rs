@@ -1,9 +1,8 @@
 //! The step loop does not allocate: a counting global allocator sees the same number of
-//! allocations for a run of 10 steps and a run of 5,000 steps. The rapier plants are left out:
-//! rapier's own step allocates (its multibody solver builds small vectors every step), which
-//! this project does not control; their analytic counterparts are in. The rapier plants are left out:
-//! rapier's own step allocates (its multibody solver builds small vectors every step), which
-//! this project does not control; their analytic counterparts are in.
+//! allocations for a run of 10 steps and a run of 5,000 steps, on every plant whose registry
+//! row promises an allocation-free step. The rapier plants are left out: rapier's own step
+//! allocates (its multibody solver builds small vectors every step), which this project does
+//! not control; their analytic counterparts are in.
 
 use edhdp::config::Config;
 use edhdp::plants::by_name;
@@ -72,13 +71,12 @@ fn the_step_loop_does_not_allocate() {
         "sensor:uniform:-0.001,0.001",
         "actuator:gauss:0,0.01",
     ];
-    let plants = [
-        "linear",
-        "cartpole-analytic",
-        "cartpole-rk4",
-        "pendulum-analytic",
-        "pendulum-rk4",
-    ];
+    // Every plant whose registry row promises an allocation-free step.
+    let plants: Vec<&str> = edhdp::plants::REGISTRY
+        .iter()
+        .filter(|r| r.step_allocation_free)
+        .map(|r| r.name)
+        .collect();
     // Every trigger rule; on the analytic twins the physics protocol learns the input weights,
     // so eq. 25's L_a is recomputed after every update (allocation-free Jacobi).
     let triggers = [

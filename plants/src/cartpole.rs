@@ -159,6 +159,62 @@ fn default_cost() -> Cost {
     Cost::diagonal(&[0.25, 0.1, 25.0, 1.0], &[0.001])
 }
 
+/// The cart-pole's learning defaults (the suite's `physics` protocol, chosen over seeds 0-19
+/// and measured over 100: `docs/algorithm.md`).
+const LEARNING: crate::LearningDefaults = crate::LearningDefaults {
+    // x 2.4 m, ẋ 2 m/s, θ 12° = 0.21 rad, θ̇ 2 rad/s; force 10 N.
+    input_scale: &[2.4, 2.0, 0.21, 2.0, 10.0],
+    hidden: (12, 12),
+    rates: (0.08, 0.3),
+    decrement: 0.01,
+    betas: &[0.0, 1e-3, 3e-3, 1e-2, 3e-2, 0.1],
+};
+
+const SHOWN: &[(usize, &str)] = &[(2, "θ (rad)"), (0, "x (m)")];
+
+const FRONTIER: &str = concat!(
+    "paper:0,0.001,0.003,0.01,0.03,0.1 ",
+    "periodic:2,3,4,5,6,8,10,13,16,20,25,32,40,50 ",
+    "relative:0.01,0.1,0.3,0.5,1 absolute:0.01,0.1,0.3,1,3 value:0.01,0.1,0.3,1,3"
+);
+
+/// The registry row of the rapier cart-pole.
+pub(crate) const ROW: crate::PlantRow = crate::PlantRow {
+    name: "cartpole",
+    build: || Box::new(CartPole::new(CartPoleParams::default())),
+    twin_of: None,
+    step_allocation_free: false,
+    learning: Some(&LEARNING),
+    shown: SHOWN,
+    frontier: FRONTIER,
+};
+
+/// The registry row of the semi-implicit Euler twin.
+pub(crate) const ANALYTIC_ROW: crate::PlantRow = crate::PlantRow {
+    name: "cartpole-analytic",
+    build: || {
+        Box::new(CartPoleModel::new(
+            CartPoleParams::default(),
+            Integrator::SemiImplicitEuler,
+        ))
+    },
+    twin_of: Some("cartpole"),
+    step_allocation_free: true,
+    ..ROW
+};
+
+/// The registry row of the RK4 twin.
+pub(crate) const RK4_ROW: crate::PlantRow = crate::PlantRow {
+    name: "cartpole-rk4",
+    build: || {
+        Box::new(CartPoleModel::new(
+            CartPoleParams::default(),
+            Integrator::Rk4,
+        ))
+    },
+    ..ANALYTIC_ROW
+};
+
 /// The cart-pole simulated by rapier2d: a cart on a prismatic multibody joint, a pole on a
 /// revolute multibody joint, a horizontal force on the cart. State `[x, ẋ, θ, θ̇]`, θ = 0
 /// upright and positive when the pole leans towards +x (clockwise; rapier's angle is `-θ`).
@@ -279,6 +335,18 @@ impl Plant for CartPole {
         self.params.parameters()
     }
 
+    fn dt(&self) -> Option<f64> {
+        Some(self.params.dt)
+    }
+
+    fn control_limit(&self) -> Vec<f64> {
+        vec![if self.params.saturate {
+            self.params.force_limit
+        } else {
+            f64::INFINITY
+        }]
+    }
+
     fn set_parameter(&mut self, name: &str, value: f64) -> Result<(), PlantError> {
         let mut params = self.params;
         params.set(name, value)?;
@@ -376,6 +444,18 @@ impl Plant for CartPoleModel {
 
     fn parameters(&self) -> Vec<Parameter> {
         self.params.parameters()
+    }
+
+    fn dt(&self) -> Option<f64> {
+        Some(self.params.dt)
+    }
+
+    fn control_limit(&self) -> Vec<f64> {
+        vec![if self.params.saturate {
+            self.params.force_limit
+        } else {
+            f64::INFINITY
+        }]
     }
 
     fn set_parameter(&mut self, name: &str, value: f64) -> Result<(), PlantError> {

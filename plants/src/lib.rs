@@ -9,15 +9,19 @@
 #![warn(missing_docs)]
 
 mod cartpole;
+mod double_cartpole;
 mod integrator;
 mod linear;
 mod multibody;
 mod pendulum;
+mod registry;
 
 pub use cartpole::{CartPole, CartPoleModel, CartPoleParams};
+pub use double_cartpole::{DoubleCartPole, DoubleCartPoleModel, DoubleCartPoleParams};
 pub use integrator::Integrator;
 pub use linear::Linear;
 pub use pendulum::{Pendulum, PendulumModel, PendulumParams};
+pub use registry::{by_name, primary, row, LearningDefaults, PlantRow, NAMES, REGISTRY};
 
 use std::fmt;
 
@@ -148,6 +152,18 @@ pub trait Plant: Send {
     /// The plant's physical parameters, for listings and results files.
     fn parameters(&self) -> Vec<Parameter>;
 
+    /// The time one step covers, s; `None` for a plant defined in discrete time (the linear
+    /// plant). Default `None`.
+    fn dt(&self) -> Option<f64> {
+        None
+    }
+
+    /// The largest magnitude of each applied control ([`Plant::applied`]), `+∞` for an
+    /// actuator without a limit. Default: no limit.
+    fn control_limit(&self) -> Vec<f64> {
+        vec![f64::INFINITY; self.control_dim()]
+    }
+
     /// Sets the physical parameter `name` (one of [`Plant::parameters`]) to `value` and puts
     /// the plant at rest at the origin; an unknown name or a value out of range is an error
     /// that names it. Default: the plant has no settable parameters.
@@ -158,34 +174,6 @@ pub trait Plant: Send {
             self.name()
         )))
     }
-}
-
-/// Names of every plant [`by_name`] knows, in listing order.
-pub const NAMES: &[&str] = &[
-    "linear",
-    "cartpole",
-    "pendulum",
-    "cartpole-analytic",
-    "cartpole-rk4",
-    "pendulum-analytic",
-    "pendulum-rk4",
-];
-
-/// A fresh plant by its command-line name, or `None` for an unknown name.
-pub fn by_name(name: &str) -> Option<Box<dyn Plant>> {
-    use Integrator::{Rk4, SemiImplicitEuler};
-    let cp = CartPoleParams::default;
-    let pd = PendulumParams::default;
-    Some(match name {
-        "linear" => Box::new(Linear::paper()),
-        "cartpole" => Box::new(CartPole::new(cp())),
-        "pendulum" => Box::new(Pendulum::new(pd())),
-        "cartpole-analytic" => Box::new(CartPoleModel::new(cp(), SemiImplicitEuler)),
-        "cartpole-rk4" => Box::new(CartPoleModel::new(cp(), Rk4)),
-        "pendulum-analytic" => Box::new(PendulumModel::new(pd(), SemiImplicitEuler)),
-        "pendulum-rk4" => Box::new(PendulumModel::new(pd(), Rk4)),
-        _ => return None,
-    })
 }
 
 /// Checks that `x` fits a plant of state dimension `m` and is finite.

@@ -29,6 +29,22 @@ impl Linear {
     }
 }
 
+/// The registry row: the paper's protocol, no learning defaults of its own.
+pub(crate) const ROW: crate::PlantRow = crate::PlantRow {
+    name: "linear",
+    build: || Box::new(Linear::paper()),
+    twin_of: None,
+    step_allocation_free: true,
+    learning: None,
+    shown: &[(0, "x1"), (1, "x2")],
+    frontier: concat!(
+        "paper:0,0.0001,0.001,0.003,0.01,0.1 ",
+        "periodic:2,3,4,5,6,8,10,13,16,20,25,32,40,50 ",
+        "relative:0.01,0.03,0.1,0.3,1,3 absolute:0.01,0.1,0.2,0.3,0.5 ",
+        "value:0.01,0.1,0.3,1,3"
+    ),
+};
+
 impl Plant for Linear {
     fn name(&self) -> &'static str {
         "linear"

@@ -27,20 +27,36 @@ impl Articulation {
         links: Vec<RigidBodyBuilder>,
         joints: Vec<GenericJoint>,
     ) -> Self {
+        let parents: Vec<Option<usize>> = (0..links.len()).map(|i| i.checked_sub(1)).collect();
+        Self::tree(gravity, dt, links, joints, &parents)
+    }
+
+    /// [`Articulation::new`] for a tree: `joints[i]` joins `links[i]` to `links[parents[i]]`,
+    /// or to the ground where `parents[i]` is `None`; a parent comes before its children.
+    pub fn tree(
+        gravity: f64,
+        dt: f64,
+        links: Vec<RigidBodyBuilder>,
+        joints: Vec<GenericJoint>,
+        parents: &[Option<usize>],
+    ) -> Self {
         assert_eq!(links.len(), joints.len());
+        assert_eq!(links.len(), parents.len());
         let mut world = PhysicsWorld::new();
         world.gravity = Vector::new(0.0, -gravity);
         world.integration_parameters.dt = dt;
         world.integration_parameters.num_solver_iterations = 1;
         let ground = world.insert_body(RigidBodyBuilder::fixed());
-        let mut parent = ground;
-        let mut handles = Vec::new();
+        let mut handles: Vec<RigidBodyHandle> = Vec::new();
         let mut last = None;
-        for (body, joint) in links.into_iter().zip(joints) {
+        for ((body, joint), parent) in links.into_iter().zip(joints).zip(parents) {
+            let parent = match parent {
+                Some(i) => handles[*i],
+                None => ground,
+            };
             let h = world.insert_body(body.can_sleep(false));
             last = world.insert_multibody_joint(parent, h, joint);
             handles.push(h);
-            parent = h;
         }
         let joint = last.expect("a chain of at least one link");
         let mut a = Self {

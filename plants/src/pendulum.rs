@@ -101,6 +101,59 @@ fn default_cost() -> Cost {
     Cost::diagonal(&[1.0, 0.1], &[0.01])
 }
 
+/// The pendulum's learning defaults (the suite's `physics` protocol, chosen over seeds 0-19
+/// and measured over 100: `docs/algorithm.md`).
+const LEARNING: crate::LearningDefaults = crate::LearningDefaults {
+    // θ 0.5 rad, θ̇ 2 rad/s; torque 3 N·m.
+    input_scale: &[0.5, 2.0, 3.0],
+    hidden: (6, 6),
+    // 0.15 keeps eq. 26 true at every update (l < 1/N_h).
+    rates: (0.15, 0.15),
+    decrement: 0.05,
+    betas: &[0.0, 1e-3, 3e-3, 1e-2, 3e-2, 0.1],
+};
+
+/// The registry row of the rapier pendulum.
+pub(crate) const ROW: crate::PlantRow = crate::PlantRow {
+    name: "pendulum",
+    build: || Box::new(Pendulum::new(PendulumParams::default())),
+    twin_of: None,
+    step_allocation_free: false,
+    learning: Some(&LEARNING),
+    shown: &[(0, "θ (rad)"), (1, "θ̇ (rad/s)")],
+    frontier: concat!(
+        "paper:0,0.001,0.003,0.01,0.02,0.03 ",
+        "periodic:2,3,4,5,6,8,10,13,16,20,25,32,40,50 ",
+        "relative:0.03,0.1,0.3,0.5,1 absolute:0.01,0.1,0.3,1,3 value:0.01,0.1,0.3,1,3"
+    ),
+};
+
+/// The registry row of the semi-implicit Euler twin.
+pub(crate) const ANALYTIC_ROW: crate::PlantRow = crate::PlantRow {
+    name: "pendulum-analytic",
+    build: || {
+        Box::new(PendulumModel::new(
+            PendulumParams::default(),
+            Integrator::SemiImplicitEuler,
+        ))
+    },
+    twin_of: Some("pendulum"),
+    step_allocation_free: true,
+    ..ROW
+};
+
+/// The registry row of the RK4 twin.
+pub(crate) const RK4_ROW: crate::PlantRow = crate::PlantRow {
+    name: "pendulum-rk4",
+    build: || {
+        Box::new(PendulumModel::new(
+            PendulumParams::default(),
+            Integrator::Rk4,
+        ))
+    },
+    ..ANALYTIC_ROW
+};
+
 /// The inverted pendulum simulated by rapier2d: a rod on a revolute multibody joint to the
 /// ground, a torque at the joint. State `[θ, θ̇]`, θ = 0 upright, counter-clockwise positive.
 pub struct Pendulum {
@@ -204,6 +257,14 @@ impl Plant for Pendulum {
         self.params.parameters()
     }
 
+    fn dt(&self) -> Option<f64> {
+        Some(self.params.dt)
+    }
+
+    fn control_limit(&self) -> Vec<f64> {
+        vec![self.params.torque_limit]
+    }
+
     fn set_parameter(&mut self, name: &str, value: f64) -> Result<(), PlantError> {
         let mut params = self.params;
         params.set(name, value)?;
@@ -298,6 +359,14 @@ impl Plant for PendulumModel {
 
     fn parameters(&self) -> Vec<Parameter> {
         self.params.parameters()
+    }
+
+    fn dt(&self) -> Option<f64> {
+        Some(self.params.dt)
+    }
+
+    fn control_limit(&self) -> Vec<f64> {
+        vec![self.params.torque_limit]
     }
 
     fn set_parameter(&mut self, name: &str, value: f64) -> Result<(), PlantError> {

@@ -71,6 +71,55 @@ fn rapier_cartpole_step_matches_the_textbook_equations() {
 }
 
 #[test]
+fn rapier_double_cartpole_step_matches_wielands_equations() {
+    // Two uniform rods hinged on one cart interact only through the cart, and Wieland's
+    // effective-force equations are their exact Lagrangian dynamics; rapier solves the same
+    // tree in reduced coordinates (Coriolis terms semi-implicitly, as for the cart-pole), so
+    // one step of each from the same state agrees to a small gap that grows with θ̇.
+    let w = worst(
+        "double-cartpole",
+        "double-cartpole-analytic",
+        &[2.4, 2.0, 0.6, 2.0, 0.6, 5.0],
+        20.0,
+        2000,
+    );
+    // At rest (θ̇ = 0, ẋ = 0: no Coriolis terms, no friction) the two agree to rounding.
+    let still = worst(
+        "double-cartpole",
+        "double-cartpole-analytic",
+        &[2.4, 0.0, 0.6, 0.0, 0.6, 0.0],
+        20.0,
+        500,
+    );
+    assert!(still.iter().all(|g| *g < 1e-12), "gaps at rest {still:?}");
+    assert!(w[2] < 1e-5 && w[4] < 1e-4, "angle gaps {w:?}");
+    assert!(w[0] < 1e-5 && w[1] < 1e-3, "cart gaps {w:?}");
+    assert!(w[3] < 1e-3 && w[5] < 1e-2, "rate gaps {w:?}");
+}
+
+#[test]
+fn wielands_equations_with_a_massless_second_pole_are_bartos() {
+    // With the short pole's mass → 0 (and no hinge friction, which divides by m₂ l₂), the
+    // cart and the long pole move as Barto's single cart-pole with the same parameters.
+    let d = edhdp_plants::DoubleCartPoleParams {
+        short_mass: 1e-12,
+        pole_friction: 0.0,
+        ..Default::default()
+    };
+    let c = edhdp_plants::CartPoleParams {
+        pole_friction: 0.0,
+        ..Default::default()
+    };
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(7);
+    for _ in 0..500 {
+        let x = sample(&mut rng, &[2.0, 1.0, 2.0, 0.5, 1.0]);
+        let [xa, ta, _] = d.acceleration(x[0], [x[1], x[3]], [x[2], x[4]], 3.0 * x[0]);
+        let (bxa, bta) = c.acceleration(x[1], x[2], x[0], 3.0 * x[0]);
+        assert!((xa - bxa).abs() < 1e-9 && (ta - bta).abs() < 1e-9, "{x:?}");
+    }
+}
+
+#[test]
 fn reset_gives_bit_identical_trajectories() {
     // Reusing a world after a reset must replay the same trajectory bit for bit.
     for name in ["cartpole", "pendulum"] {

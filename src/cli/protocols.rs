@@ -6,9 +6,6 @@ use crate::error::Error;
 use crate::protocol::{Protocol, ALL};
 use std::fmt::Write as _;
 
-/// The plants whose resolved values are listed (the analytic twins share their rapier plant's).
-const LISTED: &[&str] = &["linear", "cartpole", "pendulum"];
-
 pub fn run() -> Result<(), Error> {
     let mut s = String::new();
     for &protocol in ALL {
@@ -17,7 +14,11 @@ pub fn run() -> Result<(), Error> {
         for (field, source) in protocol.sources() {
             let _ = writeln!(s, "    {field:<40} {source}");
         }
-        for name in LISTED.iter().filter(|n| protocol.supports(n)) {
+        // The primary plants (the analytic twins share their rapier plant's values).
+        for name in crate::plants::primary()
+            .map(|r| r.name)
+            .filter(|n| protocol.supports(n))
+        {
             let plant = super::plant(name)?;
             let c = Config::with_protocol(plant.as_ref(), protocol);
             let default = if Protocol::default_for(name) == protocol {

@@ -39,8 +39,8 @@ pub struct ReproduceArgs {
     /// Steps of a successful trial in that table (Si & Wang 2001: 600,000).
     #[arg(long, allow_negative_numbers = true, default_value_t = 600_000)]
     pub si_wang_steps: usize,
-    /// Plants, comma-separated: linear, cartpole, pendulum.
-    #[arg(long, default_value = "linear,cartpole,pendulum")]
+    /// Plants, comma-separated, or all (every primary plant of the registry).
+    #[arg(long, default_value = "all")]
     pub plants: String,
 }
 
@@ -57,34 +57,13 @@ const PHYSICS_CURVE_BETAS: &[f64] = &[0.0, 1e-3, 1e-2, 3e-2];
 /// β values of the physics plants' drift figure: with learned weights `‖ω_a‖ L_a` is large,
 /// so the threshold of eq. 25 is small and useful β values are larger than from scratch.
 const DRIFT_BETAS: &[f64] = &[0.0, 0.01, 0.1, 1.0, 10.0, 100.0];
-/// The frontier's cells per plant: each trigger rule at parameters spanning about 1 down to
-/// 0.02 updates per step (found over seeds 0-19), and periodic densely, as the baseline every
-/// budget is matched against.
-fn frontier_grid(plant: &str) -> &'static str {
-    const PERIODIC: &str = "periodic:2,3,4,5,6,8,10,13,16,20,25,32,40,50";
-    match plant {
-        "linear" => concat!(
-            "paper:0,0.0001,0.001,0.003,0.01,0.1 ",
-            "periodic:2,3,4,5,6,8,10,13,16,20,25,32,40,50 ",
-            "relative:0.01,0.03,0.1,0.3,1,3 absolute:0.01,0.1,0.2,0.3,0.5 ",
-            "value:0.01,0.1,0.3,1,3"
-        ),
-        "cartpole" => concat!(
-            "paper:0,0.001,0.003,0.01,0.03,0.1 ",
-            "periodic:2,3,4,5,6,8,10,13,16,20,25,32,40,50 ",
-            "relative:0.01,0.1,0.3,0.5,1 absolute:0.01,0.1,0.3,1,3 value:0.01,0.1,0.3,1,3"
-        ),
-        "pendulum" => concat!(
-            "paper:0,0.001,0.003,0.01,0.02,0.03 ",
-            "periodic:2,3,4,5,6,8,10,13,16,20,25,32,40,50 ",
-            "relative:0.03,0.1,0.3,0.5,1 absolute:0.01,0.1,0.3,1,3 value:0.01,0.1,0.3,1,3"
-        ),
-        _ => PERIODIC,
-    }
-}
-
 /// β columns of Table II.
 const TABLE_BETAS: &[f64] = &[0.0, 3e-3, 1e-2];
+
+/// The registry row of `name`.
+fn row(name: &str) -> Result<&'static crate::plants::PlantRow, Error> {
+    crate::plants::row(name).ok_or_else(|| Error::usage(format!("unknown plant '{name}'")))
+}
 
 fn fail(e: crate::runner::RunError) -> Error {
     Error::usage(e.to_string())
@@ -184,16 +163,30 @@ pub fn run(args: ReproduceArgs) -> Result<(), Error> {
             args.si_wang_steps
         )));
     }
-    let plants: Vec<&str> = args.plants.split(',').map(str::trim).collect();
+    let primary: Vec<&str> = crate::plants::primary().map(|r| r.name).collect();
+    let plants: Vec<&str> = if args.plants == "all" {
+        primary.clone()
+    } else {
+        args.plants.split(',').map(str::trim).collect()
+    };
     let mut stages = 0;
     for (i, name) in plants.iter().enumerate() {
-        stages += match *name {
-            "linear" => 4 + 1,
-            "cartpole" => 3 + 7 + SI_WANG_ROWS as u64 + 1,
-            "pendulum" => 3 + 1,
-            other => {
+        // The linear plant has the paper's figures; a plant with learning defaults the
+        // physics figures, and the cart-pole also both Tables II.
+        stages += match crate::plants::row(name).filter(|r| r.is_primary()) {
+            Some(r) if r.name == "linear" => 4 + 1,
+            Some(r) if r.learning.is_some() => {
+                3 + 1
+                    + if r.name == "cartpole" {
+                        7 + SI_WANG_ROWS as u64
+                    } else {
+                        0
+                    }
+            }
+            _ => {
                 return Err(Error::usage(format!(
-                    "--plants: '{other}' is not one of linear, cartpole, pendulum"
+                    "--plants: '{name}' is not one of all, {}",
+                    primary.join(", ")
                 )))
             }
         };
@@ -424,11 +417,7 @@ fn physics(name: &str, dir: &Path, seeds: usize, report: &Report) -> Result<(), 
     let p = super::plant(name)?;
     let base = Config::for_plant(p.as_ref());
     let m = p.state_dim();
-    let dt = p
-        .parameters()
-        .iter()
-        .find(|q| q.name == "dt")
-        .map(|q| q.value);
+    let dt = p.dt();
     let setting = |s: &str| format!("{name}, the physics protocol (README), {seeds} seeds; {s}");
 
     // Fig. 3: events and success versus β, learning from scratch.
@@ -472,16 +461,13 @@ fn physics(name: &str, dir: &Path, seeds: usize, report: &Report) -> Result<(), 
         learned(curve_betas[b], seed)
     })
     .map_err(fail)?;
-    let which: Vec<(usize, &str)> = if name == "cartpole" {
-        vec![(2, "theta"), (0, "x")]
-    } else {
-        vec![(0, "theta"), (1, "theta_dot")]
-    };
-    let labels: Vec<&str> = if name == "cartpole" {
-        vec!["θ (rad)", "x (m)"]
-    } else {
-        vec!["θ (rad)", "θ̇ (rad/s)"]
-    };
+    // The components the plant's registry row shows, named as in its state.
+    let shown = row(name)?.shown;
+    let which: Vec<(usize, &str)> = shown
+        .iter()
+        .map(|&(i, _)| (i, p.state_names()[i]))
+        .collect();
+    let labels: Vec<&str> = shown.iter().map(|&(_, label)| label).collect();
     let fig = CurveFigure {
         figure: "fig2".into(),
         plant: name.into(),
@@ -626,7 +612,7 @@ fn frontier(name: &str, dir: &Path, seeds: usize, report: &Report) -> Result<(),
     report.stage(format!("{name}: frontier of trigger rules"));
     let p = super::plant(name)?;
     let base = Config::for_plant(p.as_ref());
-    let triggers = super::sweep::parse_triggers(frontier_grid(name))?;
+    let triggers = super::sweep::parse_triggers(row(name)?.frontier)?;
     let runs = trigger_runs(&base, &triggers, seeds).map_err(fail)?;
     let cells: Vec<_> = triggers
         .iter()

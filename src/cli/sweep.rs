@@ -12,9 +12,6 @@ use crate::trigger::TriggerSpec;
 use clap::Args;
 use std::path::{Path, PathBuf};
 
-/// The plants `--plant all` stands for.
-pub const ALL_PLANTS: &[&str] = &["linear", "cartpole", "pendulum"];
-
 /// Arguments of `sweep`.
 #[derive(Debug, Args)]
 pub struct SweepArgs {
@@ -56,7 +53,10 @@ pub struct SweepArgs {
 /// The plant names of `--plant`, each once.
 pub fn plant_list(s: &str) -> Result<Vec<String>, Error> {
     if s == "all" {
-        return Ok(ALL_PLANTS.iter().map(|p| p.to_string()).collect());
+        // Every primary plant of the registry (the analytic twins are for validation).
+        return Ok(crate::plants::primary()
+            .map(|r| r.name.to_string())
+            .collect());
     }
     let names: Vec<String> = s.split(',').map(|p| p.trim().to_string()).collect();
     for (i, n) in names.iter().enumerate() {

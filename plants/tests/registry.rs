@@ -1,0 +1,93 @@
+//! Every registered plant, held to the same contract: consistent dimensions, the equilibrium
+//! at the origin, exact resets, and a row that agrees with the plant it builds.
+
+use edhdp_plants::{by_name, row, Plant, NAMES, REGISTRY};
+
+/// A few steps under a fixed small control sequence from `x0`.
+fn trajectory(p: &mut dyn Plant, x0: &[f64], steps: usize) -> Vec<Vec<f64>> {
+    p.reset(x0).unwrap();
+    let n = p.control_dim();
+    (0..steps)
+        .map(|k| {
+            let u: Vec<f64> = (0..n).map(|i| 0.3 * ((k + i) as f64 * 0.7).sin()).collect();
+            p.step(&u);
+            p.state().to_vec()
+        })
+        .collect()
+}
+
+#[test]
+fn names_are_unique_and_built_as_named() {
+    for (i, r) in REGISTRY.iter().enumerate() {
+        assert_eq!(NAMES[i], r.name);
+        assert!(!NAMES[..i].contains(&r.name), "{} twice", r.name);
+        assert_eq!((r.build)().name(), r.name);
+        assert_eq!(by_name(r.name).unwrap().name(), r.name);
+        assert_eq!(row(r.name).unwrap().name, r.name);
+    }
+    assert!(by_name("unicycle").is_none());
+}
+
+#[test]
+fn every_plant_is_consistent() {
+    for r in REGISTRY {
+        let mut p = (r.build)();
+        let (m, n) = (p.state_dim(), p.control_dim());
+        let name = r.name;
+        assert!(m > 0 && n > 0, "{name}");
+        assert_eq!(p.state().len(), m, "{name}");
+        assert_eq!(p.default_x0().len(), m, "{name}");
+        assert_eq!(p.initial_spread().len(), m, "{name}");
+        assert_eq!(p.control_limit().len(), n, "{name}");
+        let cost = p.default_cost();
+        assert_eq!((cost.q.len(), cost.r.len()), (m * m, n * n), "{name}");
+        if let Some(l) = r.learning {
+            assert_eq!(l.input_scale.len(), m + n, "{name}: input scales");
+            assert!(l.input_scale.iter().all(|s| *s > 0.0), "{name}");
+            assert_eq!(
+                l.betas.first(),
+                Some(&0.0),
+                "{name}: grids start time-driven"
+            );
+        }
+        assert!(
+            r.shown.iter().all(|(i, _)| *i < m),
+            "{name}: shown components"
+        );
+        if let Some(t) = r.twin_of {
+            let rapier = by_name(t).unwrap();
+            assert_eq!(rapier.state_names(), p.state_names(), "{name}");
+            assert_eq!(rapier.parameters(), p.parameters(), "{name}");
+            assert!(row(t).unwrap().is_primary());
+        }
+        // Paper Assumption 1: f(0, 0) = 0, and the origin is not a failure.
+        p.reset(&vec![0.0; m]).unwrap();
+        p.step(&vec![0.0; n]);
+        assert!(
+            p.state().iter().all(|v| *v == 0.0),
+            "{name}: f(0,0) = {:?}",
+            p.state()
+        );
+        assert!(!p.failed(), "{name}");
+        // Bad states are refused, not taken.
+        assert!(p.reset(&vec![0.0; m + 1]).is_err(), "{name}");
+        assert!(p.reset(&vec![f64::NAN; m]).is_err(), "{name}");
+    }
+}
+
+#[test]
+fn every_plant_replays_from_a_reset_bit_for_bit() {
+    // A reset puts the plant exactly in the state given: the same steps after it give the
+    // same bits, whatever ran before (a rapier world keeps no hidden state across a reset).
+    for r in REGISTRY {
+        let mut p = (r.build)();
+        let x0 = p.default_x0();
+        let first = trajectory(p.as_mut(), &x0, 50);
+        let other = vec![0.01; p.state_dim()];
+        let _ = trajectory(p.as_mut(), &other, 17);
+        let again = trajectory(p.as_mut(), &x0, 50);
+        assert_eq!(first, again, "{}", r.name);
+        let fresh = trajectory((r.build)().as_mut(), &x0, 50);
+        assert_eq!(first, fresh, "{}: a fresh plant", r.name);
+    }
+}
