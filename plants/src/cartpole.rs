@@ -90,6 +90,34 @@ impl CartPoleParams {
         (x_acc, theta_acc)
     }
 
+    /// Sets the parameter `key` (a name of [`CartPoleParams::parameters`]) to `value`, checked.
+    pub(crate) fn set(&mut self, key: &str, value: f64) -> Result<(), String> {
+        use crate::check_parameter as check;
+        match key {
+            "gravity" => self.gravity = check(key, value, false)?,
+            "cart_mass" => self.cart_mass = check(key, value, true)?,
+            "pole_mass" => self.pole_mass = check(key, value, true)?,
+            "pole_half_length" => self.pole_half_length = check(key, value, true)?,
+            "cart_friction" => self.cart_friction = check(key, value, false)?,
+            "pole_friction" => self.pole_friction = check(key, value, false)?,
+            "dt" => self.dt = check(key, value, true)?,
+            "force_limit" => self.force_limit = check(key, value, true)?,
+            "angle_limit" => self.angle_limit = check(key, value, true)?,
+            "position_limit" => self.position_limit = check(key, value, true)?,
+            _ => return Err(format!("the cart-pole has no parameter '{key}'")),
+        }
+        Ok(())
+    }
+
+    fn failure_bounds(&self) -> Vec<f64> {
+        vec![
+            self.position_limit,
+            f64::INFINITY,
+            self.angle_limit,
+            f64::INFINITY,
+        ]
+    }
+
     fn failed(&self, x: &[f64; 4]) -> bool {
         x[0].abs() > self.position_limit || x[2].abs() > self.angle_limit
     }
@@ -221,6 +249,14 @@ impl Plant for CartPole {
         self.params.failed(&self.x)
     }
 
+    fn control_bounds(&self) -> Vec<f64> {
+        vec![self.params.force_limit]
+    }
+
+    fn failure_bounds(&self) -> Vec<f64> {
+        self.params.failure_bounds()
+    }
+
     fn default_cost(&self) -> Cost {
         default_cost()
     }
@@ -311,6 +347,14 @@ impl Plant for CartPoleModel {
 
     fn failed(&self) -> bool {
         self.params.failed(&self.x)
+    }
+
+    fn control_bounds(&self) -> Vec<f64> {
+        vec![self.params.force_limit]
+    }
+
+    fn failure_bounds(&self) -> Vec<f64> {
+        self.params.failure_bounds()
     }
 
     fn default_cost(&self) -> Cost {

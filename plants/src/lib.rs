@@ -130,6 +130,20 @@ pub trait Plant: Send {
         false
     }
 
+    /// Half-widths of the actuator's range, per control component: the control the plant
+    /// applies ([`Plant::applied`]) never exceeds them in magnitude. Infinite for a plant
+    /// without an actuator limit (the default).
+    fn control_bounds(&self) -> Vec<f64> {
+        vec![f64::INFINITY; self.control_dim()]
+    }
+
+    /// Half-widths of the box of states that are not a failure, per state component:
+    /// [`Plant::failed`] is true once a component leaves it. Infinite for a component that
+    /// never fails, and for every component of a plant without failure (the default).
+    fn failure_bounds(&self) -> Vec<f64> {
+        vec![f64::INFINITY; self.state_dim()]
+    }
+
     /// The plant's default cost `Q`, `R`.
     fn default_cost(&self) -> Cost;
 
@@ -172,6 +186,69 @@ pub fn by_name(name: &str) -> Option<Box<dyn Plant>> {
         "pendulum-rk4" => Box::new(PendulumModel::new(pd(), Rk4)),
         _ => return None,
     })
+}
+
+/// A fresh plant by its command-line name with some of its physical parameters (named as in
+/// [`Plant::parameters`]) set to other values; the others keep their defaults. An error names
+/// an unknown plant, an unknown parameter, or a value out of its range (masses, lengths, the
+/// time step and the limits must be positive, frictions at least 0, every value finite).
+/// Only the cart-pole and pendulum families take parameters.
+pub fn with_parameters(name: &str, overrides: &[(&str, f64)]) -> Result<Box<dyn Plant>, String> {
+    use Integrator::{Rk4, SemiImplicitEuler};
+    let plant = by_name(name)
+        .ok_or_else(|| format!("unknown plant '{name}' (known: {})", NAMES.join(", ")))?;
+    if overrides.is_empty() {
+        return Ok(plant);
+    }
+    let known: Vec<&str> = plant.parameters().iter().map(|p| p.name).collect();
+    for (key, value) in overrides {
+        if !known.contains(key) {
+            return Err(format!(
+                "plant {name} has no parameter '{key}' (it has: {})",
+                known.join(", ")
+            ));
+        }
+        if !value.is_finite() {
+            return Err(format!("{key} = {value} is not a finite number"));
+        }
+    }
+    let family = name.split('-').next().unwrap_or(name);
+    Ok(match family {
+        "cartpole" => {
+            let mut p = CartPoleParams::default();
+            for (key, value) in overrides {
+                p.set(key, *value)?;
+            }
+            match name {
+                "cartpole" => Box::new(CartPole::new(p)),
+                "cartpole-analytic" => Box::new(CartPoleModel::new(p, SemiImplicitEuler)),
+                _ => Box::new(CartPoleModel::new(p, Rk4)),
+            }
+        }
+        "pendulum" => {
+            let mut p = PendulumParams::default();
+            for (key, value) in overrides {
+                p.set(key, *value)?;
+            }
+            match name {
+                "pendulum" => Box::new(Pendulum::new(p)),
+                "pendulum-analytic" => Box::new(PendulumModel::new(p, SemiImplicitEuler)),
+                _ => Box::new(PendulumModel::new(p, Rk4)),
+            }
+        }
+        _ => return Err(format!("plant {name} takes no parameters")),
+    })
+}
+
+/// Checks `value` for the parameter `key`: `positive` ones must be > 0, the others >= 0.
+fn check_parameter(key: &str, value: f64, positive: bool) -> Result<f64, String> {
+    if positive && value <= 0.0 {
+        return Err(format!("{key} = {value} must be positive"));
+    }
+    if !positive && value < 0.0 {
+        return Err(format!("{key} = {value} must be at least 0"));
+    }
+    Ok(value)
 }
 
 /// Checks that `x` fits a plant of state dimension `m` and is finite.

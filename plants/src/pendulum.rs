@@ -57,6 +57,22 @@ impl PendulumParams {
             / (4.0 / 3.0 * self.mass * l * l)
     }
 
+    /// Sets the parameter `key` (a name of [`PendulumParams::parameters`]) to `value`, checked.
+    pub(crate) fn set(&mut self, key: &str, value: f64) -> Result<(), String> {
+        use crate::check_parameter as check;
+        match key {
+            "gravity" => self.gravity = check(key, value, false)?,
+            "mass" => self.mass = check(key, value, true)?,
+            "half_length" => self.half_length = check(key, value, true)?,
+            "friction" => self.friction = check(key, value, false)?,
+            "dt" => self.dt = check(key, value, true)?,
+            "torque_limit" => self.torque_limit = check(key, value, true)?,
+            "angle_limit" => self.angle_limit = check(key, value, true)?,
+            _ => return Err(format!("the pendulum has no parameter '{key}'")),
+        }
+        Ok(())
+    }
+
     fn parameters(&self) -> Vec<Parameter> {
         let p = |name, value, unit| Parameter { name, value, unit };
         vec![
@@ -164,6 +180,14 @@ impl Plant for Pendulum {
         self.x[0].abs() > self.params.angle_limit
     }
 
+    fn control_bounds(&self) -> Vec<f64> {
+        vec![self.params.torque_limit]
+    }
+
+    fn failure_bounds(&self) -> Vec<f64> {
+        vec![self.params.angle_limit, f64::INFINITY]
+    }
+
     fn default_cost(&self) -> Cost {
         default_cost()
     }
@@ -251,6 +275,14 @@ impl Plant for PendulumModel {
 
     fn failed(&self) -> bool {
         self.x[0].abs() > self.params.angle_limit
+    }
+
+    fn control_bounds(&self) -> Vec<f64> {
+        vec![self.params.torque_limit]
+    }
+
+    fn failure_bounds(&self) -> Vec<f64> {
+        vec![self.params.angle_limit, f64::INFINITY]
     }
 
     fn default_cost(&self) -> Cost {
