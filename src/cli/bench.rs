@@ -6,7 +6,7 @@ use super::table::{num, Table};
 use super::{emit, plant};
 use crate::error::Error;
 use crate::output;
-use crate::results::{write_atomic, Cell};
+use crate::results::{write_atomic, Cell, ResultsFile};
 use crate::runner::run as run_one;
 use crate::sweep::CellSpec;
 use crate::trace::Trace;
@@ -57,6 +57,12 @@ fn default_stem(plant: &str, trigger: &TriggerSpec) -> String {
 }
 
 pub fn run(args: BenchArgs) -> Result<(), Error> {
+    let (_, done) = results(args)?;
+    emit(&done)
+}
+
+/// Runs the bench and writes its results file; returns the file and the summary to print.
+pub fn results(args: BenchArgs) -> Result<(ResultsFile, String), Error> {
     let mut plant = plant(&args.plant)?;
     let trigger = match args.trigger {
         Some(t) => t,
@@ -130,8 +136,7 @@ pub fn run(args: BenchArgs) -> Result<(), Error> {
             config.seed
         );
     }
-    emit(&done)?;
-    Ok(())
+    Ok((file, done))
 }
 
 /// One plain line when the events of a cell are essentially only the trial starts (fewer than 2

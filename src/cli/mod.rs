@@ -104,6 +104,38 @@ where
     }
 }
 
+/// Runs `edhdp bench …` or `edhdp sweep …` (`args` without the program name) as the command
+/// line would, without printing, and returns the results file it wrote (for the Python
+/// bindings). Any other command is a usage error; so is a malformed argument, with clap's
+/// one-line message.
+pub fn results<I, T>(args: I) -> Result<crate::results::ResultsFile, Error>
+where
+    I: IntoIterator<Item = T>,
+    T: Into<std::ffi::OsString> + Clone,
+{
+    let args =
+        std::iter::once(std::ffi::OsString::from("edhdp")).chain(args.into_iter().map(Into::into));
+    let cli = Cli::try_parse_from(args).map_err(|e| {
+        let text = e.render().to_string();
+        let mut lines = text.lines().map(str::trim).filter(|l| !l.is_empty());
+        let mut msg = lines
+            .next()
+            .unwrap_or("invalid arguments")
+            .trim_start_matches("error: ")
+            .to_string();
+        if let Some(values) = lines.find(|l| l.starts_with("[possible values:")) {
+            msg.push(' ');
+            msg.push_str(values);
+        }
+        Error::usage(msg)
+    })?;
+    match cli.command {
+        Command::Bench(args) => bench::results(*args).map(|(file, _)| file),
+        Command::Sweep(args) => sweep::results(*args).map(|(file, _)| file),
+        _ => Err(Error::usage("only bench and sweep return results")),
+    }
+}
+
 fn run(cli: Cli) -> Result<u8, Error> {
     let ok = |r: Result<(), Error>| r.map(|()| EXIT_OK);
     match cli.command {

@@ -87,6 +87,12 @@ pub fn beta_list(s: &str) -> Result<Vec<f64>, Error> {
 }
 
 pub fn run(args: SweepArgs) -> Result<(), Error> {
+    let (_, text) = results(args)?;
+    emit(&text)
+}
+
+/// Runs the sweep and writes its results file; returns the file and the table to print.
+pub fn results(args: SweepArgs) -> Result<(ResultsFile, String), Error> {
     let plants = plant_list(&args.plant)?;
     let given = match (&args.betas, &args.triggers) {
         (Some(s), _) => Some(
@@ -147,8 +153,7 @@ pub fn run(args: SweepArgs) -> Result<(), Error> {
     })?;
     let mut text = table(&file);
     text.push_str(&format!("wrote {}\n", out.display()));
-    emit(&text)?;
-    Ok(())
+    Ok((file, text))
 }
 
 /// The cells of `--triggers`: space-separated `RULE:P1,P2,…` groups.
