@@ -1,0 +1,272 @@
+//! The native module `edhdp._edhdp`: a plant of the suite behind a Python class, and the
+//! suite's `bench` and `sweep` as functions returning their results file as JSON text.
+//! The Gymnasium environments are written in Python on top of it (`python/edhdp/`).
+//!
+//! No Rust error or panic reaches Python as such: bad arguments raise `ValueError`, an
+//! output that cannot be written raises `OSError`, a non-finite state `RuntimeError`.
+
+#![warn(missing_docs)]
+
+use edhdp::config::Config;
+use edhdp::error::Error;
+use edhdp::math::quad_form;
+use edhdp::plants::{self, Plant};
+use edhdp::runner::{stream_seed, Stream};
+use pyo3::exceptions::{PyOSError, PyRuntimeError, PyValueError};
+use pyo3::prelude::*;
+use rand::rngs::Xoshiro256PlusPlus;
+use rand::{RngExt, SeedableRng};
+use std::sync::{Mutex, MutexGuard};
+
+/// A plant and what an environment needs beside it.
+struct Inner {
+    plant: Box<dyn Plant>,
+    /// The default cost, row-major.
+    q: Vec<f64>,
+    r: Vec<f64>,
+    /// The trial-start stream of the runner ([`Stream::Resets`]).
+    resets: Xoshiro256PlusPlus,
+    spread: Vec<f64>,
+}
+
+/// One plant of the suite, stepped from Python. `NativePlant(name, params)` builds the plant
+/// registered as `name` (`plant_names()`), with the physical parameters in `params` (a list
+/// of `(name, value)`) instead of their defaults.
+#[pyclass(module = "edhdp._edhdp")]
+struct NativePlant {
+    inner: Mutex<Inner>,
+    name: &'static str,
+    description: &'static str,
+    state_names: Vec<&'static str>,
+    control_dim: usize,
+}
+
+impl NativePlant {
+    fn lock(&self) -> MutexGuard<'_, Inner> {
+        self.inner.lock().unwrap_or_else(|e| e.into_inner())
+    }
+}
+
+/// `v` if it is `len` finite numbers, a `ValueError` naming `what` otherwise.
+fn check_vector(what: &str, v: &[f64], len: usize) -> PyResult<()> {
+    if v.len() != len {
+        return Err(PyValueError::new_err(format!(
+            "{what} has {} components, the plant takes {len}",
+            v.len()
+        )));
+    }
+    if v.iter().any(|x| !x.is_finite()) {
+        return Err(PyValueError::new_err(format!("{what} is not finite")));
+    }
+    Ok(())
+}
+
+#[pymethods]
+impl NativePlant {
+    #[new]
+    #[pyo3(signature = (name, params = Vec::new()))]
+    fn new(name: &str, params: Vec<(String, f64)>) -> PyResult<Self> {
+        let overrides: Vec<(&str, f64)> = params.iter().map(|(k, v)| (k.as_str(), *v)).collect();
+        let plant = plants::with_parameters(name, &overrides).map_err(PyValueError::new_err)?;
+        let cost = plant.default_cost();
+        let spread = plant.initial_spread();
+        Ok(Self {
+            name: plant.name(),
+            description: plant.description(),
+            state_names: plant.state_names().to_vec(),
+            control_dim: plant.control_dim(),
+            inner: Mutex::new(Inner {
+                plant,
+                q: cost.q,
+                r: cost.r,
+                resets: Xoshiro256PlusPlus::seed_from_u64(stream_seed(0, Stream::Resets)),
+                spread,
+            }),
+        })
+    }
+
+    /// The plant's registered name.
+    #[getter]
+    fn name(&self) -> &'static str {
+        self.name
+    }
+
+    /// The plant's one-line description.
+    #[getter]
+    fn description(&self) -> &'static str {
+        self.description
+    }
+
+    /// Names of the state components, in order.
+    #[getter]
+    fn state_names(&self) -> Vec<&'static str> {
+        self.state_names.clone()
+    }
+
+    /// Dimension of the control.
+    #[getter]
+    fn control_dim(&self) -> usize {
+        self.control_dim
+    }
+
+    /// The plant's default initial state (the first trial's start in the suite's runs).
+    #[getter]
+    fn default_x0(&self) -> Vec<f64> {
+        self.lock().plant.default_x0()
+    }
+
+    /// Half-widths of the box from which a new trial starts (0 for plants that never fail).
+    #[getter]
+    fn initial_spread(&self) -> Vec<f64> {
+        self.lock().spread.clone()
+    }
+
+    /// Half-widths of the actuator's range (inf without a limit).
+    #[getter]
+    fn control_bounds(&self) -> Vec<f64> {
+        self.lock().plant.control_bounds()
+    }
+
+    /// Half-widths of the box of states that are not a failure (inf where none).
+    #[getter]
+    fn failure_bounds(&self) -> Vec<f64> {
+        self.lock().plant.failure_bounds()
+    }
+
+    /// The steps a trial lasts to succeed under the plant's default protocol (`edhdp
+    /// protocols`): the environments' default time limit.
+    #[getter]
+    fn default_steps(&self) -> usize {
+        Config::for_plant(self.lock().plant.as_ref()).steps
+    }
+
+    /// The physical parameters as `(name, value, unit)`.
+    #[getter]
+    fn parameters(&self) -> Vec<(&'static str, f64, &'static str)> {
+        self.lock()
+            .plant
+            .parameters()
+            .iter()
+            .map(|p| (p.name, p.value, p.unit))
+            .collect()
+    }
+
+    /// The default cost's `Q` (row-major, m × m).
+    #[getter]
+    fn q(&self) -> Vec<f64> {
+        self.lock().q.clone()
+    }
+
+    /// The default cost's `R` (row-major, n × n).
+    #[getter]
+    fn r(&self) -> Vec<f64> {
+        self.lock().r.clone()
+    }
+
+    /// The current state.
+    fn state(&self) -> Vec<f64> {
+        self.lock().plant.state().to_vec()
+    }
+
+    /// Whether the current state is a failure.
+    fn failed(&self) -> bool {
+        self.lock().plant.failed()
+    }
+
+    /// Puts the plant in exactly `state`; a `ValueError` for a state of the wrong length or
+    /// not finite.
+    fn reset(&self, state: Vec<f64>) -> PyResult<()> {
+        let mut inner = self.lock();
+        inner
+            .plant
+            .reset(&state)
+            .map_err(|e| PyValueError::new_err(format!("state: {e} (plant {})", self.name)))
+    }
+
+    /// Restarts the trial-start stream as the suite's run seeded `seed` does.
+    fn seed(&self, seed: u64) {
+        self.lock().resets = Xoshiro256PlusPlus::seed_from_u64(stream_seed(seed, Stream::Resets));
+    }
+
+    /// The next trial start of the stream: each component uniform in `[-h, h]` with `h` the
+    /// plant's initial spread, as the suite's runner draws the start of every trial after the
+    /// first. For a plant with no spread (it never fails), the default initial state.
+    fn sample_start(&self) -> Vec<f64> {
+        let mut inner = self.lock();
+        let Inner {
+            plant,
+            resets,
+            spread,
+            ..
+        } = &mut *inner;
+        if spread.iter().all(|h| *h <= 0.0) {
+            return plant.default_x0();
+        }
+        spread
+            .iter()
+            .map(|h| {
+                if *h > 0.0 {
+                    resets.random_range(-*h..=*h)
+                } else {
+                    0.0
+                }
+            })
+            .collect()
+    }
+
+    /// The control the actuator applies for the command `u`.
+    fn applied(&self, u: Vec<f64>) -> PyResult<Vec<f64>> {
+        check_vector("the action", &u, self.control_dim)?;
+        let mut out = vec![0.0; u.len()];
+        self.lock().plant.applied(&u, &mut out);
+        Ok(out)
+    }
+
+    /// One step under the command `u`: returns the new state, the cost `xᵀQx + uᵀRu` of the
+    /// state the step started from and the command, and whether the new state is a failure.
+    fn step(&self, u: Vec<f64>) -> PyResult<(Vec<f64>, f64, bool)> {
+        check_vector("the action", &u, self.control_dim)?;
+        let mut inner = self.lock();
+        let cost = quad_form(&inner.q, inner.plant.state()) + quad_form(&inner.r, &u);
+        inner.plant.step(&u);
+        let x = inner.plant.state();
+        if x.iter().any(|v| !v.is_finite()) {
+            return Err(PyRuntimeError::new_err(format!(
+                "the state of plant {} is not finite after the step; reset it",
+                self.name
+            )));
+        }
+        Ok((x.to_vec(), cost, inner.plant.failed()))
+    }
+}
+
+/// The registered plant names, in listing order.
+#[pyfunction]
+fn plant_names() -> Vec<&'static str> {
+    plants::NAMES.to_vec()
+}
+
+/// Runs `edhdp ARGS…` for `bench` or `sweep`, as the command line does but without printing,
+/// with the GIL released; returns the results file it wrote, as JSON text.
+#[pyfunction]
+fn run_results(py: Python<'_>, args: Vec<String>) -> PyResult<String> {
+    let file = py
+        .detach(|| edhdp::cli::results(args))
+        .map_err(|e| match e {
+            Error::Io { .. } => PyOSError::new_err(e.to_string()),
+            _ => PyValueError::new_err(e.to_string()),
+        })?;
+    serde_json::to_value(&file)
+        .and_then(|v| serde_json::to_string(&v))
+        .map_err(|e| PyRuntimeError::new_err(e.to_string()))
+}
+
+/// The native part of the `edhdp` package.
+#[pymodule]
+fn _edhdp(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<NativePlant>()?;
+    m.add_function(wrap_pyfunction!(plant_names, m)?)?;
+    m.add_function(wrap_pyfunction!(run_results, m)?)?;
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    Ok(())
+}
