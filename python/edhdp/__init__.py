@@ -117,7 +117,9 @@ def bench(plant: str = "linear", **options: Any) -> dict[str, Any]:
     Options are the command's flags with ``_`` for ``-`` (``edhdp bench --help``): e.g.
     ``beta=0.01, seeds=5, steps=2000, protocol="physics", noise=["sensor:gauss:0,0.01"]``.
     The file is written to ``out`` if given, otherwise to a temporary file that is removed.
-    Bad options raise ``ValueError`` with the command line's one-line message.
+    Bad options raise ``ValueError`` with the command line's one-line message. The runs use
+    ``threads`` worker threads (0, the default, is one per core) with the GIL released; an
+    interrupt (Ctrl-C) is seen once they have finished.
     """
     return _run("bench", {"plant": plant, **options})
 

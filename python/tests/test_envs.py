@@ -85,6 +85,24 @@ def test_seeded_starts_follow_the_suite_convention():
     assert linear.reset(seed=1)[0].tolist() == linear.plant.default_x0 == [-1.0, 1.0]
 
 
+def test_seeded_starts_are_the_trial_starts_of_the_suites_run(edhdp_bin, tmp_path):
+    # A run of 3 short trials seeded 5, traced step by step: its second and third trials
+    # start where reset(seed=5) and the reset() after it start.
+    trace = tmp_path / "trace.csv"
+    subprocess.run(
+        [edhdp_bin, "bench", "--plant", "cartpole-analytic", "--seeds", "1", "--seed", "5",
+         "--max-trials", "3", "--steps", "300", "--out", str(tmp_path / "b.json"),
+         "--trace", str(trace)],
+        check=True,
+        capture_output=True,
+    )
+    seen = [[float(v) for v in line.split(",")[1:5]] for line in trace.read_text().splitlines()[1:]]
+    env = edhdp.make("cartpole-analytic").unwrapped
+    second, third = env.reset(seed=5)[0].tolist(), env.reset()[0].tolist()
+    assert seen[0] == env.plant.default_x0, "the first trial starts at the default x0"
+    assert 0 < seen.index(second) < seen.index(third)
+
+
 def test_reset_to_an_exact_state_and_its_errors():
     env = edhdp.make("cartpole").unwrapped
     state = [0.1, -0.2, 0.05, 0.3]
