@@ -579,3 +579,31 @@ fn bench_says_when_beta_is_past_the_plants_useful_range() {
     ]);
     assert!(!String::from_utf8_lossy(&o.stdout).contains("note: "));
 }
+
+/// `cli::results` (what the Python bindings call) returns the file it writes, prints nothing,
+/// and turns any other command or a malformed argument into a one-line usage error.
+#[test]
+fn results_returns_the_file_it_writes() {
+    let out = tmp("results-api.json");
+    let path = out.to_str().unwrap();
+    let args = [
+        "bench", "--plant", "linear", "--seeds", "2", "--steps", "50", "--out", path,
+    ];
+    let file = edhdp::cli::results(args).unwrap();
+    assert_eq!(file.cells.len(), 1);
+    assert_eq!(serde_json::to_value(&file).unwrap(), json(&out));
+    for (args, needle) in [
+        (vec!["plants"], "only bench and sweep"),
+        (
+            vec!["bench", "--colour", "red"],
+            "unexpected argument '--colour'",
+        ),
+        (
+            vec!["bench", "--plant", "nope"],
+            "[possible values: linear,",
+        ),
+    ] {
+        let e = edhdp::cli::results(args).unwrap_err().to_string();
+        assert!(e.contains(needle) && !e.contains('\n'), "{e}");
+    }
+}

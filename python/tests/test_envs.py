@@ -122,6 +122,11 @@ def test_reset_to_an_exact_state_and_its_errors():
         env.step([math.inf])
     with pytest.raises(ValueError, match="2 components"):
         env.step([1.0, 2.0])
+    # A state that stops being finite is an exception, not an observation.
+    env = edhdp.make("cartpole", dt=1e300).unwrapped
+    env.reset(seed=0)
+    with pytest.raises(RuntimeError, match="not finite after the step"):
+        env.step([1.0])
 
 
 def test_spaces_reward_and_termination_are_the_plants():
