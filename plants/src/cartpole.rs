@@ -1,9 +1,10 @@
 //! The cart-pole of Barto, Sutton & Anderson (1983) with the parameters of Si & Wang (2001):
 //! simulated by rapier2d, and its textbook equations as analytic counterparts.
 
-use crate::integrator::{self, Integrator};
+use crate::integrator::Integrator;
 use crate::multibody::Articulation;
-use crate::{check_state, Cost, Parameter, Plant, PlantError};
+use crate::twins::{Mechanics, Model, Simulated};
+use crate::{Cost, Parameter, PlantError};
 use rapier2d::prelude::*;
 
 /// Physical parameters of the cart-pole. [`Default`] is Si & Wang 2001 (after Barto et al. 1983).
@@ -130,27 +131,6 @@ impl CartPoleParams {
             / total;
         (x_acc, theta_acc)
     }
-
-    fn failed(&self, x: &[f64; 4]) -> bool {
-        x[0].abs() > self.position_limit || x[2].abs() > self.angle_limit
-    }
-
-    fn parameters(&self) -> Vec<Parameter> {
-        let p = |name, value, unit| Parameter { name, value, unit };
-        vec![
-            p("gravity", self.gravity, "m/s^2"),
-            p("cart_mass", self.cart_mass, "kg"),
-            p("pole_mass", self.pole_mass, "kg"),
-            p("pole_half_length", self.pole_half_length, "m"),
-            p("cart_friction", self.cart_friction, "N"),
-            p("pole_friction", self.pole_friction, "N m s/rad"),
-            p("dt", self.dt, "s"),
-            p("force_limit", self.force_limit, "N"),
-            p("saturate", f64::from(u8::from(self.saturate)), ""),
-            p("angle_limit", self.angle_limit, "rad"),
-            p("position_limit", self.position_limit, "m"),
-        ]
-    }
 }
 
 const STATE_NAMES: &[&str] = &["x", "x_dot", "theta", "theta_dot"];
@@ -218,16 +198,86 @@ pub(crate) const RK4_ROW: crate::PlantRow = crate::PlantRow {
 /// The cart-pole simulated by rapier2d: a cart on a prismatic multibody joint, a pole on a
 /// revolute multibody joint, a horizontal force on the cart. State `[x, ẋ, θ, θ̇]`, θ = 0
 /// upright and positive when the pole leans towards +x (clockwise; rapier's angle is `-θ`).
-pub struct CartPole {
-    params: CartPoleParams,
-    sim: Articulation,
-    x: [f64; 4],
-}
+pub type CartPole = Simulated<CartPoleParams, 2>;
 
-impl CartPole {
-    /// A cart-pole with parameters `params`, at rest upright.
-    pub fn new(params: CartPoleParams) -> Self {
-        let p = params;
+/// The cart-pole's equations of motion ([`CartPoleParams::acceleration`]) integrated directly.
+pub type CartPoleModel = Model<CartPoleParams, 2>;
+
+impl Mechanics<2> for CartPoleParams {
+    const NAMES: [&'static str; 3] = ["cartpole", "cartpole-analytic", "cartpole-rk4"];
+    const DESCRIPTIONS: [&'static str; 3] = [
+        "cart-pole of Si & Wang 2001 simulated by rapier2d (multibody joints, saturating force)",
+        "the cart-pole's textbook equations, semi-implicit Euler (rapier's scheme)",
+        "the cart-pole's textbook equations, classical RK4",
+    ];
+    const STATE_NAMES: &'static [&'static str] = STATE_NAMES;
+    const RAPIER_SIGNS: [f64; 2] = [1.0, -1.0];
+
+    fn default_cost() -> Cost {
+        default_cost()
+    }
+
+    fn default_x0() -> Vec<f64> {
+        vec![0.0, 0.0, 0.05, 0.0]
+    }
+
+    fn initial_spread() -> Vec<f64> {
+        vec![0.1, 0.1, 0.05, 0.1]
+    }
+
+    fn actuator(&self, u: f64) -> f64 {
+        self.force(u)
+    }
+
+    fn control_bound(&self) -> f64 {
+        if self.saturate {
+            self.force_limit
+        } else {
+            f64::INFINITY
+        }
+    }
+
+    fn failure_bounds(&self) -> Vec<f64> {
+        let inf = f64::INFINITY;
+        vec![self.position_limit, inf, self.angle_limit, inf]
+    }
+
+    fn failed(&self, x: &[f64]) -> bool {
+        x[0].abs() > self.position_limit || x[2].abs() > self.angle_limit
+    }
+
+    fn parameters(&self) -> Vec<Parameter> {
+        let p = |name, value, unit| Parameter { name, value, unit };
+        vec![
+            p("gravity", self.gravity, "m/s^2"),
+            p("cart_mass", self.cart_mass, "kg"),
+            p("pole_mass", self.pole_mass, "kg"),
+            p("pole_half_length", self.pole_half_length, "m"),
+            p("cart_friction", self.cart_friction, "N"),
+            p("pole_friction", self.pole_friction, "N m s/rad"),
+            p("dt", self.dt, "s"),
+            p("force_limit", self.force_limit, "N"),
+            p("saturate", f64::from(u8::from(self.saturate)), ""),
+            p("angle_limit", self.angle_limit, "rad"),
+            p("position_limit", self.position_limit, "m"),
+        ]
+    }
+
+    fn set(&mut self, name: &str, value: f64) -> Result<(), PlantError> {
+        CartPoleParams::set(self, name, value)
+    }
+
+    fn dt(&self) -> f64 {
+        self.dt
+    }
+
+    fn accelerations(&self, q: &[f64; 2], v: &[f64; 2], f: f64) -> [f64; 2] {
+        let (xa, ta) = self.acceleration(q[1], v[1], v[0], f);
+        [xa, ta]
+    }
+
+    fn articulation(&self) -> Articulation {
+        let p = self;
         let cart = RigidBodyBuilder::dynamic()
             // The cart does not rotate (the prismatic joint locks it); its inertia is immaterial.
             .additional_mass_properties(MassProperties::new(Vector::ZERO, p.cart_mass, 1.0));
@@ -243,224 +293,18 @@ impl CartPole {
             .local_anchor1(Vector::ZERO)
             .local_anchor2(Vector::new(0.0, -l))
             .build();
-        let sim = Articulation::new(
+        Articulation::new(
             p.gravity,
             p.dt,
             vec![cart, pole],
             vec![track.into(), hinge.into()],
-        );
-        let mut plant = Self {
-            params,
-            sim,
-            x: [0.0; 4],
-        };
-        plant.set([0.0; 4]);
-        plant
+        )
     }
 
-    fn set(&mut self, x: [f64; 4]) {
-        self.sim.set_state(&[x[0], -x[2]], &[x[1], -x[3]]);
-        self.x = x;
-    }
-
-    /// The parameters.
-    pub fn params(&self) -> &CartPoleParams {
-        &self.params
-    }
-}
-
-impl Plant for CartPole {
-    fn applied(&self, u: &[f64], out: &mut [f64]) {
-        out[0] = self.params.force(u[0]);
-    }
-
-    fn name(&self) -> &'static str {
-        "cartpole"
-    }
-
-    fn description(&self) -> &'static str {
-        "cart-pole of Si & Wang 2001 simulated by rapier2d (multibody joints, saturating force)"
-    }
-
-    fn control_dim(&self) -> usize {
-        1
-    }
-
-    fn state_names(&self) -> &'static [&'static str] {
-        STATE_NAMES
-    }
-
-    fn reset(&mut self, x: &[f64]) -> Result<(), PlantError> {
-        check_state(x, 4)?;
-        self.set([x[0], x[1], x[2], x[3]]);
-        Ok(())
-    }
-
-    fn state(&self) -> &[f64] {
-        &self.x
-    }
-
-    fn step(&mut self, u: &[f64]) {
-        let p = &self.params;
-        let f = p.force(u[0]) - p.cart_friction * sgn(self.x[1]);
-        self.sim.clear_forces();
-        self.sim.add_force(0, Vector::new(f, 0.0));
+    fn load(&self, x: &[f64], f: f64, sim: &mut Articulation) {
+        sim.add_force(0, Vector::new(f - self.cart_friction * sgn(x[1]), 0.0));
         // The hinge friction -μ_p θ̇ acts on the pole (rapier's angle is -θ); its reaction on
         // the cart is taken by the track, which does not let the cart rotate.
-        self.sim.add_torque(1, p.pole_friction * self.x[3]);
-        self.sim.step();
-        let (mut q, mut v) = ([0.0; 2], [0.0; 2]);
-        self.sim.coordinates(&mut q);
-        self.sim.velocities(&mut v);
-        self.x = [q[0], v[0], -q[1], -v[1]];
-    }
-
-    fn failed(&self) -> bool {
-        self.params.failed(&self.x)
-    }
-
-    fn default_cost(&self) -> Cost {
-        default_cost()
-    }
-
-    fn default_x0(&self) -> Vec<f64> {
-        vec![0.0, 0.0, 0.05, 0.0]
-    }
-
-    fn initial_spread(&self) -> Vec<f64> {
-        vec![0.1, 0.1, 0.05, 0.1]
-    }
-
-    fn parameters(&self) -> Vec<Parameter> {
-        self.params.parameters()
-    }
-
-    fn dt(&self) -> Option<f64> {
-        Some(self.params.dt)
-    }
-
-    fn control_limit(&self) -> Vec<f64> {
-        vec![if self.params.saturate {
-            self.params.force_limit
-        } else {
-            f64::INFINITY
-        }]
-    }
-
-    fn set_parameter(&mut self, name: &str, value: f64) -> Result<(), PlantError> {
-        let mut params = self.params;
-        params.set(name, value)?;
-        *self = Self::new(params);
-        Ok(())
-    }
-}
-
-/// The cart-pole's equations of motion ([`CartPoleParams::acceleration`]) integrated directly.
-#[derive(Clone, Debug)]
-pub struct CartPoleModel {
-    params: CartPoleParams,
-    integrator: Integrator,
-    x: [f64; 4],
-}
-
-impl CartPoleModel {
-    /// The analytic cart-pole with `params`, stepped by `integrator`.
-    pub fn new(params: CartPoleParams, integrator: Integrator) -> Self {
-        Self {
-            params,
-            integrator,
-            x: [0.0; 4],
-        }
-    }
-}
-
-impl Plant for CartPoleModel {
-    fn applied(&self, u: &[f64], out: &mut [f64]) {
-        out[0] = self.params.force(u[0]);
-    }
-
-    fn name(&self) -> &'static str {
-        match self.integrator {
-            Integrator::SemiImplicitEuler => "cartpole-analytic",
-            Integrator::Rk4 => "cartpole-rk4",
-        }
-    }
-
-    fn description(&self) -> &'static str {
-        match self.integrator {
-            Integrator::SemiImplicitEuler => {
-                "the cart-pole's textbook equations, semi-implicit Euler (rapier's scheme)"
-            }
-            Integrator::Rk4 => "the cart-pole's textbook equations, classical RK4",
-        }
-    }
-
-    fn control_dim(&self) -> usize {
-        1
-    }
-
-    fn state_names(&self) -> &'static [&'static str] {
-        STATE_NAMES
-    }
-
-    fn reset(&mut self, x: &[f64]) -> Result<(), PlantError> {
-        check_state(x, 4)?;
-        self.x = [x[0], x[1], x[2], x[3]];
-        Ok(())
-    }
-
-    fn state(&self) -> &[f64] {
-        &self.x
-    }
-
-    fn step(&mut self, u: &[f64]) {
-        let p = self.params;
-        let f = p.force(u[0]);
-        let mut q = [self.x[0], self.x[2]];
-        let mut v = [self.x[1], self.x[3]];
-        // Semi-implicit Euler evaluates the friction's sign at ẋ(k), as the rapier plant does.
-        integrator::step(self.integrator, p.dt, &mut q, &mut v, |q, v| {
-            let (xa, ta) = p.acceleration(q[1], v[1], v[0], f);
-            [xa, ta]
-        });
-        self.x = [q[0], v[0], q[1], v[1]];
-    }
-
-    fn failed(&self) -> bool {
-        self.params.failed(&self.x)
-    }
-
-    fn default_cost(&self) -> Cost {
-        default_cost()
-    }
-
-    fn default_x0(&self) -> Vec<f64> {
-        vec![0.0, 0.0, 0.05, 0.0]
-    }
-
-    fn initial_spread(&self) -> Vec<f64> {
-        vec![0.1, 0.1, 0.05, 0.1]
-    }
-
-    fn parameters(&self) -> Vec<Parameter> {
-        self.params.parameters()
-    }
-
-    fn dt(&self) -> Option<f64> {
-        Some(self.params.dt)
-    }
-
-    fn control_limit(&self) -> Vec<f64> {
-        vec![if self.params.saturate {
-            self.params.force_limit
-        } else {
-            f64::INFINITY
-        }]
-    }
-
-    fn set_parameter(&mut self, name: &str, value: f64) -> Result<(), PlantError> {
-        self.params.set(name, value)?;
-        self.x = [0.0; 4];
-        Ok(())
+        sim.add_torque(1, self.pole_friction * x[3]);
     }
 }

@@ -7,9 +7,10 @@
 //! 2.4 m, the long pole starting at 0.07 rad. That code integrates two RK4 steps of 0.01 s per
 //! control step; here one step is 0.01 s.
 
-use crate::integrator::{self, Integrator};
+use crate::integrator::Integrator;
 use crate::multibody::Articulation;
-use crate::{check_parameter, check_state, Cost, Parameter, Plant, PlantError};
+use crate::twins::{Mechanics, Model, Simulated};
+use crate::{check_parameter, Cost, Parameter, PlantError};
 use rapier2d::prelude::*;
 
 /// Physical parameters of the double-pole cart. [`Default`] is the benchmark's.
@@ -122,31 +123,9 @@ impl DoubleCartPoleParams {
         out
     }
 
-    fn failed(&self, x: &[f64; 6]) -> bool {
-        x[0].abs() > self.position_limit
-            || x[2].abs() > self.angle_limit
-            || x[4].abs() > self.angle_limit
-    }
-
-    fn parameters(&self) -> Vec<Parameter> {
-        let p = |name, value, unit| Parameter { name, value, unit };
-        vec![
-            p("gravity", self.gravity, "m/s^2"),
-            p("cart_mass", self.cart_mass, "kg"),
-            p("long_mass", self.long_mass, "kg"),
-            p("long_half_length", self.long_half_length, "m"),
-            p("short_mass", self.short_mass, "kg"),
-            p("short_half_length", self.short_half_length, "m"),
-            p("cart_friction", self.cart_friction, "N"),
-            p("pole_friction", self.pole_friction, "N m s/rad"),
-            p("dt", self.dt, "s"),
-            p("force_limit", self.force_limit, "N"),
-            p("angle_limit", self.angle_limit, "rad"),
-            p("position_limit", self.position_limit, "m"),
-        ]
-    }
-
     /// Sets the parameter `name` ([`Plant::parameters`]) to `value`.
+    ///
+    /// [`Plant::parameters`]: crate::Plant::parameters
     pub fn set(&mut self, name: &str, value: f64) -> Result<(), PlantError> {
         let check = check_parameter;
         match name {
@@ -202,11 +181,9 @@ pub(crate) const ROW: crate::PlantRow = crate::PlantRow {
     step_allocation_free: false,
     learning: Some(&LEARNING),
     shown: &[(2, "θ₁ (rad)"), (4, "θ₂ (rad)")],
-    frontier: concat!(
-        "paper:0,0.001,0.003,0.01,0.03,0.1 ",
-        "periodic:2,3,4,5,6,8,10,13,16,20,25,32,40,50 ",
-        "relative:0.01,0.1,0.3,0.5,1 absolute:0.01,0.1,0.3,1,3 value:0.01,0.1,0.3,1,3"
-    ),
+    // Few cells: a failing run lasts 1000 short trials at up to 150 training cycles a step
+    // (about 4 s each), and the defaults do not learn this plant.
+    frontier: "paper:0,0.01 periodic:3 value:0.3",
 };
 
 /// The registry row of the semi-implicit Euler twin.
@@ -237,18 +214,91 @@ pub(crate) const RK4_ROW: crate::PlantRow = crate::PlantRow {
 
 /// The double-pole cart simulated by rapier2d: a cart on a prismatic multibody joint and two
 /// poles on revolute joints at the cart's origin (a tree: both poles are children of the cart;
-/// no colliders, so the poles pass through each other). State
-/// `[x, ẋ, θ₁, θ̇₁, θ₂, θ̇₂]`, θ = 0 upright and positive leaning towards +x.
-pub struct DoubleCartPole {
-    params: DoubleCartPoleParams,
-    sim: Articulation,
-    x: [f64; 6],
-}
+/// no colliders, so the poles pass through each other). State `[x, ẋ, θ₁, θ̇₁, θ₂, θ̇₂]`,
+/// θ = 0 upright and positive leaning towards +x (rapier's angles are `-θ`).
+pub type DoubleCartPole = Simulated<DoubleCartPoleParams, 3>;
 
-impl DoubleCartPole {
-    /// A double-pole cart with parameters `params`, at rest upright.
-    pub fn new(params: DoubleCartPoleParams) -> Self {
-        let p = params;
+/// The double-pole cart's equations ([`DoubleCartPoleParams::acceleration`]) integrated
+/// directly.
+pub type DoubleCartPoleModel = Model<DoubleCartPoleParams, 3>;
+
+impl Mechanics<3> for DoubleCartPoleParams {
+    const NAMES: [&'static str; 3] = [
+        "double-cartpole",
+        "double-cartpole-analytic",
+        "double-cartpole-rk4",
+    ];
+    const DESCRIPTIONS: [&'static str; 3] = [
+        "double-pole cart of Wieland 1991 (poles 1.0 m and 0.1 m side by side) simulated by rapier2d",
+        "the double-pole cart's equations (Wieland 1991), semi-implicit Euler (rapier's scheme)",
+        "the double-pole cart's equations (Wieland 1991), classical RK4",
+    ];
+    const STATE_NAMES: &'static [&'static str] = STATE_NAMES;
+    const RAPIER_SIGNS: [f64; 3] = [1.0, -1.0, -1.0];
+
+    fn default_cost() -> Cost {
+        default_cost()
+    }
+
+    fn default_x0() -> Vec<f64> {
+        X0.to_vec()
+    }
+
+    fn initial_spread() -> Vec<f64> {
+        SPREAD.to_vec()
+    }
+
+    fn actuator(&self, u: f64) -> f64 {
+        self.force(u)
+    }
+
+    fn control_bound(&self) -> f64 {
+        self.force_limit
+    }
+
+    fn failure_bounds(&self) -> Vec<f64> {
+        let (x, a, inf) = (self.position_limit, self.angle_limit, f64::INFINITY);
+        vec![x, inf, a, inf, a, inf]
+    }
+
+    fn failed(&self, x: &[f64]) -> bool {
+        x[0].abs() > self.position_limit
+            || x[2].abs() > self.angle_limit
+            || x[4].abs() > self.angle_limit
+    }
+
+    fn parameters(&self) -> Vec<Parameter> {
+        let p = |name, value, unit| Parameter { name, value, unit };
+        vec![
+            p("gravity", self.gravity, "m/s^2"),
+            p("cart_mass", self.cart_mass, "kg"),
+            p("long_mass", self.long_mass, "kg"),
+            p("long_half_length", self.long_half_length, "m"),
+            p("short_mass", self.short_mass, "kg"),
+            p("short_half_length", self.short_half_length, "m"),
+            p("cart_friction", self.cart_friction, "N"),
+            p("pole_friction", self.pole_friction, "N m s/rad"),
+            p("dt", self.dt, "s"),
+            p("force_limit", self.force_limit, "N"),
+            p("angle_limit", self.angle_limit, "rad"),
+            p("position_limit", self.position_limit, "m"),
+        ]
+    }
+
+    fn set(&mut self, name: &str, value: f64) -> Result<(), PlantError> {
+        DoubleCartPoleParams::set(self, name, value)
+    }
+
+    fn dt(&self) -> f64 {
+        self.dt
+    }
+
+    fn accelerations(&self, q: &[f64; 3], v: &[f64; 3], f: f64) -> [f64; 3] {
+        self.acceleration(v[0], [q[1], q[2]], [v[1], v[2]], f)
+    }
+
+    fn articulation(&self) -> Articulation {
+        let p = self;
         let cart = RigidBodyBuilder::dynamic()
             // The prismatic joint locks the cart's rotation; its inertia is immaterial.
             .additional_mass_properties(MassProperties::new(Vector::ZERO, p.cart_mass, 1.0));
@@ -266,7 +316,7 @@ impl DoubleCartPole {
                 .build()
         };
         let track = PrismaticJointBuilder::new(Vector::X).build();
-        let sim = Articulation::tree(
+        Articulation::tree(
             p.gravity,
             p.dt,
             vec![
@@ -280,213 +330,14 @@ impl DoubleCartPole {
                 hinge(p.short_half_length).into(),
             ],
             &[None, Some(0), Some(0)],
-        );
-        let mut plant = Self {
-            params,
-            sim,
-            x: [0.0; 6],
-        };
-        plant.set([0.0; 6]);
-        plant
+        )
     }
 
-    fn set(&mut self, x: [f64; 6]) {
-        // rapier's angles are counter-clockwise: -θ.
-        self.sim
-            .set_state(&[x[0], -x[2], -x[4]], &[x[1], -x[3], -x[5]]);
-        self.x = x;
-    }
-
-    /// The parameters.
-    pub fn params(&self) -> &DoubleCartPoleParams {
-        &self.params
-    }
-}
-
-impl Plant for DoubleCartPole {
-    fn applied(&self, u: &[f64], out: &mut [f64]) {
-        out[0] = self.params.force(u[0]);
-    }
-
-    fn name(&self) -> &'static str {
-        "double-cartpole"
-    }
-
-    fn description(&self) -> &'static str {
-        "double-pole cart of Wieland 1991 (poles 1.0 m and 0.1 m side by side) simulated by rapier2d"
-    }
-
-    fn control_dim(&self) -> usize {
-        1
-    }
-
-    fn state_names(&self) -> &'static [&'static str] {
-        STATE_NAMES
-    }
-
-    fn reset(&mut self, x: &[f64]) -> Result<(), PlantError> {
-        check_state(x, 6)?;
-        self.set([x[0], x[1], x[2], x[3], x[4], x[5]]);
-        Ok(())
-    }
-
-    fn state(&self) -> &[f64] {
-        &self.x
-    }
-
-    fn step(&mut self, u: &[f64]) {
-        let p = &self.params;
-        let f = p.force(u[0]) - p.cart_friction * sgn(self.x[1]);
-        self.sim.clear_forces();
-        self.sim.add_force(0, Vector::new(f, 0.0));
+    fn load(&self, x: &[f64], f: f64, sim: &mut Articulation) {
+        sim.add_force(0, Vector::new(f - self.cart_friction * sgn(x[1]), 0.0));
         // Each hinge's friction -μ_p θ̇ᵢ acts on its pole (counter-clockwise +μ_p θ̇ᵢ); the
         // track takes its reaction on the cart.
-        self.sim.add_torque(1, p.pole_friction * self.x[3]);
-        self.sim.add_torque(2, p.pole_friction * self.x[5]);
-        self.sim.step();
-        let (mut q, mut v) = ([0.0; 3], [0.0; 3]);
-        self.sim.coordinates(&mut q);
-        self.sim.velocities(&mut v);
-        self.x = [q[0], v[0], -q[1], -v[1], -q[2], -v[2]];
-    }
-
-    fn failed(&self) -> bool {
-        self.params.failed(&self.x)
-    }
-
-    fn default_cost(&self) -> Cost {
-        default_cost()
-    }
-
-    fn default_x0(&self) -> Vec<f64> {
-        X0.to_vec()
-    }
-
-    fn initial_spread(&self) -> Vec<f64> {
-        SPREAD.to_vec()
-    }
-
-    fn parameters(&self) -> Vec<Parameter> {
-        self.params.parameters()
-    }
-
-    fn dt(&self) -> Option<f64> {
-        Some(self.params.dt)
-    }
-
-    fn control_limit(&self) -> Vec<f64> {
-        vec![self.params.force_limit]
-    }
-
-    fn set_parameter(&mut self, name: &str, value: f64) -> Result<(), PlantError> {
-        let mut params = self.params;
-        params.set(name, value)?;
-        *self = Self::new(params);
-        Ok(())
-    }
-}
-
-/// The double-pole cart's equations ([`DoubleCartPoleParams::acceleration`]) integrated
-/// directly.
-#[derive(Clone, Debug)]
-pub struct DoubleCartPoleModel {
-    params: DoubleCartPoleParams,
-    integrator: Integrator,
-    x: [f64; 6],
-}
-
-impl DoubleCartPoleModel {
-    /// The analytic double-pole cart with `params`, stepped by `integrator`.
-    pub fn new(params: DoubleCartPoleParams, integrator: Integrator) -> Self {
-        Self {
-            params,
-            integrator,
-            x: [0.0; 6],
-        }
-    }
-}
-
-impl Plant for DoubleCartPoleModel {
-    fn applied(&self, u: &[f64], out: &mut [f64]) {
-        out[0] = self.params.force(u[0]);
-    }
-
-    fn name(&self) -> &'static str {
-        match self.integrator {
-            Integrator::SemiImplicitEuler => "double-cartpole-analytic",
-            Integrator::Rk4 => "double-cartpole-rk4",
-        }
-    }
-
-    fn description(&self) -> &'static str {
-        match self.integrator {
-            Integrator::SemiImplicitEuler => {
-                "the double-pole cart's equations (Wieland 1991), semi-implicit Euler (rapier's scheme)"
-            }
-            Integrator::Rk4 => "the double-pole cart's equations (Wieland 1991), classical RK4",
-        }
-    }
-
-    fn control_dim(&self) -> usize {
-        1
-    }
-
-    fn state_names(&self) -> &'static [&'static str] {
-        STATE_NAMES
-    }
-
-    fn reset(&mut self, x: &[f64]) -> Result<(), PlantError> {
-        check_state(x, 6)?;
-        self.x = [x[0], x[1], x[2], x[3], x[4], x[5]];
-        Ok(())
-    }
-
-    fn state(&self) -> &[f64] {
-        &self.x
-    }
-
-    fn step(&mut self, u: &[f64]) {
-        let p = self.params;
-        let f = p.force(u[0]);
-        let mut q = [self.x[0], self.x[2], self.x[4]];
-        let mut v = [self.x[1], self.x[3], self.x[5]];
-        integrator::step(self.integrator, p.dt, &mut q, &mut v, |q, v| {
-            p.acceleration(v[0], [q[1], q[2]], [v[1], v[2]], f)
-        });
-        self.x = [q[0], v[0], q[1], v[1], q[2], v[2]];
-    }
-
-    fn failed(&self) -> bool {
-        self.params.failed(&self.x)
-    }
-
-    fn default_cost(&self) -> Cost {
-        default_cost()
-    }
-
-    fn default_x0(&self) -> Vec<f64> {
-        X0.to_vec()
-    }
-
-    fn initial_spread(&self) -> Vec<f64> {
-        SPREAD.to_vec()
-    }
-
-    fn parameters(&self) -> Vec<Parameter> {
-        self.params.parameters()
-    }
-
-    fn dt(&self) -> Option<f64> {
-        Some(self.params.dt)
-    }
-
-    fn control_limit(&self) -> Vec<f64> {
-        vec![self.params.force_limit]
-    }
-
-    fn set_parameter(&mut self, name: &str, value: f64) -> Result<(), PlantError> {
-        self.params.set(name, value)?;
-        self.x = [0.0; 6];
-        Ok(())
+        sim.add_torque(1, self.pole_friction * x[3]);
+        sim.add_torque(2, self.pole_friction * x[5]);
     }
 }

@@ -15,6 +15,7 @@ mod linear;
 mod multibody;
 mod pendulum;
 mod registry;
+mod twins;
 
 pub use cartpole::{CartPole, CartPoleModel, CartPoleParams};
 pub use double_cartpole::{DoubleCartPole, DoubleCartPoleModel, DoubleCartPoleParams};
@@ -22,6 +23,7 @@ pub use integrator::Integrator;
 pub use linear::Linear;
 pub use pendulum::{Pendulum, PendulumModel, PendulumParams};
 pub use registry::{by_name, primary, row, LearningDefaults, PlantRow, NAMES, REGISTRY};
+pub use twins::{Mechanics, Model, Simulated};
 
 use std::fmt;
 
@@ -137,6 +139,20 @@ pub trait Plant: Send {
         false
     }
 
+    /// Half-widths of the actuator's range, per control component: the control the plant
+    /// applies ([`Plant::applied`]) never exceeds them in magnitude. Infinite for a plant
+    /// without an actuator limit (the default).
+    fn control_bounds(&self) -> Vec<f64> {
+        vec![f64::INFINITY; self.control_dim()]
+    }
+
+    /// Half-widths of the box of states that are not a failure, per state component:
+    /// [`Plant::failed`] is true once a component leaves it. Infinite for a component that
+    /// never fails, and for every component of a plant without failure (the default).
+    fn failure_bounds(&self) -> Vec<f64> {
+        vec![f64::INFINITY; self.state_dim()]
+    }
+
     /// The plant's default cost `Q`, `R`.
     fn default_cost(&self) -> Cost;
 
@@ -158,12 +174,6 @@ pub trait Plant: Send {
         None
     }
 
-    /// The largest magnitude of each applied control ([`Plant::applied`]), `+∞` for an
-    /// actuator without a limit. Default: no limit.
-    fn control_limit(&self) -> Vec<f64> {
-        vec![f64::INFINITY; self.control_dim()]
-    }
-
     /// Sets the physical parameter `name` (one of [`Plant::parameters`]) to `value` and puts
     /// the plant at rest at the origin; an unknown name or a value out of range is an error
     /// that names it. Default: the plant has no settable parameters.
@@ -174,6 +184,20 @@ pub trait Plant: Send {
             self.name()
         )))
     }
+}
+
+/// A fresh plant by its command-line name with some of its physical parameters (named as in
+/// [`Plant::parameters`]) set to other values ([`Plant::set_parameter`]); the others keep their
+/// defaults. An error names an unknown plant, an unknown parameter, or a value out of its range.
+pub fn with_parameters(name: &str, overrides: &[(&str, f64)]) -> Result<Box<dyn Plant>, String> {
+    let mut plant = by_name(name)
+        .ok_or_else(|| format!("unknown plant '{name}' (known: {})", NAMES.join(", ")))?;
+    for (key, value) in overrides {
+        plant
+            .set_parameter(key, *value)
+            .map_err(|e| e.to_string())?;
+    }
+    Ok(plant)
 }
 
 /// Checks that `x` fits a plant of state dimension `m` and is finite.

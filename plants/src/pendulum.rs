@@ -1,9 +1,10 @@
 //! A torque-limited inverted pendulum: one uniform rod on a revolute joint, simulated by
 //! rapier2d, and its textbook equation as analytic counterparts.
 
-use crate::integrator::{self, Integrator};
+use crate::integrator::Integrator;
 use crate::multibody::Articulation;
-use crate::{check_state, Cost, Parameter, Plant, PlantError};
+use crate::twins::{Mechanics, Model, Simulated};
+use crate::{Cost, Parameter, PlantError};
 use rapier2d::prelude::*;
 
 /// Physical parameters of the pendulum. [`Default`] is a 1 kg, 1 m rod whose actuator cannot
@@ -80,19 +81,6 @@ impl PendulumParams {
         }
         Ok(())
     }
-
-    fn parameters(&self) -> Vec<Parameter> {
-        let p = |name, value, unit| Parameter { name, value, unit };
-        vec![
-            p("gravity", self.gravity, "m/s^2"),
-            p("mass", self.mass, "kg"),
-            p("half_length", self.half_length, "m"),
-            p("friction", self.friction, "N m s/rad"),
-            p("dt", self.dt, "s"),
-            p("torque_limit", self.torque_limit, "N m"),
-            p("angle_limit", self.angle_limit, "rad"),
-        ]
-    }
 }
 
 const STATE_NAMES: &[&str] = &["theta", "theta_dot"];
@@ -156,16 +144,76 @@ pub(crate) const RK4_ROW: crate::PlantRow = crate::PlantRow {
 
 /// The inverted pendulum simulated by rapier2d: a rod on a revolute multibody joint to the
 /// ground, a torque at the joint. State `[θ, θ̇]`, θ = 0 upright, counter-clockwise positive.
-pub struct Pendulum {
-    params: PendulumParams,
-    sim: Articulation,
-    x: [f64; 2],
-}
+pub type Pendulum = Simulated<PendulumParams, 1>;
 
-impl Pendulum {
-    /// A pendulum with parameters `params`, at rest upright.
-    pub fn new(params: PendulumParams) -> Self {
-        let p = params;
+/// The pendulum's equation of motion ([`PendulumParams::acceleration`]) integrated directly.
+pub type PendulumModel = Model<PendulumParams, 1>;
+
+impl Mechanics<1> for PendulumParams {
+    const NAMES: [&'static str; 3] = ["pendulum", "pendulum-analytic", "pendulum-rk4"];
+    const DESCRIPTIONS: [&'static str; 3] = [
+        "torque-limited inverted pendulum simulated by rapier2d (multibody joint, saturating torque)",
+        "the pendulum's textbook equation, semi-implicit Euler (rapier's scheme)",
+        "the pendulum's textbook equation, classical RK4",
+    ];
+    const STATE_NAMES: &'static [&'static str] = STATE_NAMES;
+    const RAPIER_SIGNS: [f64; 1] = [1.0];
+
+    fn default_cost() -> Cost {
+        default_cost()
+    }
+
+    fn default_x0() -> Vec<f64> {
+        vec![0.1, 0.0]
+    }
+
+    fn initial_spread() -> Vec<f64> {
+        vec![0.1, 0.1]
+    }
+
+    fn actuator(&self, u: f64) -> f64 {
+        self.torque(u)
+    }
+
+    fn control_bound(&self) -> f64 {
+        self.torque_limit
+    }
+
+    fn failure_bounds(&self) -> Vec<f64> {
+        vec![self.angle_limit, f64::INFINITY]
+    }
+
+    fn failed(&self, x: &[f64]) -> bool {
+        x[0].abs() > self.angle_limit
+    }
+
+    fn parameters(&self) -> Vec<Parameter> {
+        let p = |name, value, unit| Parameter { name, value, unit };
+        vec![
+            p("gravity", self.gravity, "m/s^2"),
+            p("mass", self.mass, "kg"),
+            p("half_length", self.half_length, "m"),
+            p("friction", self.friction, "N m s/rad"),
+            p("dt", self.dt, "s"),
+            p("torque_limit", self.torque_limit, "N m"),
+            p("angle_limit", self.angle_limit, "rad"),
+        ]
+    }
+
+    fn set(&mut self, name: &str, value: f64) -> Result<(), PlantError> {
+        PendulumParams::set(self, name, value)
+    }
+
+    fn dt(&self) -> f64 {
+        self.dt
+    }
+
+    fn accelerations(&self, q: &[f64; 1], v: &[f64; 1], torque: f64) -> [f64; 1] {
+        [self.acceleration(q[0], v[0], torque)]
+    }
+
+    fn articulation(&self) -> Articulation {
+        let p = self;
         let l = p.half_length;
         let rod = RigidBodyBuilder::dynamic().additional_mass_properties(MassProperties::new(
             Vector::ZERO,
@@ -177,201 +225,10 @@ impl Pendulum {
             .local_anchor1(Vector::ZERO)
             .local_anchor2(Vector::new(0.0, -l))
             .build();
-        let sim = Articulation::new(p.gravity, p.dt, vec![rod], vec![pivot.into()]);
-        let mut plant = Self {
-            params,
-            sim,
-            x: [0.0; 2],
-        };
-        plant.sim.set_state(&[0.0], &[0.0]);
-        plant
+        Articulation::new(p.gravity, p.dt, vec![rod], vec![pivot.into()])
     }
 
-    /// The parameters.
-    pub fn params(&self) -> &PendulumParams {
-        &self.params
-    }
-}
-
-impl Plant for Pendulum {
-    fn applied(&self, u: &[f64], out: &mut [f64]) {
-        out[0] = self.params.torque(u[0]);
-    }
-
-    fn name(&self) -> &'static str {
-        "pendulum"
-    }
-
-    fn description(&self) -> &'static str {
-        "torque-limited inverted pendulum simulated by rapier2d (multibody joint, saturating torque)"
-    }
-
-    fn control_dim(&self) -> usize {
-        1
-    }
-
-    fn state_names(&self) -> &'static [&'static str] {
-        STATE_NAMES
-    }
-
-    fn reset(&mut self, x: &[f64]) -> Result<(), PlantError> {
-        check_state(x, 2)?;
-        self.sim.set_state(&x[..1], &x[1..]);
-        self.x = [x[0], x[1]];
-        Ok(())
-    }
-
-    fn state(&self) -> &[f64] {
-        &self.x
-    }
-
-    fn step(&mut self, u: &[f64]) {
-        self.sim.clear_forces();
-        let p = &self.params;
-        self.sim
-            .add_torque(0, p.torque(u[0]) - p.friction * self.x[1]);
-        self.sim.step();
-        let (mut q, mut v) = ([0.0], [0.0]);
-        self.sim.coordinates(&mut q);
-        self.sim.velocities(&mut v);
-        self.x = [q[0], v[0]];
-    }
-
-    fn failed(&self) -> bool {
-        self.x[0].abs() > self.params.angle_limit
-    }
-
-    fn default_cost(&self) -> Cost {
-        default_cost()
-    }
-
-    fn default_x0(&self) -> Vec<f64> {
-        vec![0.1, 0.0]
-    }
-
-    fn initial_spread(&self) -> Vec<f64> {
-        vec![0.1, 0.1]
-    }
-
-    fn parameters(&self) -> Vec<Parameter> {
-        self.params.parameters()
-    }
-
-    fn dt(&self) -> Option<f64> {
-        Some(self.params.dt)
-    }
-
-    fn control_limit(&self) -> Vec<f64> {
-        vec![self.params.torque_limit]
-    }
-
-    fn set_parameter(&mut self, name: &str, value: f64) -> Result<(), PlantError> {
-        let mut params = self.params;
-        params.set(name, value)?;
-        *self = Self::new(params);
-        Ok(())
-    }
-}
-
-/// The pendulum's equation of motion ([`PendulumParams::acceleration`]) integrated directly.
-#[derive(Clone, Debug)]
-pub struct PendulumModel {
-    params: PendulumParams,
-    integrator: Integrator,
-    x: [f64; 2],
-}
-
-impl PendulumModel {
-    /// The analytic pendulum with `params`, stepped by `integrator`.
-    pub fn new(params: PendulumParams, integrator: Integrator) -> Self {
-        Self {
-            params,
-            integrator,
-            x: [0.0; 2],
-        }
-    }
-}
-
-impl Plant for PendulumModel {
-    fn applied(&self, u: &[f64], out: &mut [f64]) {
-        out[0] = self.params.torque(u[0]);
-    }
-
-    fn name(&self) -> &'static str {
-        match self.integrator {
-            Integrator::SemiImplicitEuler => "pendulum-analytic",
-            Integrator::Rk4 => "pendulum-rk4",
-        }
-    }
-
-    fn description(&self) -> &'static str {
-        match self.integrator {
-            Integrator::SemiImplicitEuler => {
-                "the pendulum's textbook equation, semi-implicit Euler (rapier's scheme)"
-            }
-            Integrator::Rk4 => "the pendulum's textbook equation, classical RK4",
-        }
-    }
-
-    fn control_dim(&self) -> usize {
-        1
-    }
-
-    fn state_names(&self) -> &'static [&'static str] {
-        STATE_NAMES
-    }
-
-    fn reset(&mut self, x: &[f64]) -> Result<(), PlantError> {
-        check_state(x, 2)?;
-        self.x = [x[0], x[1]];
-        Ok(())
-    }
-
-    fn state(&self) -> &[f64] {
-        &self.x
-    }
-
-    fn step(&mut self, u: &[f64]) {
-        let p = self.params;
-        let torque = p.torque(u[0]);
-        let (mut q, mut v) = ([self.x[0]], [self.x[1]]);
-        integrator::step(self.integrator, p.dt, &mut q, &mut v, |q, v| {
-            [p.acceleration(q[0], v[0], torque)]
-        });
-        self.x = [q[0], v[0]];
-    }
-
-    fn failed(&self) -> bool {
-        self.x[0].abs() > self.params.angle_limit
-    }
-
-    fn default_cost(&self) -> Cost {
-        default_cost()
-    }
-
-    fn default_x0(&self) -> Vec<f64> {
-        vec![0.1, 0.0]
-    }
-
-    fn initial_spread(&self) -> Vec<f64> {
-        vec![0.1, 0.1]
-    }
-
-    fn parameters(&self) -> Vec<Parameter> {
-        self.params.parameters()
-    }
-
-    fn dt(&self) -> Option<f64> {
-        Some(self.params.dt)
-    }
-
-    fn control_limit(&self) -> Vec<f64> {
-        vec![self.params.torque_limit]
-    }
-
-    fn set_parameter(&mut self, name: &str, value: f64) -> Result<(), PlantError> {
-        self.params.set(name, value)?;
-        self.x = [0.0; 2];
-        Ok(())
+    fn load(&self, x: &[f64], torque: f64, sim: &mut Articulation) {
+        sim.add_torque(0, torque - self.friction * x[1]);
     }
 }

@@ -38,7 +38,7 @@ fn every_plant_is_consistent() {
         assert_eq!(p.state().len(), m, "{name}");
         assert_eq!(p.default_x0().len(), m, "{name}");
         assert_eq!(p.initial_spread().len(), m, "{name}");
-        assert_eq!(p.control_limit().len(), n, "{name}");
+        assert_eq!(p.control_bounds().len(), n, "{name}");
         let cost = p.default_cost();
         assert_eq!((cost.q.len(), cost.r.len()), (m * m, n * n), "{name}");
         if let Some(l) = r.learning {
