@@ -4,11 +4,8 @@
 //!
 //! `cargo run --release --example custom_plant`
 
-use edhdp::config::Config;
-use edhdp::plants::{Cost, Parameter, Plant, PlantError};
-use edhdp::protocol::Protocol;
-use edhdp::runner::{run, Silent};
-use edhdp::trigger::TriggerSpec;
+use edhdp::plants::{Parameter, PlantError};
+use edhdp::prelude::*;
 
 /// `p' = p + dt v`, `v' = v + dt (-k p - c v + u) / m`: semi-implicit Euler, equilibrium at 0.
 struct Spring {

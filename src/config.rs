@@ -290,7 +290,11 @@ impl Config {
                 ));
             }
         }
-        self.build_plant()?;
+        // The parameters are checked by setting them on a fresh plant of the registry (a
+        // plant outside it, such as a library user's own, takes none here).
+        if !self.plant_parameters.is_empty() {
+            self.build_plant()?;
+        }
         Ok(())
     }
 }

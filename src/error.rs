@@ -26,6 +26,8 @@ pub enum Error {
         /// What is wrong with it.
         msg: String,
     },
+    /// A failure of the machine, not of the input (the worker threads could not start).
+    Runtime(String),
     /// An output file that could not be written.
     Io {
         /// The file.
@@ -61,7 +63,7 @@ impl Error {
     pub fn exit_code(&self) -> u8 {
         match self {
             Error::Usage(_) | Error::Input { .. } => EXIT_USAGE,
-            Error::Io { .. } => EXIT_FAILURE,
+            Error::Io { .. } | Error::Runtime(_) => EXIT_FAILURE,
         }
     }
 }
@@ -69,7 +71,7 @@ impl Error {
 impl fmt::Display for Error {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            Error::Usage(msg) => write!(f, "{msg}"),
+            Error::Usage(msg) | Error::Runtime(msg) => write!(f, "{msg}"),
             Error::Input { path, msg } => write!(f, "{}: {msg}", path.display()),
             Error::Io { path, source } => write!(f, "{}: {source}", path.display()),
         }
@@ -77,3 +79,19 @@ impl fmt::Display for Error {
 }
 
 impl std::error::Error for Error {}
+
+impl From<crate::runner::RunError> for Error {
+    /// A run that could not start, in the command line's words: a refused configuration or
+    /// initial state is bad input (exit 2) naming its flag; threads that cannot start are a
+    /// failure of the machine (exit 1).
+    fn from(e: crate::runner::RunError) -> Self {
+        use crate::runner::RunError;
+        match e {
+            RunError::Agent(e) => Error::usage(e.to_string()),
+            RunError::Plant(e) => Error::usage(format!("--x0: {e}")),
+            RunError::Threads(e) => {
+                Error::Runtime(format!("--threads: cannot start the worker threads: {e}"))
+            }
+        }
+    }
+}

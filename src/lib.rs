@@ -49,3 +49,15 @@ pub mod trace;
 pub mod trigger;
 
 pub use edhdp_plants as plants;
+
+/// The names most programs need, in one `use edhdp::prelude::*;`.
+pub mod prelude {
+    pub use crate::agent::{Agent, AgentConfig, StepInfo};
+    pub use crate::config::Config;
+    pub use crate::networks::Weights;
+    pub use crate::plants::{by_name, Cost, Plant, PlantRow, REGISTRY};
+    pub use crate::protocol::Protocol;
+    pub use crate::results::ResultsFile;
+    pub use crate::runner::{run, Observer, RunError, RunOutcome, Silent};
+    pub use crate::trigger::TriggerSpec;
+}

@@ -106,8 +106,8 @@ impl fmt::Display for RunError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             RunError::Agent(e) => write!(f, "{e}"),
-            RunError::Plant(e) => write!(f, "x0: {e}"),
-            RunError::Threads(e) => write!(f, "--threads: cannot start the worker threads: {e}"),
+            RunError::Plant(e) => write!(f, "the initial state: {e}"),
+            RunError::Threads(e) => write!(f, "cannot start the worker threads: {e}"),
         }
     }
 }
@@ -209,7 +209,6 @@ impl<'c> Episode<'c> {
         let mut divergence = None;
         // Plant steps over all trials; the index of noise windows and of the observer.
         let mut k = 0;
-        let mut failures = 0;
         let mut trials = 0;
         let mut last_trial_steps = 0;
         let mut success = false;
@@ -291,7 +290,6 @@ impl<'c> Episode<'c> {
                 if plant.failed() {
                     // The failed state ends the trial; the agent learns that its last step led
                     // there (at the failure cost), then the next trial starts.
-                    failures += 1;
                     let info = agent.fail(config.failure_cost);
                     if let Some(d) = check_weights(&agent, &info, k - 1, limit, &mut eta) {
                         divergence = Some(d);
@@ -324,7 +322,6 @@ impl<'c> Episode<'c> {
         }
 
         let counters = agent.counters();
-        let _ = failures;
         let metrics = RunMetrics {
             steps: k,
             trials,

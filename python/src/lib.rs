@@ -254,6 +254,7 @@ fn run_results(py: Python<'_>, args: Vec<String>) -> PyResult<String> {
         .detach(|| edhdp::cli::results(args))
         .map_err(|e| match e {
             Error::Io { .. } => PyOSError::new_err(e.to_string()),
+            Error::Runtime(_) => PyRuntimeError::new_err(e.to_string()),
             _ => PyValueError::new_err(e.to_string()),
         })?;
     serde_json::to_value(&file)

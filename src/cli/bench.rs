@@ -109,8 +109,7 @@ pub fn results(args: BenchArgs) -> Result<(ResultsFile, String), Error> {
             config.seed,
             init.as_ref(),
             &mut trace,
-        )
-        .map_err(|e| Error::usage(e.to_string()))?;
+        )?;
         write_atomic(path, trace.to_csv(plant.state_names()).as_bytes())?;
     }
     let file = execute(Plan {

@@ -273,7 +273,7 @@ pub fn execute(plan: Plan) -> Result<ResultsFile, Error> {
             }
         }
     };
-    run_jobs(&plan.cells, &todo, threads, &on_done).map_err(|e| Error::usage(e.to_string()))?;
+    run_jobs(&plan.cells, &todo, threads, &on_done)?;
     bar.finish_and_clear();
     let p = state.into_inner().unwrap_or_else(|e| e.into_inner());
     if let Some(e) = p.checkpoint_error {

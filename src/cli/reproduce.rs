@@ -66,7 +66,7 @@ fn row(name: &str) -> Result<&'static crate::plants::PlantRow, Error> {
 }
 
 fn fail(e: crate::runner::RunError) -> Error {
-    Error::usage(e.to_string())
+    Error::from(e)
 }
 
 fn save<T: serde::Serialize>(dir: &Path, name: &str, value: &T) -> Result<PathBuf, Error> {
