@@ -25,28 +25,22 @@
 
 #![warn(missing_docs)]
 
-pub mod agent;
+pub mod algorithm;
+// The command-line program and its errors with exit codes: not the library's API (public for
+// the binary and the Python bindings only).
+#[doc(hidden)]
 pub mod cli;
-pub mod compare;
-pub mod config;
-pub mod error;
-pub mod export;
+pub mod experiment;
 pub mod figures;
-pub mod math;
-pub mod merge;
-pub mod meta;
-pub mod metrics;
-pub mod networks;
-pub mod noise;
-pub mod output;
-pub mod plot;
-pub mod protocol;
 pub mod results;
-pub mod runner;
-pub mod stats;
-pub mod sweep;
-pub mod trace;
-pub mod trigger;
+
+// Every module at the crate's root too, so that `edhdp::agent`, `edhdp::config`, … name them
+// whatever folder holds them.
+pub use algorithm::{agent, math, networks, trigger};
+pub use cli::error;
+pub use experiment::{config, metrics, noise, protocol, runner, sweep, trace};
+pub use figures::plot;
+pub use results::{compare, export, merge, meta, output, stats};
 
 pub use edhdp_plants as plants;
 

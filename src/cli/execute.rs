@@ -269,7 +269,7 @@ pub fn execute(plan: Plan) -> Result<ResultsFile, Error> {
             let mut file = ResultsFile::new(plan.kind, meta.clone(), plan.shard, cells);
             file.complete = complete && plan.shard.is_none();
             if let Err(e) = results::write_json(&plan.out, &file) {
-                p.checkpoint_error = Some(e);
+                p.checkpoint_error = Some(e.into());
             }
         }
     };

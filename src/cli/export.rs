@@ -40,7 +40,7 @@ pub fn run(args: ExportArgs) -> Result<(), Error> {
     match &args.out {
         Some(path) => {
             let _lock = crate::output::prepare(path, args.force)?;
-            results::write_json(path, &value)
+            Ok(results::write_json(path, &value)?)
         }
         None => {
             let mut text = serde_json::to_string_pretty(&value).unwrap_or_default();

@@ -1,5 +1,7 @@
 //! The command-line program: argument parsing, dispatch to one module per command, exit codes.
 
+pub mod error;
+
 mod bench;
 mod compare;
 mod execute;

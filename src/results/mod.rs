@@ -1,10 +1,17 @@
 //! Results files: the JSON schema of a bench, written atomically and never with a NaN.
 
+pub mod compare;
+pub mod export;
+pub mod merge;
+pub mod meta;
+pub mod output;
+pub mod stats;
+
 use crate::config::Config;
-use crate::error::Error;
 use crate::meta::Meta;
 use crate::metrics::{Aggregate, RunMetrics};
 use crate::networks::Weights;
+use crate::output::FileError;
 use crate::runner::RunOutcome;
 use edhdp_plants::Plant;
 use serde::{Deserialize, Serialize};
@@ -259,17 +266,17 @@ fn find_null(v: &serde_json::Value, path: &mut String) -> bool {
 /// Writes `value` as pretty JSON to `path`, atomically ([`write_atomic`]). Refuses a value
 /// holding a NaN or an infinity (which JSON cannot carry), naming the field. Creates missing
 /// parent folders.
-pub fn write_json<T: Serialize>(path: &Path, value: &T) -> Result<(), Error> {
-    let v = serde_json::to_value(value).map_err(|e| Error::input(path, e.to_string()))?;
+pub fn write_json<T: Serialize>(path: &Path, value: &T) -> Result<(), FileError> {
+    let v = serde_json::to_value(value).map_err(|e| FileError::input(path, e.to_string()))?;
     let mut at = String::new();
     if find_null(&v, &mut at) {
-        return Err(Error::input(
+        return Err(FileError::input(
             path,
             format!("refusing to write a non-finite number at {at}"),
         ));
     }
     let mut text =
-        serde_json::to_string_pretty(&v).map_err(|e| Error::input(path, e.to_string()))?;
+        serde_json::to_string_pretty(&v).map_err(|e| FileError::input(path, e.to_string()))?;
     text.push('\n');
     write_atomic(path, text.as_bytes())
 }
@@ -301,33 +308,39 @@ fn upgrade_v1(v: &mut serde_json::Value) -> Result<(), String> {
 
 /// Reads a results file, checking its schema version first (files of schema 1 are read as
 /// schema 2: β becomes the trigger `paper:β`); every error names the file.
-pub fn read(path: &Path) -> Result<ResultsFile, Error> {
-    let bytes = std::fs::read(path).map_err(|e| Error::input(path, format!("cannot read: {e}")))?;
+pub fn read(path: &Path) -> Result<ResultsFile, FileError> {
+    let bytes =
+        std::fs::read(path).map_err(|e| FileError::input(path, format!("cannot read: {e}")))?;
     parse(path, &bytes)
 }
 
 /// Parses the bytes of a results file read from `path` (named in errors): UTF-8 JSON of this
 /// schema version with every field present, and consistent ([`check`]).
-pub fn parse(path: &Path, bytes: &[u8]) -> Result<ResultsFile, Error> {
+pub fn parse(path: &Path, bytes: &[u8]) -> Result<ResultsFile, FileError> {
     let text = std::str::from_utf8(bytes)
-        .map_err(|e| Error::input(path, format!("not UTF-8 text: {e}")))?;
+        .map_err(|e| FileError::input(path, format!("not UTF-8 text: {e}")))?;
     let v: serde_json::Value =
-        serde_json::from_str(text).map_err(|e| Error::input(path, format!("not JSON: {e}")))?;
+        serde_json::from_str(text).map_err(|e| FileError::input(path, format!("not JSON: {e}")))?;
     let mut v = v;
     match v.get("schema_version").and_then(serde_json::Value::as_u64) {
         Some(n) if n == u64::from(SCHEMA_VERSION) => {}
-        Some(1) => upgrade_v1(&mut v).map_err(|e| Error::input(path, e))?,
+        Some(1) => upgrade_v1(&mut v).map_err(|e| FileError::input(path, e))?,
         Some(n) => {
-            return Err(Error::input(
+            return Err(FileError::input(
                 path,
                 format!("schema_version {n}, this program reads {SCHEMA_VERSION}"),
             ))
         }
-        None => return Err(Error::input(path, "no schema_version: not a results file")),
+        None => {
+            return Err(FileError::input(
+                path,
+                "no schema_version: not a results file",
+            ))
+        }
     }
     let file: ResultsFile = serde_json::from_value(v)
-        .map_err(|e| Error::input(path, format!("not a results file: {e}")))?;
-    check(&file).map_err(|e| Error::input(path, e))?;
+        .map_err(|e| FileError::input(path, format!("not a results file: {e}")))?;
+    check(&file).map_err(|e| FileError::input(path, e))?;
     Ok(file)
 }
 

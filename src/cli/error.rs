@@ -1,4 +1,5 @@
-//! The errors of the command-line program; each message names the argument or file at fault.
+//! The errors of the command-line program and their exit codes; each message names the
+//! argument or file at fault.
 
 use std::fmt;
 use std::path::{Path, PathBuf};
@@ -79,6 +80,21 @@ impl fmt::Display for Error {
 }
 
 impl std::error::Error for Error {}
+
+impl From<crate::output::FileError> for Error {
+    /// A file error in the command line's words: an existing output names `--force`.
+    fn from(e: crate::output::FileError) -> Self {
+        use crate::output::FileError;
+        match e {
+            FileError::Input { path, msg } => Error::Input { path, msg },
+            FileError::Io { path, source } => Error::Io { path, source },
+            FileError::Exists(path) => Error::usage(format!(
+                "{} exists: pass --force to overwrite it",
+                path.display()
+            )),
+        }
+    }
+}
 
 impl From<crate::runner::RunError> for Error {
     /// A run that could not start, in the command line's words: a refused configuration or

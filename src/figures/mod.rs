@@ -1,6 +1,8 @@
 //! The data of the paper's figures (Fig. 2 trajectories, Fig. 3 events versus β, Fig. 4 weight
 //! drift under noise) and of a Table II for event-driven dHDP, over seeds and in parallel.
 
+pub mod plot;
+
 use crate::agent::{Agent, StepInfo};
 use crate::config::Config;
 use crate::metrics::RunMetrics;
@@ -9,7 +11,6 @@ use crate::noise::NoiseSpec;
 use crate::runner::{run, Observer, RunError, RunOutcome, Silent};
 use crate::stats::wilson_interval;
 use crate::trigger::TriggerSpec;
-use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 /// The median and interquartile range of one quantity over seeds, step by step. A step is
@@ -190,14 +191,11 @@ fn per_trigger<T: Send>(
     let jobs: Vec<(usize, usize)> = (0..triggers.len())
         .flat_map(|b| (0..seeds).map(move |s| (b, s)))
         .collect();
-    let done: Vec<T> = jobs
-        .par_iter()
-        .map(|&(b, s)| {
-            let mut c = config.clone();
-            c.agent.trigger = triggers[b];
-            one(&c, config.seed + s as u64, b)
-        })
-        .collect::<Result<_, RunError>>()?;
+    let done: Vec<T> = crate::sweep::parallel(&jobs, 0, &|&(b, s): &(usize, usize)| {
+        let mut c = config.clone();
+        c.agent.trigger = triggers[b];
+        one(&c, config.seed + s as u64, b)
+    })?;
     let mut out: Vec<Vec<T>> = (0..triggers.len()).map(|_| Vec::new()).collect();
     for ((b, _), r) in jobs.into_iter().zip(done) {
         out[b].push(r);

@@ -53,6 +53,20 @@ pub struct Finished {
     pub timing: Timing,
 }
 
+/// The suite's one parallel engine: `f` of every item on `threads` worker threads (0: one per
+/// core), results in item order; the first error wins. Sweeps and figures both run on it.
+pub fn parallel<J: Sync, T: Send>(
+    items: &[J],
+    threads: usize,
+    f: &(dyn Fn(&J) -> Result<T, RunError> + Sync),
+) -> Result<Vec<T>, RunError> {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|e| RunError::Threads(e.to_string()))?;
+    pool.install(|| items.par_iter().map(f).collect())
+}
+
 /// Runs `jobs` on `threads` worker threads (0: one per core), calling `on_done` as each
 /// finishes (from the worker, in any order), and returns them in job order.
 pub fn run_jobs(
@@ -61,38 +75,30 @@ pub fn run_jobs(
     threads: usize,
     on_done: &(dyn Fn(&Finished) + Sync),
 ) -> Result<Vec<Finished>, RunError> {
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .map_err(|e| RunError::Threads(e.to_string()))?;
-    pool.install(|| {
-        jobs.par_iter()
-            .map(|job| {
-                let spec = &cells[job.cell];
-                let config = &spec.config;
-                let mut plant = config
-                    .build_plant()
-                    .expect("cell plants are checked before a sweep starts");
-                let seed = config.seed + job.seed_index as u64;
-                let start = Instant::now();
-                let outcome = run(
-                    config,
-                    plant.as_mut(),
-                    seed,
-                    spec.init.as_ref(),
-                    &mut Silent,
-                )?;
-                let seconds = start.elapsed().as_secs_f64();
-                let timing = Timing::new(seconds, outcome.metrics.steps as u64);
-                let done = Finished {
-                    job: *job,
-                    run: outcome.into(),
-                    timing,
-                };
-                on_done(&done);
-                Ok(done)
-            })
-            .collect()
+    parallel(jobs, threads, &|job: &Job| {
+        let spec = &cells[job.cell];
+        let config = &spec.config;
+        let mut plant = config
+            .build_plant()
+            .expect("cell plants are checked before a sweep starts");
+        let seed = config.seed + job.seed_index as u64;
+        let start = Instant::now();
+        let outcome = run(
+            config,
+            plant.as_mut(),
+            seed,
+            spec.init.as_ref(),
+            &mut Silent,
+        )?;
+        let seconds = start.elapsed().as_secs_f64();
+        let timing = Timing::new(seconds, outcome.metrics.steps as u64);
+        let done = Finished {
+            job: *job,
+            run: outcome.into(),
+            timing,
+        };
+        on_done(&done);
+        Ok(done)
     })
 }
 
