@@ -211,6 +211,7 @@ impl Mechanics<2> for CartPoleParams {
         "the cart-pole's textbook equations, classical RK4",
     ];
     const STATE_NAMES: &'static [&'static str] = STATE_NAMES;
+    const SPREAD: &'static [f64] = &[0.1, 0.1, 0.05, 0.1];
     const RAPIER_SIGNS: [f64; 2] = [1.0, -1.0];
 
     fn default_cost() -> Cost {
@@ -219,10 +220,6 @@ impl Mechanics<2> for CartPoleParams {
 
     fn default_x0() -> Vec<f64> {
         vec![0.0, 0.0, 0.05, 0.0]
-    }
-
-    fn initial_spread() -> Vec<f64> {
-        vec![0.1, 0.1, 0.05, 0.1]
     }
 
     fn actuator(&self, u: f64) -> f64 {

@@ -234,6 +234,7 @@ impl Mechanics<3> for DoubleCartPoleParams {
         "the double-pole cart's equations (Wieland 1991), classical RK4",
     ];
     const STATE_NAMES: &'static [&'static str] = STATE_NAMES;
+    const SPREAD: &'static [f64] = &SPREAD;
     const RAPIER_SIGNS: [f64; 3] = [1.0, -1.0, -1.0];
 
     fn default_cost() -> Cost {
@@ -242,10 +243,6 @@ impl Mechanics<3> for DoubleCartPoleParams {
 
     fn default_x0() -> Vec<f64> {
         X0.to_vec()
-    }
-
-    fn initial_spread() -> Vec<f64> {
-        SPREAD.to_vec()
     }
 
     fn actuator(&self, u: f64) -> f64 {

@@ -165,6 +165,15 @@ pub trait Plant: Send {
         vec![0.0; self.state_dim()]
     }
 
+    /// The seeded start of a new trial after a failure, written to `out` (length
+    /// [`Plant::state_dim`]): component `i` uniform in `[-h_i, h_i]` with `h` the plant's
+    /// [`Plant::initial_spread`], drawn in order from `rng`, and 0 where `h_i = 0` (no draw).
+    /// The runner and the Python environments both start trials with it. The default
+    /// allocates (it asks for the spread); the registered mechanical plants do not.
+    fn sample_initial_state(&self, rng: &mut dyn rand::Rng, out: &mut [f64]) {
+        uniform_start(&self.initial_spread(), rng, out);
+    }
+
     /// The plant's physical parameters, for listings and results files.
     fn parameters(&self) -> Vec<Parameter>;
 
@@ -198,6 +207,19 @@ pub fn with_parameters(name: &str, overrides: &[(&str, f64)]) -> Result<Box<dyn 
             .map_err(|e| e.to_string())?;
     }
     Ok(plant)
+}
+
+/// Component `i` of `out` uniform in `[-spread_i, spread_i]` from `rng`, in order, and 0 (no
+/// draw) where `spread_i` is 0: the draw of [`Plant::sample_initial_state`].
+pub fn uniform_start(spread: &[f64], rng: &mut dyn rand::Rng, out: &mut [f64]) {
+    use rand::RngExt;
+    for (x, h) in out.iter_mut().zip(spread) {
+        *x = if *h > 0.0 {
+            rng.random_range(-*h..=*h)
+        } else {
+            0.0
+        };
+    }
 }
 
 /// Checks that `x` fits a plant of state dimension `m` and is finite.

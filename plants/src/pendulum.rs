@@ -157,6 +157,7 @@ impl Mechanics<1> for PendulumParams {
         "the pendulum's textbook equation, classical RK4",
     ];
     const STATE_NAMES: &'static [&'static str] = STATE_NAMES;
+    const SPREAD: &'static [f64] = &[0.1, 0.1];
     const RAPIER_SIGNS: [f64; 1] = [1.0];
 
     fn default_cost() -> Cost {
@@ -165,10 +166,6 @@ impl Mechanics<1> for PendulumParams {
 
     fn default_x0() -> Vec<f64> {
         vec![0.1, 0.0]
-    }
-
-    fn initial_spread() -> Vec<f64> {
-        vec![0.1, 0.1]
     }
 
     fn actuator(&self, u: f64) -> f64 {

@@ -26,7 +26,7 @@ pub trait Mechanics<const N: usize>: Copy + Send + 'static {
     /// The default initial state.
     fn default_x0() -> Vec<f64>;
     /// Half-widths of the uniform draw of a trial's start after a failure.
-    fn initial_spread() -> Vec<f64>;
+    const SPREAD: &'static [f64];
     /// The actuator's output (force or torque) for the command `u`.
     fn actuator(&self, u: f64) -> f64;
     /// The largest magnitude of the actuator's output (`+∞` without a limit).
@@ -152,7 +152,11 @@ impl<M: Mechanics<N>, const N: usize> Plant for Simulated<M, N> {
     }
 
     fn initial_spread(&self) -> Vec<f64> {
-        M::initial_spread()
+        M::SPREAD.to_vec()
+    }
+
+    fn sample_initial_state(&self, rng: &mut dyn rand::Rng, out: &mut [f64]) {
+        crate::uniform_start(M::SPREAD, rng, out);
     }
 
     fn parameters(&self) -> Vec<Parameter> {
@@ -274,7 +278,11 @@ impl<M: Mechanics<N>, const N: usize> Plant for Model<M, N> {
     }
 
     fn initial_spread(&self) -> Vec<f64> {
-        M::initial_spread()
+        M::SPREAD.to_vec()
+    }
+
+    fn sample_initial_state(&self, rng: &mut dyn rand::Rng, out: &mut [f64]) {
+        crate::uniform_start(M::SPREAD, rng, out);
     }
 
     fn parameters(&self) -> Vec<Parameter> {

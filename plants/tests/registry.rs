@@ -91,3 +91,34 @@ fn every_plant_replays_from_a_reset_bit_for_bit() {
         assert_eq!(first, fresh, "{}: a fresh plant", r.name);
     }
 }
+
+#[test]
+fn seeded_trial_starts_are_deterministic_and_inside_the_spread() {
+    // Plant::sample_initial_state draws each component uniformly in ±initial_spread from the
+    // caller's stream: the same seed gives the same starts, a zero spread no draw at all.
+    use rand::SeedableRng;
+    for r in REGISTRY {
+        let p = (r.build)();
+        let h = p.initial_spread();
+        let starts = |seed: u64| -> Vec<Vec<f64>> {
+            let mut rng = rand::rngs::Xoshiro256PlusPlus::seed_from_u64(seed);
+            (0..20)
+                .map(|_| {
+                    let mut x = vec![f64::NAN; p.state_dim()];
+                    p.sample_initial_state(&mut rng, &mut x);
+                    x
+                })
+                .collect()
+        };
+        let a = starts(3);
+        assert_eq!(a, starts(3), "{}", r.name);
+        for x in &a {
+            for (v, s) in x.iter().zip(&h) {
+                assert!(v.abs() <= *s, "{}: {v} outside ±{s}", r.name);
+            }
+        }
+        if h.iter().any(|s| *s > 0.0) {
+            assert_ne!(a, starts(4), "{}: seeds 3 and 4 draw alike", r.name);
+        }
+    }
+}

@@ -15,7 +15,7 @@ use edhdp::runner::{stream_seed, Stream};
 use pyo3::exceptions::{PyOSError, PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use rand::rngs::Xoshiro256PlusPlus;
-use rand::{RngExt, SeedableRng};
+use rand::SeedableRng;
 use std::sync::{Mutex, MutexGuard};
 
 /// A plant and what an environment needs beside it.
@@ -202,16 +202,9 @@ impl NativePlant {
         if spread.iter().all(|h| *h <= 0.0) {
             return plant.default_x0();
         }
-        spread
-            .iter()
-            .map(|h| {
-                if *h > 0.0 {
-                    resets.random_range(-*h..=*h)
-                } else {
-                    0.0
-                }
-            })
-            .collect()
+        let mut x = vec![0.0; plant.state_dim()];
+        plant.sample_initial_state(resets, &mut x);
+        x
     }
 
     /// The control the actuator applies for the command `u`.

@@ -156,14 +156,6 @@ impl Config {
         Ok(plant)
     }
 
-    /// The half-widths of trial starts after the first ([`Config::trial_spread`] or the
-    /// plant's).
-    pub fn spread(&self, plant: &dyn Plant) -> Vec<f64> {
-        self.trial_spread
-            .clone()
-            .unwrap_or_else(|| plant.initial_spread())
-    }
-
     /// The cost `Q`, `R` as the plants crate holds it.
     pub fn cost(&self) -> Cost {
         Cost {

@@ -9,7 +9,7 @@ use crate::networks::{Dims, Weights};
 use crate::noise::{Noise, Site};
 use edhdp_plants::{Plant, PlantError};
 use rand::rngs::Xoshiro256PlusPlus;
-use rand::{RngExt, SeedableRng};
+use rand::SeedableRng;
 use std::fmt;
 
 /// The independent random streams of a run, each seeded from the run's seed.
@@ -136,7 +136,8 @@ pub struct Episode<'c> {
     agent: Agent,
     noise: Noise,
     resets: Xoshiro256PlusPlus,
-    spread: Vec<f64>,
+    /// The configuration's trial spread, if it overrides the plant's seeded starts.
+    spread: Option<Vec<f64>>,
     x_seen: Vec<f64>,
     u_applied: Vec<f64>,
     x_next: Vec<f64>,
@@ -167,7 +168,7 @@ impl<'c> Episode<'c> {
             agent,
             noise: Noise::new(&config.noise, stream_seed(seed, Stream::Noise)),
             resets: Xoshiro256PlusPlus::seed_from_u64(stream_seed(seed, Stream::Resets)),
-            spread: config.spread(plant),
+            spread: config.trial_spread.clone(),
             x_seen: vec![0.0; m],
             u_applied: vec![0.0; n],
             x_next: vec![0.0; m],
@@ -222,12 +223,10 @@ impl<'c> Episode<'c> {
         'trials: while trials < config.max_trials {
             trials += 1;
             if trials > 1 {
-                for (x, h) in x_start.iter_mut().zip(&spread) {
-                    *x = if *h > 0.0 {
-                        resets.random_range(-*h..=*h)
-                    } else {
-                        0.0
-                    };
+                // The plant's own seeded start, or the configuration's spread.
+                match &spread {
+                    Some(h) => crate::plants::uniform_start(h, &mut resets, &mut x_start),
+                    None => plant.sample_initial_state(&mut resets, &mut x_start),
                 }
                 plant.reset(&x_start).map_err(RunError::Plant)?;
                 agent.new_trial();
