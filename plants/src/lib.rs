@@ -251,7 +251,7 @@ pub(crate) fn check_parameter(name: &str, value: f64, positive: bool) -> Result<
 pub(crate) fn unknown_parameter(plant: &str, name: &str, known: &[Parameter]) -> PlantError {
     let names: Vec<&str> = known.iter().map(|p| p.name).collect();
     PlantError::Parameter(format!(
-        "{plant}: unknown parameter '{name}' (known: {})",
+        "unknown parameter '{name}' of {plant} (known: {})",
         names.join(", ")
     ))
 }

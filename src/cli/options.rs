@@ -289,13 +289,18 @@ const FLAGS: &[(&str, &str)] = &[
 /// A message of [`Config::check`], which starts with a field's name, led by the flag that
 /// sets the field: `--l-c: l_c must be …`.
 fn with_flag(msg: &str) -> String {
-    FLAGS
-        .iter()
-        .find(|(field, _)| {
-            msg.strip_prefix(field)
-                .is_some_and(|rest| rest.starts_with(' '))
-        })
-        .map_or_else(|| msg.to_string(), |(_, flag)| format!("{flag}: {msg}"))
+    for (field, flag) in FLAGS {
+        if let Some(rest) = msg.strip_prefix(field) {
+            if rest.starts_with(' ') {
+                return format!("{flag}: {msg}");
+            }
+            // `field: what` names the field only to say where: the flag says it better.
+            if rest.starts_with(':') {
+                return format!("{flag}{rest}");
+            }
+        }
+    }
+    msg.to_string()
 }
 
 impl RunArgs {
