@@ -264,6 +264,16 @@ fn ratios() {
             }
         }
     }
+    let per_step = |steps: f64, id: &str| Some(estimate("convergence", id)? / steps);
+    if let (Some(all), Some(first)) = (
+        per_step(2e6, "linear_beta0_seed1/2000000"),
+        per_step(1.4e5, "linear_beta0_seed1/140000"),
+    ) {
+        lines.push(format!(
+            "linear, converging: a step over 2,000,000 steps costs {:.2}× one over the first 140,000",
+            all / first
+        ));
+    }
     if !lines.is_empty() {
         println!("\nratios of this run:");
         for l in lines {
@@ -303,13 +313,43 @@ fn trigger_rules(c: &mut Criterion) {
     g.finish();
 }
 
+/// A run that converges: the linear plant at β = 0, seed 1, learns a controller that drives
+/// its state to the origin. Without the runner's flush of state components below
+/// `runner::TINY` it reached subnormal states at step 140,786 and stayed there, each step then
+/// costing about 8× (docs/performance.md); with it the state becomes exactly 0. One iteration
+/// is the whole run; throughput is per step, so the two ids compare the cost of a step over
+/// the first 140,000 steps and over all 2,000,000.
+fn convergence(c: &mut Criterion) {
+    let mut g = c.benchmark_group("convergence");
+    g.sample_size(10).measurement_time(Duration::from_secs(8));
+    for steps in [140_000usize, 2_000_000] {
+        let p = by_name("linear").unwrap();
+        let mut config = Config::for_plant(p.as_ref());
+        config.steps = steps;
+        g.throughput(Throughput::Elements(steps as u64));
+        g.bench_function(BenchmarkId::new("linear_beta0_seed1", steps), |b| {
+            b.iter_batched(
+                || {
+                    let p = by_name("linear").unwrap();
+                    let e = Episode::new(&config, p.as_ref(), SEED, None).unwrap();
+                    (p, e)
+                },
+                |(mut p, e)| e.run(p.as_mut(), &mut Silent).unwrap(),
+                BatchSize::LargeInput,
+            )
+        });
+    }
+    g.finish();
+}
+
 criterion_group!(
     benches,
     plant_step,
     agent_step,
     trigger_rules,
     overhead,
-    closed_loop
+    closed_loop,
+    convergence
 );
 
 fn main() {

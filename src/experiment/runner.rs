@@ -25,6 +25,11 @@ pub enum Stream {
     Redraws = 4,
 }
 
+/// State components smaller than this in magnitude are set to 0 after every step, so that a
+/// run that converges never computes with subnormal numbers (products of two values above it
+/// stay normal).
+pub const TINY: f64 = 1e-75;
+
 /// The seed of `stream` for the run seeded `seed` (SplitMix64 mixing, so that neighbouring
 /// seeds and streams are unrelated).
 pub fn stream_seed(seed: u64, stream: Stream) -> u64 {
@@ -276,6 +281,18 @@ impl<'c> Episode<'c> {
                         });
                         break 'trials;
                     }
+                }
+                // A state component below TINY in magnitude is set to 0 (docs/algorithm.md):
+                // a converging run would otherwise reach subnormal numbers, whose arithmetic
+                // is many times slower, and stay there.
+                if plant.state().iter().any(|v| *v != 0.0 && v.abs() < TINY) {
+                    x_next.copy_from_slice(plant.state());
+                    for v in x_next.iter_mut() {
+                        if v.abs() < TINY {
+                            *v = 0.0;
+                        }
+                    }
+                    plant.reset(&x_next).map_err(RunError::Plant)?;
                 }
                 let size = match check_state(plant.state(), k - 1, limit) {
                     Ok(size) => size,
