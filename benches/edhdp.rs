@@ -132,6 +132,20 @@ fn episode(name: &str, beta: f64) -> Config {
     c
 }
 
+/// One iteration is the whole run of `config` on a fresh `plant` with seed [`SEED`]; the
+/// set-up (plant, weights, agent) is not timed.
+fn whole_run(b: &mut criterion::Bencher<'_>, plant: &str, config: &Config) {
+    b.iter_batched(
+        || {
+            let p = by_name(plant).unwrap();
+            let e = Episode::new(config, p.as_ref(), SEED, None).unwrap();
+            (p, e)
+        },
+        |(mut p, e)| e.run(p.as_mut(), &mut Silent).unwrap(),
+        BatchSize::LargeInput,
+    )
+}
+
 fn closed_loop(c: &mut Criterion) {
     let mut g = c.benchmark_group("closed_loop");
     g.sample_size(10).measurement_time(Duration::from_secs(2));
@@ -146,17 +160,7 @@ fn closed_loop(c: &mut Criterion) {
             let id = format!("{name}/beta={beta}/steps={steps}/updates={updates}");
             println!("closed_loop {id}");
             g.throughput(Throughput::Elements(steps.max(1)));
-            g.bench_function(id, |b| {
-                b.iter_batched(
-                    || {
-                        let p = by_name(name).unwrap();
-                        let e = Episode::new(&config, p.as_ref(), SEED, None).unwrap();
-                        (p, e)
-                    },
-                    |(mut p, e)| e.run(p.as_mut(), &mut Silent).unwrap(),
-                    BatchSize::LargeInput,
-                )
-            });
+            g.bench_function(id, |b| whole_run(b, name, &config));
         }
     }
     g.finish();
@@ -328,15 +332,7 @@ fn convergence(c: &mut Criterion) {
         config.steps = steps;
         g.throughput(Throughput::Elements(steps as u64));
         g.bench_function(BenchmarkId::new("linear_beta0_seed1", steps), |b| {
-            b.iter_batched(
-                || {
-                    let p = by_name("linear").unwrap();
-                    let e = Episode::new(&config, p.as_ref(), SEED, None).unwrap();
-                    (p, e)
-                },
-                |(mut p, e)| e.run(p.as_mut(), &mut Silent).unwrap(),
-                BatchSize::LargeInput,
-            )
+            whole_run(b, "linear", &config)
         });
     }
     g.finish();

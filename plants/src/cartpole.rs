@@ -55,9 +55,10 @@ impl Default for CartPoleParams {
     }
 }
 
-/// `sgn` with `sgn(0) = 0` (Barto's friction term vanishes at rest).
+/// `sgn` with `sgn(0) = 0` (Barto's friction term vanishes at rest); the double-pole cart's
+/// track friction uses it too.
 #[inline]
-fn sgn(v: f64) -> f64 {
+pub(crate) fn sgn(v: f64) -> f64 {
     if v > 0.0 {
         1.0
     } else if v < 0.0 {

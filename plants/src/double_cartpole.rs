@@ -7,6 +7,7 @@
 //! 2.4 m, the long pole starting at 0.07 rad. That code integrates two RK4 steps of 0.01 s per
 //! control step; here one step is 0.01 s.
 
+use crate::cartpole::sgn;
 use crate::integrator::Integrator;
 use crate::multibody::Articulation;
 use crate::twins::{Mechanics, Model, Simulated};
@@ -59,18 +60,6 @@ impl Default for DoubleCartPoleParams {
             angle_limit: 0.628329,
             position_limit: 2.4,
         }
-    }
-}
-
-/// `sgn` with `sgn(0) = 0`.
-#[inline]
-fn sgn(v: f64) -> f64 {
-    if v > 0.0 {
-        1.0
-    } else if v < 0.0 {
-        -1.0
-    } else {
-        0.0
     }
 }
 

@@ -51,6 +51,64 @@ pub trait Mechanics<const N: usize>: Copy + Send + 'static {
     fn load(&self, x: &[f64], f: f64, sim: &mut Articulation);
 }
 
+/// The `Plant` methods a rapier simulation and its twins share, read off their `params: M`
+/// and state `x` (the first `2 N` entries).
+macro_rules! shared_plant_methods {
+    () => {
+        fn applied(&self, u: &[f64], out: &mut [f64]) {
+            out[0] = self.params.actuator(u[0]);
+        }
+
+        fn control_dim(&self) -> usize {
+            1
+        }
+
+        fn state_names(&self) -> &'static [&'static str] {
+            M::STATE_NAMES
+        }
+
+        fn state(&self) -> &[f64] {
+            &self.x[..2 * N]
+        }
+
+        fn failed(&self) -> bool {
+            self.params.failed(&self.x[..2 * N])
+        }
+
+        fn control_bounds(&self) -> Vec<f64> {
+            vec![self.params.control_bound()]
+        }
+
+        fn failure_bounds(&self) -> Vec<f64> {
+            self.params.failure_bounds()
+        }
+
+        fn default_cost(&self) -> Cost {
+            M::default_cost()
+        }
+
+        fn default_x0(&self) -> Vec<f64> {
+            M::default_x0()
+        }
+
+        fn initial_spread(&self) -> Vec<f64> {
+            M::SPREAD.to_vec()
+        }
+
+        fn sample_initial_state(&self, rng: &mut dyn rand::Rng, out: &mut [f64]) {
+            crate::uniform_start(M::SPREAD, rng, out);
+        }
+
+        fn parameters(&self) -> Vec<Parameter> {
+            self.params.parameters()
+        }
+
+        fn dt(&self) -> Option<f64> {
+            Some(self.params.dt())
+        }
+    };
+}
+
 /// A mechanical plant simulated by rapier2d in reduced coordinates, with exact resets.
 pub struct Simulated<M, const N: usize> {
     params: M,
@@ -87,9 +145,7 @@ impl<M: Mechanics<N>, const N: usize> Simulated<M, N> {
 }
 
 impl<M: Mechanics<N>, const N: usize> Plant for Simulated<M, N> {
-    fn applied(&self, u: &[f64], out: &mut [f64]) {
-        out[0] = self.params.actuator(u[0]);
-    }
+    shared_plant_methods!();
 
     fn name(&self) -> &'static str {
         M::NAMES[0]
@@ -99,22 +155,10 @@ impl<M: Mechanics<N>, const N: usize> Plant for Simulated<M, N> {
         M::DESCRIPTIONS[0]
     }
 
-    fn control_dim(&self) -> usize {
-        1
-    }
-
-    fn state_names(&self) -> &'static [&'static str] {
-        M::STATE_NAMES
-    }
-
     fn reset(&mut self, x: &[f64]) -> Result<(), PlantError> {
         check_state(x, 2 * N)?;
         self.put(x);
         Ok(())
-    }
-
-    fn state(&self) -> &[f64] {
-        &self.x[..2 * N]
     }
 
     fn step(&mut self, u: &[f64]) {
@@ -129,42 +173,6 @@ impl<M: Mechanics<N>, const N: usize> Plant for Simulated<M, N> {
             self.x[2 * i] = M::RAPIER_SIGNS[i] * q[i];
             self.x[2 * i + 1] = M::RAPIER_SIGNS[i] * v[i];
         }
-    }
-
-    fn failed(&self) -> bool {
-        self.params.failed(&self.x[..2 * N])
-    }
-
-    fn control_bounds(&self) -> Vec<f64> {
-        vec![self.params.control_bound()]
-    }
-
-    fn failure_bounds(&self) -> Vec<f64> {
-        self.params.failure_bounds()
-    }
-
-    fn default_cost(&self) -> Cost {
-        M::default_cost()
-    }
-
-    fn default_x0(&self) -> Vec<f64> {
-        M::default_x0()
-    }
-
-    fn initial_spread(&self) -> Vec<f64> {
-        M::SPREAD.to_vec()
-    }
-
-    fn sample_initial_state(&self, rng: &mut dyn rand::Rng, out: &mut [f64]) {
-        crate::uniform_start(M::SPREAD, rng, out);
-    }
-
-    fn parameters(&self) -> Vec<Parameter> {
-        self.params.parameters()
-    }
-
-    fn dt(&self) -> Option<f64> {
-        Some(self.params.dt())
     }
 
     fn set_parameter(&mut self, name: &str, value: f64) -> Result<(), PlantError> {
@@ -208,9 +216,7 @@ impl<M: Mechanics<N>, const N: usize> Model<M, N> {
 }
 
 impl<M: Mechanics<N>, const N: usize> Plant for Model<M, N> {
-    fn applied(&self, u: &[f64], out: &mut [f64]) {
-        out[0] = self.params.actuator(u[0]);
-    }
+    shared_plant_methods!();
 
     fn name(&self) -> &'static str {
         M::NAMES[self.variant()]
@@ -220,22 +226,10 @@ impl<M: Mechanics<N>, const N: usize> Plant for Model<M, N> {
         M::DESCRIPTIONS[self.variant()]
     }
 
-    fn control_dim(&self) -> usize {
-        1
-    }
-
-    fn state_names(&self) -> &'static [&'static str] {
-        M::STATE_NAMES
-    }
-
     fn reset(&mut self, x: &[f64]) -> Result<(), PlantError> {
         check_state(x, 2 * N)?;
         self.x[..2 * N].copy_from_slice(x);
         Ok(())
-    }
-
-    fn state(&self) -> &[f64] {
-        &self.x[..2 * N]
     }
 
     fn step(&mut self, u: &[f64]) {
@@ -255,42 +249,6 @@ impl<M: Mechanics<N>, const N: usize> Plant for Model<M, N> {
             self.x[2 * i] = q[i];
             self.x[2 * i + 1] = v[i];
         }
-    }
-
-    fn failed(&self) -> bool {
-        self.params.failed(&self.x[..2 * N])
-    }
-
-    fn control_bounds(&self) -> Vec<f64> {
-        vec![self.params.control_bound()]
-    }
-
-    fn failure_bounds(&self) -> Vec<f64> {
-        self.params.failure_bounds()
-    }
-
-    fn default_cost(&self) -> Cost {
-        M::default_cost()
-    }
-
-    fn default_x0(&self) -> Vec<f64> {
-        M::default_x0()
-    }
-
-    fn initial_spread(&self) -> Vec<f64> {
-        M::SPREAD.to_vec()
-    }
-
-    fn sample_initial_state(&self, rng: &mut dyn rand::Rng, out: &mut [f64]) {
-        crate::uniform_start(M::SPREAD, rng, out);
-    }
-
-    fn parameters(&self) -> Vec<Parameter> {
-        self.params.parameters()
-    }
-
-    fn dt(&self) -> Option<f64> {
-        Some(self.params.dt())
     }
 
     fn set_parameter(&mut self, name: &str, value: f64) -> Result<(), PlantError> {

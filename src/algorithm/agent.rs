@@ -551,8 +551,18 @@ impl Agent {
         self.counters.weight_variation += dc + da;
         self.counters.updates += 1;
         self.actor_norm_sq = norm_sq(self.actor.output.as_slice());
-        if self.config.learn_input_weights && self.trigger.uses_lipschitz() {
+        if self.config.learn_input_weights {
             // L_a of eq. 25 follows τ_a: the next step's threshold uses τ_a as it is now.
+            self.refresh_lipschitz();
+        }
+    }
+
+    /// Recomputes the trigger's `L_a = ½σ_max(τ_a S⁻¹)` from `τ_a` as it is now, if the rule
+    /// uses it (allocation-free).
+    #[inline]
+    fn refresh_lipschitz(&mut self) {
+        if self.trigger.uses_lipschitz() {
+            let m = self.m;
             let sigma = spectral_norm_in(
                 self.actor.input.as_slice(),
                 m,
@@ -752,15 +762,7 @@ impl Agent {
         self.critic = critic;
         self.actor = actor;
         self.actor_norm_sq = norm_sq(self.actor.output.as_slice());
-        if self.trigger.uses_lipschitz() {
-            let sigma = spectral_norm_in(
-                self.actor.input.as_slice(),
-                self.m,
-                &self.inv_scale[..self.m],
-                &mut self.gram,
-            );
-            self.trigger.set_lipschitz(0.5 * sigma);
-        }
+        self.refresh_lipschitz();
         self.new_trial();
         Ok(())
     }
