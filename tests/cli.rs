@@ -630,7 +630,7 @@ fn bench_says_when_beta_is_past_the_plants_useful_range() {
     let text = String::from_utf8_lossy(&o.stdout);
     let notes: Vec<&str> = text.lines().filter(|l| l.starts_with("note: ")).collect();
     assert_eq!(notes.len(), 1, "{text}");
-    assert!(notes[0].contains("past the useful range") && notes[0].contains("0.001"));
+    assert!(notes[0].contains("past the useful range") && notes[0].contains("0.01, 0.03"));
     // Within the useful range there is no note.
     let o = edhdp(&[
         "bench",

@@ -583,3 +583,25 @@ fn critic_first_trains_the_actor_against_the_trained_critic() {
         assert_eq!(agent.control(), &applied[..], "seed {seed}");
     }
 }
+
+#[test]
+fn redrawn_weights_are_the_draw_of_weights_random() {
+    // A re-draw after repeated quick failures (Si & Wang's restart) must give the learner
+    // exactly the weights a fresh run with that random stream would start from, however the
+    // weights had moved: the in-place draw follows `Weights::random`'s order.
+    for seed in 0..4 {
+        let w = weights(seed);
+        let mut agent = two_steps_with(&w, &[0.1, -0.2, 0.3], &[0.2, 0.1, -0.1], true);
+        let mut rng = Xoshiro256PlusPlus::seed_from_u64(100 + seed);
+        agent.redraw_weights(&mut rng, 0.9);
+        let mut rng = Xoshiro256PlusPlus::seed_from_u64(100 + seed);
+        let dims = edhdp::networks::Dims {
+            m: M,
+            n: N,
+            critic_hidden: 5,
+            actor_hidden: 4,
+            critic_bias: seed % 2 == 1,
+        };
+        assert_eq!(agent.weights(), Weights::random(&mut rng, dims, 0.9));
+    }
+}

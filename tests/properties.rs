@@ -154,19 +154,19 @@ fn events_fall_with_beta_on_the_linear_plant_for_these_seeds() {
 
 #[test]
 fn counter_example_to_monotone_events() {
-    // A documented counter-example: on the pendulum with the physics protocol, seed 0 has more
+    // A documented counter-example: on the pendulum with the physics protocol, seed 1 has more
     // events at β = 0.003 than at β = 0.001 (a run that learns later also runs longer, and the
     // event count is a total over all its trials). Event counts per run are not monotone in β.
     let count = |beta: f64| {
         let mut p = by_name("pendulum").unwrap();
         let mut c = Config::for_plant(p.as_ref());
         c.agent.trigger = edhdp::trigger::TriggerSpec::paper(beta);
-        run(&c, p.as_mut(), 0, None, &mut Silent)
+        run(&c, p.as_mut(), 1, None, &mut Silent)
             .unwrap()
             .metrics
             .events
     };
     let (low, high) = (count(0.001), count(0.003));
-    println!("pendulum seed 0: {low} events at beta 0.001, {high} at beta 0.003");
-    assert_eq!((low, high), (5070, 5307));
+    println!("pendulum seed 1: {low} events at beta 0.001, {high} at beta 0.003");
+    assert_eq!((low, high), (1704, 3404));
 }

@@ -140,21 +140,24 @@ fn default_cost() -> Cost {
     Cost::diagonal(&[0.25, 0.1, 25.0, 1.0], &[0.001])
 }
 
-/// The cart-pole's learning defaults (the suite's `physics` protocol, chosen over seeds 0-19
-/// and measured over 100: `docs/algorithm.md`).
-const LEARNING: crate::LearningDefaults = crate::LearningDefaults {
+/// The cart-pole's learning defaults (the suite's `physics` protocol: hidden sizes and `l_a`
+/// chosen over seeds 0-19; `l_c`, the initial range and the re-draw over seeds 1000-1059,
+/// checked over 2000-2099; all measured over seeds 0-99: `docs/algorithm.md`).
+pub(crate) const LEARNING: crate::LearningDefaults = crate::LearningDefaults {
     // x 2.4 m, ẋ 2 m/s, θ 12° = 0.21 rad, θ̇ 2 rad/s; force 10 N.
     input_scale: &[2.4, 2.0, 0.21, 2.0, 10.0],
+    init_range: 0.6,
     hidden: (12, 12),
-    rates: (0.08, 0.3),
+    rates: (0.05, 0.3),
     decrement: 0.01,
-    betas: &[0.0, 1e-3, 3e-3, 1e-2, 3e-2, 0.1],
+    betas: &[0.0, 0.01, 0.03, 0.1, 0.12, 0.15, 0.3],
+    redraw: Some((3, 20)),
 };
 
 const SHOWN: &[(usize, &str)] = &[(2, "θ (rad)"), (0, "x (m)")];
 
 const FRONTIER: &str = concat!(
-    "paper:0,0.001,0.003,0.01,0.03,0.1 ",
+    "paper:0,0.01,0.03,0.1,0.15,0.2,0.3,0.5 ",
     "periodic:2,3,4,5,6,8,10,13,16,20,25,32,40,50 ",
     "relative:0.01,0.1,0.3,0.5,1 absolute:0.01,0.1,0.3,1,3 value:0.01,0.1,0.3,1,3"
 );

@@ -156,10 +156,12 @@ const SPREAD: [f64; 6] = [0.1, 0.1, 0.05, 0.1, 0.05, 0.1];
 const LEARNING: crate::LearningDefaults = crate::LearningDefaults {
     // x 2.4 m, ẋ 2 m/s, θ₁ 0.21 rad, θ̇₁ 2 rad/s, θ₂ 0.21 rad, θ̇₂ 10 rad/s; force 10 N.
     input_scale: &[2.4, 2.0, 0.21, 2.0, 0.21, 10.0, 10.0],
-    hidden: (12, 12),
-    rates: (0.08, 0.3),
-    decrement: 0.01,
-    betas: &[0.0, 1e-3, 3e-3, 1e-2, 3e-2, 0.1],
+    init_range: crate::cartpole::LEARNING.init_range,
+    hidden: crate::cartpole::LEARNING.hidden,
+    rates: crate::cartpole::LEARNING.rates,
+    decrement: crate::cartpole::LEARNING.decrement,
+    betas: crate::cartpole::LEARNING.betas,
+    redraw: crate::cartpole::LEARNING.redraw,
 };
 
 /// The registry row of the rapier double-pole cart.

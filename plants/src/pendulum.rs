@@ -94,11 +94,14 @@ fn default_cost() -> Cost {
 const LEARNING: crate::LearningDefaults = crate::LearningDefaults {
     // θ 0.5 rad, θ̇ 2 rad/s; torque 3 N·m.
     input_scale: &[0.5, 2.0, 3.0],
+    init_range: 0.4,
     hidden: (6, 6),
     // 0.15 keeps eq. 26 true at every update (l < 1/N_h).
     rates: (0.15, 0.15),
     decrement: 0.05,
-    betas: &[0.0, 1e-3, 3e-3, 1e-2, 3e-2, 0.1],
+    betas: &[0.0, 1e-3, 3e-3, 7e-3, 1e-2, 3e-2],
+    // It learns within a few trials; nothing to re-draw.
+    redraw: None,
 };
 
 /// The registry row of the rapier pendulum.
@@ -110,7 +113,7 @@ pub(crate) const ROW: crate::PlantRow = crate::PlantRow {
     learning: Some(&LEARNING),
     shown: &[(0, "θ (rad)"), (1, "θ̇ (rad/s)")],
     frontier: concat!(
-        "paper:0,0.001,0.003,0.01,0.02,0.03 ",
+        "paper:0,0.001,0.003,0.007,0.01,0.02,0.03 ",
         "periodic:2,3,4,5,6,8,10,13,16,20,25,32,40,50 ",
         "relative:0.03,0.1,0.3,0.5,1 absolute:0.01,0.1,0.3,1,3 value:0.01,0.1,0.3,1,3"
     ),

@@ -13,6 +13,9 @@ pub struct LearningDefaults {
     /// Typical magnitudes of the state components, then of the controls: the networks see
     /// each input divided by its scale.
     pub input_scale: &'static [f64],
+    /// Initial weights are uniform in `[-init_range, init_range]`; eq. 25's threshold falls
+    /// as `1/(‖ω_a‖² L_a²)`, so the same β fires more often from larger weights.
+    pub init_range: f64,
     /// Hidden units `(N_hc, N_ha)` of the critic and the actor.
     pub hidden: (usize, usize),
     /// Learning rates `(l_c, l_a)` at the start of a trial.
@@ -21,6 +24,10 @@ pub struct LearningDefaults {
     pub decrement: f64,
     /// The default β grid of `sweep`: the range where eq. 25 saves updates and still learns.
     pub betas: &'static [f64],
+    /// Re-draw every weight after `failures` failed trials in a row whose lengths lie within
+    /// `within` steps of one another (a learner stuck repeating one failure starts afresh, as
+    /// in Si & Wang's code); `None` never re-draws.
+    pub redraw: Option<(usize, usize)>,
 }
 
 /// One registered plant.

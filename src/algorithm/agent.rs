@@ -6,6 +6,7 @@ use crate::math::{
 use crate::networks::{Actor, Critic, Weights};
 use crate::trigger::{actor_lipschitz, Rule, Setup, Situation, TriggerSpec, Verdict};
 use edhdp_plants::Cost;
+use rand::RngExt;
 use serde::{Deserialize, Serialize};
 use std::fmt;
 
@@ -765,6 +766,31 @@ impl Agent {
         self.refresh_lipschitz();
         self.new_trial();
         Ok(())
+    }
+
+    /// Draws every weight afresh, uniform in `[-range, range]` (0 when `range` is 0), in
+    /// place and in the order of [`Weights::random`] (`τ_c`, `ω_c`, `τ_a`, `ω_a`, each row by
+    /// row), then starts a new trial as [`Agent::set_weights`] does. Allocation-free: the
+    /// runner's re-draw after repeated quick failures calls it inside the step loop.
+    pub fn redraw_weights<R: rand::Rng + ?Sized>(&mut self, rng: &mut R, range: f64) {
+        let slices: [&mut [f64]; 4] = [
+            self.critic.input.as_mut_slice(),
+            &mut self.critic.output,
+            self.actor.input.as_mut_slice(),
+            self.actor.output.as_mut_slice(),
+        ];
+        for slice in slices {
+            for w in slice.iter_mut() {
+                *w = if range > 0.0 {
+                    rng.random_range(-range..=range)
+                } else {
+                    0.0
+                };
+            }
+        }
+        self.actor_norm_sq = norm_sq(self.actor.output.as_slice());
+        self.refresh_lipschitz();
+        self.new_trial();
     }
 
     /// The control `u(k)` of the last step (held between events).

@@ -171,13 +171,16 @@ pub fn spectral_norm_in(tau: &[f64], cols: usize, col_scale: &[f64], gram: &mut 
 
 /// The bipolar sigmoid `φ(s) = (1 - e^-s) / (1 + e^-s) = tanh(s/2)` (`docs/algorithm.md`).
 ///
-/// Computed as the paper writes it, on `|s|` so that `e^-|s|` never overflows, then signed:
-/// one `exp` is less than half the cost of libm's `tanh`, and this is the loop's hot spot
+/// Computed on `|s|` through `m = e^-|s| - 1` (`expm1`, so that `e^-|s|` never overflows and
+/// small arguments keep their digits) as `φ(|s|) = -m / (2 + m)`, then signed. The paper's
+/// form `(1 - e) / (1 + e)` loses every digit of `1 - e` for `|s| < 1.1e-16` and returns 0;
+/// this one stays within a few ulp of `tanh(s/2)` down to the smallest `s`. One `expm1` costs
+/// about what one `exp` does, less than half libm's `tanh`, and this is the loop's hot spot
 /// (`docs/performance.md`).
 #[inline]
 pub fn bipolar_sigmoid(s: f64) -> f64 {
-    let e = (-s.abs()).exp();
-    ((1.0 - e) / (1.0 + e)).copysign(s)
+    let m = (-s.abs()).exp_m1();
+    (-m / (2.0 + m)).copysign(s)
 }
 
 /// Dot product.
@@ -269,6 +272,24 @@ mod tests {
         assert_eq!(bipolar_sigmoid(-1e6), -1.0);
         assert_eq!(bipolar_sigmoid(1e300), 1.0);
         assert_eq!(bipolar_sigmoid(0.0), 0.0);
+    }
+
+    #[test]
+    fn bipolar_sigmoid_keeps_small_arguments() {
+        // Near the origin φ(s) ≈ s/2: the controller's output must not round to 0 while the
+        // state is small but nonzero. Relative error against tanh(s/2) at most 1e-15 for |s|
+        // from 1e-300 to 1, on a logarithmic grid (the paper's form gives exactly 0 below
+        // 1.1e-16, a relative error of 1).
+        let mut worst = 0.0f64;
+        for i in 0..=3000 {
+            let s = 10f64.powf(-300.0 + 0.1 * i as f64);
+            for s in [s, -s] {
+                let rel = ((bipolar_sigmoid(s) - (0.5 * s).tanh()) / (0.5 * s).tanh()).abs();
+                worst = worst.max(rel);
+            }
+        }
+        assert!(worst <= 1e-15, "worst relative error {worst:e}");
+        assert_eq!(bipolar_sigmoid(f64::MIN_POSITIVE), 0.5 * f64::MIN_POSITIVE);
     }
 
     #[test]

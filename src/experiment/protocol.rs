@@ -103,6 +103,7 @@ impl Protocol {
             (Protocol::Paper, _) | (Protocol::Physics, None) | (Protocol::SiWang, _) => paper,
             (Protocol::Physics, Some(s)) => Preset {
                 agent: AgentConfig {
+                    init_range: s.init_range,
                     critic_hidden: s.hidden.0,
                     actor_hidden: s.hidden.1,
                     input_scale: Some(s.input_scale.to_vec()),
@@ -126,6 +127,9 @@ impl Protocol {
                 max_trials: 1000,
                 failure_cost: 1.0,
                 betas: s.betas.to_vec(),
+                redraw: s
+                    .redraw
+                    .map(|(failures, within)| Redraw { failures, within }),
                 ..paper
             },
         }
@@ -165,8 +169,12 @@ impl Protocol {
                     "this suite: typical magnitudes (Si & Wang normalised their inputs)",
                 ),
                 (
-                    "hidden, l_c, l_a, schedule",
-                    "this suite: chosen over seeds 0-19 (docs/algorithm.md)",
+                    "hidden, init_range, l_c, l_a, schedule",
+                    "this suite: chosen over seeds 0-19; the cart-pole's l_c and init_range over 1000-1059, checked over 2000-2099 (docs/algorithm.md)",
+                ),
+                (
+                    "redraw",
+                    "this suite (Si & Wang's mechanism): the cart-pole re-draws all weights after 3 failed trials within 20 steps of each other, chosen over seeds 1000-1059",
                 ),
                 (
                     "failure_cost",

@@ -55,17 +55,6 @@ pub fn initial_weights(config: &Config, m: usize, n: usize, seed: u64) -> Weight
     Weights::random(&mut rng, dims, config.agent.init_range)
 }
 
-/// The network shapes of `config` on `plant`.
-fn weight_dims(config: &Config, plant: &dyn Plant) -> Dims {
-    Dims {
-        m: plant.state_dim(),
-        n: plant.control_dim(),
-        critic_hidden: config.agent.critic_hidden,
-        actor_hidden: config.agent.actor_hidden,
-        critic_bias: config.agent.critic_bias,
-    }
-}
-
 /// Sees every step of a run, after the agent's step and before the plant's.
 pub trait Observer {
     /// Step `k`: the state the agent saw, the agent after its step, and what the step did.
@@ -320,12 +309,7 @@ impl<'c> Episode<'c> {
                             .iter()
                             .fold((usize::MAX, 0), |(lo, hi), &n| (lo.min(n), hi.max(n)));
                         if recent.len() == rule.failures && hi - lo <= rule.within {
-                            let weights = Weights::random(
-                                &mut redraw_rng,
-                                weight_dims(config, plant),
-                                config.agent.init_range,
-                            );
-                            agent.set_weights(&weights).map_err(RunError::Agent)?;
+                            agent.redraw_weights(&mut redraw_rng, config.agent.init_range);
                             redraws += 1;
                             recent.clear();
                         }
