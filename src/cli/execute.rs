@@ -261,10 +261,16 @@ pub fn execute(plan: Plan) -> Result<ResultsFile, Error> {
             .expect("a job of this cell");
         slot.runs[at] = Some((f.run.clone(), f.timing.clone()));
         slot.left -= 1;
-        if slot.left == 0 {
+        let finished = slot.left == 0;
+        if finished {
             slot.built = Some(build(f.job.cell, slot));
         }
-        if slot.left == 0 && p.checkpoint_error.is_none() && checkpoints {
+        // The last cell to finish needs no checkpoint: the final file follows at once.
+        let last = p
+            .slots
+            .iter()
+            .all(|s| s.reused.is_some() || s.built.is_some());
+        if finished && !last && p.checkpoint_error.is_none() && checkpoints {
             let (cells, complete) = assemble(&p);
             let mut file = ResultsFile::new(plan.kind, meta.clone(), plan.shard, cells);
             file.complete = complete && plan.shard.is_none();

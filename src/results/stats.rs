@@ -26,11 +26,20 @@ pub fn interquartile_mean(sorted: &[f64]) -> f64 {
 /// A 95 % percentile-bootstrap confidence interval for the mean of `values`, from
 /// [`BOOTSTRAP_RESAMPLES`] resamples drawn with the given `seed` (so the interval is
 /// reproducible). A single value gives a zero-width interval.
+///
+/// When every value has the same bits, every resample sums the same terms in the same order,
+/// so each resampled mean is exactly `Σ values / n` and the interval is that point: it is
+/// returned without drawing (the same bits as drawing; most metrics of a one-step bench are
+/// constant, and the draws were most of its time).
 pub fn bootstrap_mean_ci(values: &[f64], seed: u64) -> (f64, f64) {
     let n = values.len();
     if n <= 1 {
         let v = values.first().copied().unwrap_or(0.0);
         return (v, v);
+    }
+    if values.iter().all(|v| v.to_bits() == values[0].to_bits()) {
+        let m = values.iter().sum::<f64>() / n as f64;
+        return (m, m);
     }
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
     let mut means: Vec<f64> = (0..BOOTSTRAP_RESAMPLES)
@@ -103,5 +112,21 @@ mod tests {
         let (lo, hi) = bootstrap_mean_ci(&v, 9);
         assert!(lo < mean && mean < hi);
         assert_eq!((lo, hi), bootstrap_mean_ci(&v, 9));
+    }
+
+    #[test]
+    fn bootstrap_of_a_constant_is_what_drawing_gives() {
+        // The shortcut for equal values must return the bits the resampling would: 0.1 summed
+        // n times and divided by n is not 0.1, and the drawn means are all that same sum.
+        for (v, n) in [(0.1, 1000), (1.0, 7), (-0.0, 5), (3e-300, 40), (2.5, 2)] {
+            let values = vec![v; n];
+            let mut rng = Xoshiro256PlusPlus::seed_from_u64(4);
+            let drawn = (0..n).map(|_| values[rng.random_range(0..n)]).sum::<f64>() / n as f64;
+            let (lo, hi) = bootstrap_mean_ci(&values, 4);
+            assert_eq!(
+                (lo.to_bits(), hi.to_bits()),
+                (drawn.to_bits(), drawn.to_bits())
+            );
+        }
     }
 }
