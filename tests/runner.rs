@@ -252,11 +252,13 @@ fn quick_alike_failures_redraw_the_weights() {
     let o = run(&c, plant.as_mut(), 5, None, &mut Silent).unwrap();
     if !o.metrics.success {
         assert_eq!(o.metrics.redraws, 4, "8 failures, one re-draw every 2");
+        assert_eq!(o.metrics.redraw_trial, 8, "the last after the 8th failure");
     } else {
         assert_eq!(o.metrics.redraws, (o.metrics.trials as u64 - 1) / 2);
+        assert_eq!(o.metrics.redraw_trial, 2 * o.metrics.redraws);
     }
     assert_eq!(o, run(&c, plant.as_mut(), 5, None, &mut Silent).unwrap());
     c.redraw = None;
     let none = run(&c, plant.as_mut(), 5, None, &mut Silent).unwrap();
-    assert_eq!(none.metrics.redraws, 0);
+    assert_eq!((none.metrics.redraws, none.metrics.redraw_trial), (0, 0));
 }

@@ -294,7 +294,7 @@ fn table2_si_wang(dir: &Path, seeds: usize, steps: usize, report: &Report) -> Re
         table: "table2-si-wang".into(),
         plant: "cartpole".into(),
         setting: format!(
-            "cartpole, the si-wang protocol (Si & Wang 2001), {seeds} seeds, success = a trial of {steps} steps within 1000; each cell: successes, mean trials of the successful runs; 'reported' is Si & Wang's Table II (100 runs)"
+            "cartpole, the si-wang protocol (Si & Wang 2001), {seeds} seeds, success = a trial of {steps} steps within 1000; each cell: successes, mean trials of the successful runs (in brackets: counted from their last re-draw of the weights); 'reported' is Si & Wang's Table II (100 runs)"
         ),
         betas: vec![0.0],
         rows,
@@ -593,7 +593,7 @@ fn table2(dir: &Path, base: &Config, seeds: usize, report: &Report) -> Result<()
         table: "table2".into(),
         plant: "cartpole".into(),
         setting: format!(
-            "cartpole, the physics protocol, {seeds} seeds; each cell: successes, mean trials of the successful runs, updates per step as a share of time-driven (β = 0) in the same row"
+            "cartpole, the physics protocol, {seeds} seeds; each cell: successes, mean trials of the successful runs (in brackets: counted from their last re-draw of the weights), updates per step as a share of time-driven (β = 0) in the same row"
         ),
         betas: TABLE_BETAS.to_vec(),
         rows,

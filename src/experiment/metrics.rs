@@ -48,6 +48,10 @@ pub struct RunMetrics {
     /// How many times the weights were drawn afresh ([`crate::config::Redraw`]; 0 without).
     #[serde(default, skip_serializing_if = "is_zero")]
     pub redraws: u64,
+    /// Trials run before the last re-draw (0 without one): `trials - redraw_trial` trials
+    /// learned from the weights the run ended with.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub redraw_trial: u64,
 }
 
 /// Mean, median and spread of one metric over runs.

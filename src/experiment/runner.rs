@@ -209,6 +209,7 @@ impl<'c> Episode<'c> {
         let mut success = false;
         // Si & Wang's re-draw: the lengths of the latest failed trials, oldest first.
         let mut redraws = 0;
+        let mut redraw_trial = 0;
         let mut redraw_rng = Xoshiro256PlusPlus::seed_from_u64(stream_seed(seed, Stream::Redraws));
         let mut recent: Vec<usize> = Vec::with_capacity(config.redraw.map_or(0, |r| r.failures));
         // η as of the last update whose weights passed the checks.
@@ -311,6 +312,7 @@ impl<'c> Episode<'c> {
                         if recent.len() == rule.failures && hi - lo <= rule.within {
                             agent.redraw_weights(&mut redraw_rng, config.agent.init_range);
                             redraws += 1;
+                            redraw_trial = trials as u64;
                             recent.clear();
                         }
                     }
@@ -342,6 +344,7 @@ impl<'c> Episode<'c> {
             diverged: divergence.is_some(),
             divergence,
             redraws,
+            redraw_trial,
         };
         Ok(RunOutcome {
             seed,

@@ -319,6 +319,10 @@ pub struct TableCell {
     pub success_ci95: [f64; 2],
     /// Mean trials of the successful runs (0 when none succeeded).
     pub mean_trials: f64,
+    /// Mean trials of the successful runs counted from their last re-draw of the weights
+    /// (the trials learned from the weights that succeeded); absent when no run re-drew.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mean_trials_since_redraw: Option<f64>,
     /// Mean updates per step over all runs, divided by the same at β = 0 in this condition
     /// (time-driven learning updates at every step).
     pub updates_vs_time_driven: f64,
@@ -373,6 +377,14 @@ pub fn table_row(
                         succ.iter().map(|r| r.metrics.trials as f64).sum::<f64>()
                             / succ.len() as f64
                     },
+                    mean_trials_since_redraw: (rs.iter().any(|r| r.metrics.redraws > 0)
+                        && !succ.is_empty())
+                    .then(|| {
+                        succ.iter()
+                            .map(|r| (r.metrics.trials as u64 - r.metrics.redraw_trial) as f64)
+                            .sum::<f64>()
+                            / succ.len() as f64
+                    }),
                     updates_vs_time_driven: if base > 0.0 {
                         mean_updates(rs) / base
                     } else {
@@ -418,10 +430,12 @@ impl Table {
         for row in &self.rows {
             s.push_str(&format!("| {} |", row.condition));
             for c in &row.cells {
-                let trials = if c.successes > 0 {
-                    format!("{:.0}", c.mean_trials)
-                } else {
-                    "–".into()
+                let trials = match (c.successes > 0, c.mean_trials_since_redraw) {
+                    (false, _) => "–".into(),
+                    (true, None) => format!("{:.0}", c.mean_trials),
+                    (true, Some(since)) => {
+                        format!("{:.0} ({since:.0} since the last re-draw)", c.mean_trials)
+                    }
                 };
                 s.push_str(&format!(
                     " {}/{} ok, {} trials, {:.0} % updates/step |",
