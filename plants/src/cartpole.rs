@@ -151,6 +151,7 @@ pub(crate) const LEARNING: crate::LearningDefaults = crate::LearningDefaults {
     rates: (0.05, 0.3),
     decrement: 0.01,
     betas: &[0.0, 0.01, 0.03, 0.1, 0.12, 0.15, 0.3],
+    figure_betas: &[0.0, 0.03, 0.1, 0.12],
     redraw: Some((3, 20)),
 };
 

@@ -161,6 +161,7 @@ const LEARNING: crate::LearningDefaults = crate::LearningDefaults {
     rates: crate::cartpole::LEARNING.rates,
     decrement: crate::cartpole::LEARNING.decrement,
     betas: crate::cartpole::LEARNING.betas,
+    figure_betas: crate::cartpole::LEARNING.figure_betas,
     redraw: crate::cartpole::LEARNING.redraw,
 };
 

@@ -100,6 +100,7 @@ const LEARNING: crate::LearningDefaults = crate::LearningDefaults {
     rates: (0.15, 0.15),
     decrement: 0.05,
     betas: &[0.0, 1e-3, 3e-3, 7e-3, 1e-2, 3e-2],
+    figure_betas: &[0.0, 3e-3, 7e-3, 1e-2],
     // It learns within a few trials; nothing to re-draw.
     redraw: None,
 };

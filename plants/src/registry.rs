@@ -24,6 +24,9 @@ pub struct LearningDefaults {
     pub decrement: f64,
     /// The default β grid of `sweep`: the range where eq. 25 saves updates and still learns.
     pub betas: &'static [f64],
+    /// The β values of `reproduce`'s response figure (Fig. 2) and of the cart-pole's Table
+    /// II columns: time-driven first, then points of the useful range, each one of `betas`.
+    pub figure_betas: &'static [f64],
     /// Re-draw every weight after `failures` failed trials in a row whose lengths lie within
     /// `within` steps of one another (a learner stuck repeating one failure starts afresh, as
     /// in Si & Wang's code); `None` never re-draws.

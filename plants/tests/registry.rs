@@ -49,6 +49,11 @@ fn every_plant_is_consistent() {
                 Some(&0.0),
                 "{name}: grids start time-driven"
             );
+            assert_eq!(l.figure_betas.first(), Some(&0.0), "{name}");
+            assert!(
+                l.figure_betas.iter().all(|b| l.betas.contains(b)),
+                "{name}: the figures' β come from the grid"
+            );
         }
         assert!(
             r.shown.iter().all(|(i, _)| *i < m),

@@ -50,15 +50,11 @@ const CURVE_BETAS: &[f64] = &[0.0, 1e-4, 1e-3, 1e-2, 1e-1];
 const LINEAR_GRID: &[f64] = &[
     0.0, 1e-6, 3e-6, 1e-5, 3e-5, 1e-4, 3e-4, 1e-3, 3e-3, 1e-2, 3e-2, 1e-1,
 ];
-/// β grid of Fig. 3 on the physics plants.
+/// β grid of Fig. 3 on the physics plants, merged with each plant's own sweep grid.
 const PHYSICS_GRID: &[f64] = &[0.0, 1e-4, 1e-3, 3e-3, 1e-2, 3e-2, 1e-1, 3e-1];
-/// β values of the physics plants' trajectory figure (Fig. 2): the useful range of eq. 25.
-const PHYSICS_CURVE_BETAS: &[f64] = &[0.0, 1e-3, 1e-2, 3e-2];
 /// β values of the physics plants' drift figure: with learned weights `‖ω_a‖ L_a` is large,
 /// so the threshold of eq. 25 is small and useful β values are larger than from scratch.
 const DRIFT_BETAS: &[f64] = &[0.0, 0.01, 0.1, 1.0, 10.0, 100.0];
-/// β columns of Table II.
-const TABLE_BETAS: &[f64] = &[0.0, 3e-3, 1e-2];
 
 /// The registry row of `name`.
 fn row(name: &str) -> Result<&'static crate::plants::PlantRow, Error> {
@@ -419,16 +415,24 @@ fn physics(name: &str, dir: &Path, seeds: usize, report: &Report) -> Result<(), 
     let m = p.state_dim();
     let dt = p.dt();
     let setting = |s: &str| format!("{name}, the physics protocol (README), {seeds} seeds; {s}");
+    // The plant's useful range of eq. 25 (its registry row): Fig. 3 adds its sweep grid to
+    // the common one, Fig. 2 and Table II use its figure β values.
+    let learning = row(name)?
+        .learning
+        .ok_or_else(|| Error::usage(format!("{name} has no physics protocol")))?;
+    let mut grid: Vec<f64> = PHYSICS_GRID.iter().chain(learning.betas).copied().collect();
+    grid.sort_by(f64::total_cmp);
+    grid.dedup();
 
     // Fig. 3: events and success versus β, learning from scratch.
     report.stage(format!("{name}: Fig. 3"));
-    let runs = plain_runs(&base, PHYSICS_GRID, seeds).map_err(fail)?;
+    let runs = plain_runs(&base, &grid, seeds).map_err(fail)?;
     let fig = EventsFigure {
         figure: "fig3".into(),
         plant: name.into(),
         setting: setting("runs of up to 1000 trials, success = a trial of 5000 steps"),
         seed: base.seed,
-        points: PHYSICS_GRID
+        points: grid
             .iter()
             .zip(&runs)
             .map(|(&b, r)| events_point(b, &r.iter().map(|o| &o.metrics).collect::<Vec<_>>()))
@@ -444,7 +448,7 @@ fn physics(name: &str, dir: &Path, seeds: usize, report: &Report) -> Result<(), 
 
     // The weights each (β, seed) run ended with.
     let learned = |beta: f64, seed: u64| -> Option<Weights> {
-        let b = PHYSICS_GRID.iter().position(|g| *g == beta)?;
+        let b = grid.iter().position(|g| *g == beta)?;
         runs[b]
             .iter()
             .find(|o| o.seed == seed)
@@ -453,7 +457,7 @@ fn physics(name: &str, dir: &Path, seeds: usize, report: &Report) -> Result<(), 
 
     // Fig. 2: the learned controller's response from x0, still learning at its β.
     report.stage(format!("{name}: Fig. 2"));
-    let curve_betas = PHYSICS_CURVE_BETAS;
+    let curve_betas = learning.figure_betas;
     let mut c = base.clone();
     c.steps = 250;
     c.max_trials = 1;
@@ -547,12 +551,18 @@ fn physics(name: &str, dir: &Path, seeds: usize, report: &Report) -> Result<(), 
     )?;
 
     if name == "cartpole" {
-        table2(dir, &base, seeds, report)?;
+        table2(dir, &base, learning.figure_betas, seeds, report)?;
     }
     Ok(())
 }
 
-fn table2(dir: &Path, base: &Config, seeds: usize, report: &Report) -> Result<(), Error> {
+fn table2(
+    dir: &Path,
+    base: &Config,
+    betas: &[f64],
+    seeds: usize,
+    report: &Report,
+) -> Result<(), Error> {
     let conditions: [(&str, Vec<&str>); 7] = [
         ("none", vec![]),
         (
@@ -585,8 +595,8 @@ fn table2(dir: &Path, base: &Config, seeds: usize, report: &Report) -> Result<()
         report.stage(format!("cartpole: Table II, noise {} of 7", i + 1));
         let mut c = base.clone();
         c.noise = noise(specs);
-        let runs = plain_runs(&c, TABLE_BETAS, seeds).map_err(fail)?;
-        rows.push(table_row(condition, &c.noise, TABLE_BETAS, &runs));
+        let runs = plain_runs(&c, betas, seeds).map_err(fail)?;
+        rows.push(table_row(condition, &c.noise, betas, &runs));
         report.step();
     }
     let table = Table {
@@ -595,7 +605,7 @@ fn table2(dir: &Path, base: &Config, seeds: usize, report: &Report) -> Result<()
         setting: format!(
             "cartpole, the physics protocol, {seeds} seeds; each cell: successes, mean trials of the successful runs (in brackets: counted from their last re-draw of the weights), updates per step as a share of time-driven (β = 0) in the same row"
         ),
-        betas: TABLE_BETAS.to_vec(),
+        betas: betas.to_vec(),
         rows,
     };
     let j = save(dir, "table2", &table)?;

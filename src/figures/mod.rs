@@ -431,14 +431,15 @@ impl Table {
             s.push_str(&format!("| {} |", row.condition));
             for c in &row.cells {
                 let trials = match (c.successes > 0, c.mean_trials_since_redraw) {
-                    (false, _) => "–".into(),
-                    (true, None) => format!("{:.0}", c.mean_trials),
-                    (true, Some(since)) => {
-                        format!("{:.0} ({since:.0} since the last re-draw)", c.mean_trials)
-                    }
+                    (false, _) => "– trials".into(),
+                    (true, None) => format!("{:.0} trials", c.mean_trials),
+                    (true, Some(since)) => format!(
+                        "{:.0} trials ({since:.0} since the last re-draw)",
+                        c.mean_trials
+                    ),
                 };
                 s.push_str(&format!(
-                    " {}/{} ok, {} trials, {:.0} % updates/step |",
+                    " {}/{} ok, {}, {:.0} % updates/step |",
                     c.successes,
                     c.runs,
                     trials,
