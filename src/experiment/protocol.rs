@@ -60,7 +60,7 @@ impl Protocol {
                 "the seed paper's setting (Zhao, Si & Sun, Sec. IV): fixed input weights, one cycle, constant rates"
             }
             Protocol::Physics => {
-                "this suite's physics setting: Si & Wang 2001's dHDP (learned input weights, cycles, falling rates, critic guard), tuned per plant over seeds 0-19 and measured over 100"
+                "this suite's physics setting: Si & Wang 2001's dHDP (learned input weights, cycles, falling rates, critic guard, re-draws on the cart-pole), chosen per plant over seeds 0-19 and 1000-2099, measured over seeds 0-99"
             }
             Protocol::SiWang => {
                 "Si & Wang 2001's cart-pole protocol (their paper and code): binary reinforcement, bang-bang +-10 N, critic first, re-draws, 600,000-step success"
