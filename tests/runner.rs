@@ -262,3 +262,20 @@ fn quick_alike_failures_redraw_the_weights() {
     let none = run(&c, plant.as_mut(), 5, None, &mut Silent).unwrap();
     assert_eq!((none.metrics.redraws, none.metrics.redraw_trial), (0, 0));
 }
+
+#[test]
+fn action_noise_reaches_the_plant_through_the_bang_bang_sign() {
+    // Action noise is added to the actor's output before the bang-bang actuator takes its
+    // sign: zero noise must leave the run exactly as without it (the same force, ±10 N, every
+    // step), while noise of ±0.5 on u ∈ (-1, 1) flips the sign near u = 0 and so moves the run.
+    let (mut plant, mut c) = si_wang(300);
+    c.max_trials = 5;
+    let plain = run(&c, plant.as_mut(), 2, None, &mut Silent).unwrap();
+    c.noise = vec!["action:uniform:0,0".parse().unwrap()];
+    let zero = run(&c, plant.as_mut(), 2, None, &mut Silent).unwrap();
+    assert_eq!(plain.metrics, zero.metrics);
+    assert_eq!(plain.final_state, zero.final_state);
+    c.noise = vec!["action:uniform:-0.5,0.5".parse().unwrap()];
+    let noisy = run(&c, plant.as_mut(), 2, None, &mut Silent).unwrap();
+    assert_ne!(plain.final_state, noisy.final_state);
+}

@@ -743,6 +743,18 @@ impl Agent {
         }
     }
 
+    /// Maps an action `u` to the plant's input in place, as [`Agent::command`] maps the
+    /// agent's own (`±B` by sign with a bang-bang actuator, else unchanged): for an action
+    /// that noise has perturbed on its way to the actuator.
+    pub fn actuate(&self, u: &mut [f64]) {
+        let b = self.config.bang_bang;
+        if b > 0.0 {
+            for o in u.iter_mut() {
+                *o = if *o >= 0.0 { b } else { -b };
+            }
+        }
+    }
+
     /// Replaces every weight with `weights` (Si & Wang's re-draw), keeping the counters; the
     /// next step starts a trial. Allocates (it happens between trials).
     pub fn set_weights(&mut self, weights: &Weights) -> Result<(), AgentError> {

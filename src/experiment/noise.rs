@@ -17,6 +17,11 @@ pub enum Site {
     Sensor,
     /// Added to the control before it reaches the plant.
     Actuator,
+    /// Added to the actor's output `u(k)` before the actuator maps it (`--bang-bang B`'s sign,
+    /// then the plant's own saturation): with a bang-bang actuator the plant still receives
+    /// exactly ±B, and the noise only flips the sign where `|u|` is small. One reading of Si &
+    /// Wang's actuator noise.
+    Action,
 }
 
 /// The law of one noise sample `ρ`.
@@ -95,7 +100,7 @@ impl NoiseSpec {
         }
         let dim = match self.site {
             Site::Process | Site::Sensor => m,
-            Site::Actuator => n,
+            Site::Actuator | Site::Action => n,
         };
         if let Some(c) = self.component {
             if c >= dim {
@@ -118,6 +123,7 @@ impl NoiseSpec {
             Site::Process => "process",
             Site::Sensor => "sensor",
             Site::Actuator => "actuator",
+            Site::Action => "action",
         }
     }
 }
@@ -170,9 +176,10 @@ impl FromStr for NoiseSpec {
             "process" => Site::Process,
             "sensor" => Site::Sensor,
             "actuator" => Site::Actuator,
+            "action" => Site::Action,
             other => {
                 return Err(format!(
-                    "noise '{s}': unknown site '{other}' (process, sensor, actuator)"
+                    "noise '{s}': unknown site '{other}' (process, sensor, actuator, action)"
                 ))
             }
         };

@@ -193,8 +193,9 @@ impl<'c> Episode<'c> {
             mut last_good,
         } = self;
         plant.reset(&config.x0).map_err(RunError::Plant)?;
-        let (sensor, actuator, process) = (
+        let (sensor, action, actuator, process) = (
             noise.has(Site::Sensor),
+            noise.has(Site::Action),
             noise.has(Site::Actuator),
             noise.has(Site::Process),
         );
@@ -254,7 +255,13 @@ impl<'c> Episode<'c> {
                 }
                 cost += r;
 
-                agent.command(&mut u_applied);
+                if action {
+                    u_applied.copy_from_slice(agent.control());
+                    noise.apply(Site::Action, k, &mut u_applied);
+                    agent.actuate(&mut u_applied);
+                } else {
+                    agent.command(&mut u_applied);
+                }
                 if actuator {
                     noise.apply(Site::Actuator, k, &mut u_applied);
                 }
