@@ -733,14 +733,8 @@ impl Agent {
     /// sign of each component ([`AgentConfig::bang_bang`]).
     #[inline]
     pub fn command(&self, out: &mut [f64]) {
-        let b = self.config.bang_bang;
-        if b > 0.0 {
-            for (o, u) in out.iter_mut().zip(&self.u) {
-                *o = if *u >= 0.0 { b } else { -b };
-            }
-        } else {
-            out.copy_from_slice(&self.u);
-        }
+        out.copy_from_slice(&self.u);
+        self.actuate(out);
     }
 
     /// Maps an action `u` to the plant's input in place, as [`Agent::command`] maps the

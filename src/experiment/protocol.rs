@@ -107,8 +107,6 @@ impl Protocol {
                     critic_hidden: s.hidden.0,
                     actor_hidden: s.hidden.1,
                     input_scale: Some(s.input_scale.to_vec()),
-                    learn_input_weights: true,
-                    critic_rescale: 1.5,
                     l_c: s.rates.0,
                     l_a: s.rates.1,
                     rate_schedule: RateSchedule {
@@ -116,12 +114,7 @@ impl Protocol {
                         every: 50,
                         floor: 0.005,
                     },
-                    alpha: 0.95,
-                    critic_cycles: 50,
-                    actor_cycles: 100,
-                    critic_tolerance: 0.05,
-                    actor_tolerance: 0.005,
-                    ..AgentConfig::default()
+                    ..si_wang_dhdp()
                 },
                 steps: 5000,
                 max_trials: 1000,
@@ -237,6 +230,22 @@ impl Protocol {
     }
 }
 
+/// Si & Wang 2001's dHDP machinery, shared by the `physics` and `si-wang` protocols: both
+/// layers of both networks learn, `α = 0.95`, `N_c = 50` / `N_a = 100` internal cycles with
+/// `T_c = 0.05` / `T_a = 0.005`, and the critic guard at 1.5; the rest is the paper's default.
+fn si_wang_dhdp() -> AgentConfig {
+    AgentConfig {
+        learn_input_weights: true,
+        critic_rescale: 1.5,
+        alpha: 0.95,
+        critic_cycles: 50,
+        actor_cycles: 100,
+        critic_tolerance: 0.05,
+        actor_tolerance: 0.005,
+        ..AgentConfig::default()
+    }
+}
+
 /// The `si-wang` preset on the cart-pole (state `[x, ẋ, θ, θ̇]`, one force).
 fn si_wang() -> Preset {
     let zero = Cost {
@@ -255,19 +264,12 @@ fn si_wang() -> Preset {
                 every: 5,
                 floor: 0.005,
             },
-            alpha: 0.95,
-            critic_cycles: 50,
-            actor_cycles: 100,
-            critic_tolerance: 0.05,
-            actor_tolerance: 0.005,
             // x 2.4 m, ẋ 1.5 m/s, θ 12°, θ̇ 120°/s; u ∈ (-1, 1) as it is.
             input_scale: Some(vec![2.4, 1.5, 12f64.to_radians(), 120f64.to_radians(), 1.0]),
-            learn_input_weights: true,
-            critic_rescale: 1.5,
             bipolar_output: true,
             critic_first: true,
             bang_bang: 10.0,
-            ..AgentConfig::default()
+            ..si_wang_dhdp()
         },
         steps: 600_000,
         max_trials: 1000,

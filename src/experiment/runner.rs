@@ -255,13 +255,11 @@ impl<'c> Episode<'c> {
                 }
                 cost += r;
 
+                u_applied.copy_from_slice(agent.control());
                 if action {
-                    u_applied.copy_from_slice(agent.control());
                     noise.apply(Site::Action, k, &mut u_applied);
-                    agent.actuate(&mut u_applied);
-                } else {
-                    agent.command(&mut u_applied);
                 }
+                agent.actuate(&mut u_applied);
                 if actuator {
                     noise.apply(Site::Actuator, k, &mut u_applied);
                 }
