@@ -51,7 +51,7 @@ pub enum Law {
 /// `gauss` (A = mean, B = std), `uniform` (A = low, B = high), `mul-gauss`, `mul-uniform`;
 /// e.g. `process:gauss:0.1,1@100..300` (the paper's Fig. 4) or `sensor.2:mul-uniform:-0.05,0.05`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(try_from = "NoiseRecord")]
 pub struct NoiseSpec {
     /// Where the noise enters.
     pub site: Site,
@@ -70,6 +70,50 @@ pub struct NoiseSpec {
     /// First step without noise again; never stops when absent.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub end: Option<usize>,
+}
+
+/// A [`NoiseSpec`] as a results file holds it, flat, read with unknown fields refused:
+/// serde cannot combine `flatten` (the law's fields beside the others) with
+/// `deny_unknown_fields`, so a file with noise could not be read back.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct NoiseRecord {
+    site: Site,
+    #[serde(default)]
+    component: Option<usize>,
+    law: String,
+    mean: Option<f64>,
+    std: Option<f64>,
+    low: Option<f64>,
+    high: Option<f64>,
+    #[serde(default)]
+    multiplicative: bool,
+    #[serde(default)]
+    start: usize,
+    #[serde(default)]
+    end: Option<usize>,
+}
+
+impl TryFrom<NoiseRecord> for NoiseSpec {
+    type Error = String;
+
+    fn try_from(r: NoiseRecord) -> Result<Self, String> {
+        let law = match (r.law.as_str(), r.mean, r.std, r.low, r.high) {
+            ("gaussian", Some(mean), Some(std), None, None) => Law::Gaussian { mean, std },
+            ("uniform", None, None, Some(low), Some(high)) => Law::Uniform { low, high },
+            ("gaussian", ..) => return Err("gaussian noise has exactly `mean` and `std`".into()),
+            ("uniform", ..) => return Err("uniform noise has exactly `low` and `high`".into()),
+            (other, ..) => return Err(format!("unknown noise law '{other}' (gaussian, uniform)")),
+        };
+        Ok(Self {
+            site: r.site,
+            component: r.component,
+            law,
+            multiplicative: r.multiplicative,
+            start: r.start,
+            end: r.end,
+        })
+    }
 }
 
 impl NoiseSpec {
@@ -327,6 +371,26 @@ impl Noise {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn noise_in_a_results_file_reads_back() {
+        // A results file records each noise source flat (the law's fields beside the site's);
+        // it must read back as the same source, and a misspelt field must still be refused.
+        for text in [
+            "process:gauss:0.1,1@100..300",
+            "sensor.2:mul-uniform:-0.05,0.05",
+            "action:uniform:-0.05,0.05",
+        ] {
+            let spec: NoiseSpec = text.parse().unwrap();
+            let json = serde_json::to_string(&spec).unwrap();
+            let back: NoiseSpec = serde_json::from_str(&json).unwrap();
+            assert_eq!(back, spec, "{json}");
+        }
+        let typo = r#"{"site":"process","law":"gaussian","mean":0,"std":1,"strat":3}"#;
+        assert!(serde_json::from_str::<NoiseSpec>(typo).is_err());
+        let mixed = r#"{"site":"process","law":"gaussian","mean":0,"std":1,"low":3}"#;
+        assert!(serde_json::from_str::<NoiseSpec>(mixed).is_err());
+    }
 
     #[test]
     fn parses_the_papers_fig4_protocol() {
