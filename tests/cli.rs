@@ -631,6 +631,8 @@ fn bench_says_when_beta_is_past_the_plants_useful_range() {
     let notes: Vec<&str> = text.lines().filter(|l| l.starts_with("note: ")).collect();
     assert_eq!(notes.len(), 1, "{text}");
     assert!(notes[0].contains("past the useful range") && notes[0].contains("0.01, 0.03"));
+    // It names the rule that saves updates on this plant.
+    assert!(notes[0].contains("value:0.5"), "{}", notes[0]);
     // Within the useful range there is no note.
     let o = edhdp(&[
         "bench",

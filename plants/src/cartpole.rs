@@ -151,6 +151,9 @@ pub(crate) const LEARNING: crate::LearningDefaults = crate::LearningDefaults {
     rates: (0.05, 0.3),
     decrement: 0.01,
     betas: &[0.0, 0.01, 0.03, 0.1, 0.12, 0.15, 0.3],
+    // The critic's value at the held control moving by 30-70 %: 100/100 at 0.28 and 0.23
+    // updates per step, 97/100 at 0.19, on seeds 2000-2099.
+    other_rules: "value:0.3,0.5,0.7",
     figure_betas: &[0.0, 0.03, 0.1, 0.12],
     redraw: Some((3, 20)),
 };
@@ -160,7 +163,7 @@ const SHOWN: &[(usize, &str)] = &[(2, "θ (rad)"), (0, "x (m)")];
 const FRONTIER: &str = concat!(
     "paper:0,0.01,0.03,0.1,0.15,0.2,0.3,0.5 ",
     "periodic:2,3,4,5,6,8,10,13,16,20,25,32,40,50 ",
-    "relative:0.01,0.1,0.3,0.5,1 absolute:0.01,0.1,0.3,1,3 value:0.01,0.1,0.3,1,3"
+    "relative:0.01,0.1,0.3,0.5,1 absolute:0.01,0.1,0.3,1,3 value:0.01,0.1,0.3,0.5,0.7,1,3"
 );
 
 /// The registry row of the rapier cart-pole.

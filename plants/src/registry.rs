@@ -24,6 +24,11 @@ pub struct LearningDefaults {
     pub decrement: f64,
     /// The default β grid of `sweep`: the range where eq. 25 saves updates and still learns.
     pub betas: &'static [f64],
+    /// Cells of other trigger rules in the default grid of `sweep`, after eq. 25's `betas`:
+    /// `RULE:P,P,...` groups separated by spaces (`""` for none). Eq. 25's threshold grows with
+    /// `‖x‖`, so on a plant that can fail it holds the control while the plant falls; a rule
+    /// listed here is one that saves updates there at equal success.
+    pub other_rules: &'static str,
     /// The β values of `reproduce`'s response figure (Fig. 2) and of the cart-pole's Table
     /// II columns: time-driven first, then points of the useful range, each one of `betas`.
     pub figure_betas: &'static [f64],

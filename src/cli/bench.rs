@@ -153,22 +153,33 @@ fn past_useful_range(cell: &Cell) -> Option<String> {
     if per_trial >= 2.0 {
         return None;
     }
-    let grid = crate::protocol::Protocol::preset(c.protocol, &c.plant).betas;
-    let useful: Vec<String> = grid
+    let preset = crate::protocol::Protocol::preset(c.protocol, &c.plant);
+    let useful: Vec<String> = preset
+        .betas
         .iter()
         .filter(|b| **b > 0.0)
         .map(f64::to_string)
         .collect();
+    let others: Vec<String> = preset.other_rules.iter().map(ToString::to_string).collect();
+    let others = if others.is_empty() {
+        String::new()
+    } else {
+        format!(
+            "; fewer updates at equal success come from {}",
+            others.join(", ")
+        )
+    };
     Some(format!(
         "note: {} is past the useful range on {} ({} protocol): {:.2} events per trial, \
          essentially only trial starts, so the networks barely learn; the protocol's sweep grid \
-         spans where eq. 25 still learns and where it stops: paper:beta for beta = {} (edhdp \
+         spans where eq. 25 still learns and where it stops: paper:beta for beta = {}{} (edhdp \
          protocols)\n",
         c.agent.trigger,
         c.plant,
         c.protocol,
         per_trial,
-        useful.join(", ")
+        useful.join(", "),
+        others
     ))
 }
 

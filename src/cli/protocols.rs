@@ -3,7 +3,7 @@
 
 use crate::config::Config;
 use crate::error::Error;
-use crate::protocol::{Protocol, ALL};
+use crate::protocol::{Preset, Protocol, ALL};
 use std::fmt::Write as _;
 
 pub fn run() -> Result<(), Error> {
@@ -27,7 +27,7 @@ pub fn run() -> Result<(), Error> {
                 ""
             };
             let _ = writeln!(s, "  {name}{default}:");
-            for (key, value) in values(&c, &protocol.preset(name).betas) {
+            for (key, value) in values(&c, &protocol.preset(name)) {
                 let _ = writeln!(s, "    {key:<40} {value}");
             }
         }
@@ -40,11 +40,25 @@ pub fn run() -> Result<(), Error> {
 }
 
 /// Every value of a resolved configuration, as `edhdp protocols` prints it.
-fn values(c: &Config, betas: &[f64]) -> Vec<(&'static str, String)> {
+fn values(c: &Config, preset: &Preset) -> Vec<(&'static str, String)> {
     let a = &c.agent;
     let list = |v: &[f64]| v.iter().map(f64::to_string).collect::<Vec<_>>().join(",");
+    let rules = preset
+        .other_rules
+        .iter()
+        .map(ToString::to_string)
+        .collect::<Vec<_>>()
+        .join(" ");
     vec![
-        ("betas (sweep grid)", list(betas)),
+        ("betas (sweep grid)", list(&preset.betas)),
+        (
+            "other rules (sweep grid)",
+            if rules.is_empty() {
+                "none".into()
+            } else {
+                rules
+            },
+        ),
         (
             "critic_hidden, actor_hidden",
             format!("{}, {}", a.critic_hidden, a.actor_hidden),

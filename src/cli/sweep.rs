@@ -8,14 +8,15 @@ use crate::error::Error;
 use crate::output;
 use crate::results::{Cell, ResultsFile, Shard};
 use crate::sweep::CellSpec;
-use crate::trigger::TriggerSpec;
+use crate::trigger::{parse_groups, TriggerSpec};
 use clap::Args;
 use std::path::{Path, PathBuf};
 
 /// Arguments of `sweep`.
 #[derive(Debug, Args)]
 pub struct SweepArgs {
-    /// Plants, comma-separated, or `all` (linear, cartpole, pendulum).
+    /// Plants, comma-separated, or `all` (every primary plant: linear, cartpole, pendulum,
+    /// double-cartpole).
     #[arg(long, default_value = "all")]
     pub plant: String,
     /// β values of the paper's rule, comma-separated: shorthand for --triggers paper:B1,B2,…
@@ -114,14 +115,7 @@ pub fn results(args: SweepArgs) -> Result<(ResultsFile, String), Error> {
         let p = plant(name)?;
         let triggers = match &given {
             Some(t) => t.clone(),
-            None => args
-                .run
-                .protocol_for(name)
-                .preset(name)
-                .betas
-                .into_iter()
-                .map(TriggerSpec::paper)
-                .collect(),
+            None => args.run.protocol_for(name).preset(name).grid(),
         };
         for trigger in triggers {
             let (config, init) = args
@@ -158,25 +152,7 @@ pub fn results(args: SweepArgs) -> Result<(ResultsFile, String), Error> {
 
 /// The cells of `--triggers`: space-separated `RULE:P1,P2,…` groups.
 pub fn parse_triggers(s: &str) -> Result<Vec<TriggerSpec>, Error> {
-    let mut out = Vec::new();
-    for group in s.split_whitespace() {
-        let (rule, values) = group.split_once(':').ok_or_else(|| {
-            Error::usage(format!(
-                "--triggers: '{group}' is not RULE:P1,P2,… (e.g. periodic:2,4,8)"
-            ))
-        })?;
-        for v in values.split(',') {
-            let spec: TriggerSpec = format!("{rule}:{}", v.trim())
-                .parse()
-                .map_err(|e| Error::usage(format!("--triggers: {e}")))?;
-            if out.contains(&spec) {
-                return Err(Error::usage(format!(
-                    "--triggers: {spec} is given twice (a sweep runs each cell once)"
-                )));
-            }
-            out.push(spec);
-        }
-    }
+    let out = parse_groups(s).map_err(|e| Error::usage(format!("--triggers: {e}")))?;
     if out.is_empty() {
         return Err(Error::usage("--triggers: no rule given"));
     }

@@ -6,6 +6,7 @@
 
 use crate::agent::{AgentConfig, RateSchedule};
 use crate::config::Redraw;
+use crate::trigger::{parse_groups, TriggerSpec};
 use edhdp_plants::{Cost, LearningDefaults};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -86,6 +87,7 @@ impl Protocol {
             max_trials: 100,
             failure_cost: 0.0,
             betas: vec![0.0, 1e-4, 1e-3, 1e-2, 0.1],
+            other_rules: Vec::new(),
             cost: None,
             x0: None,
             trial_spread: None,
@@ -120,6 +122,9 @@ impl Protocol {
                 max_trials: 1000,
                 failure_cost: 1.0,
                 betas: s.betas.to_vec(),
+                other_rules: parse_groups(s.other_rules).unwrap_or_else(|e| {
+                    panic!("{plant}: the registry row's other_rules do not parse: {e}")
+                }),
                 redraw: s
                     .redraw
                     .map(|(failures, within)| Redraw { failures, within }),
@@ -178,6 +183,10 @@ impl Protocol {
                     "this suite: trials of 5000 steps (100 s) within 1000",
                 ),
                 ("betas", "this suite: the plant's useful range of eq. 25"),
+                (
+                    "other rules",
+                    "this suite: the value rule where it saves updates at equal success (cart-pole, pendulum), chosen over seeds 1000-1059 and checked over 2000-2099",
+                ),
             ],
             Protocol::SiWang => &[
                 (
@@ -275,6 +284,7 @@ fn si_wang() -> Preset {
         max_trials: 1000,
         failure_cost: 1.0,
         betas: vec![0.0],
+        other_rules: Vec::new(),
         cost: Some(zero),
         x0: Some(vec![0.0; 4]),
         trial_spread: Some(vec![0.0; 4]),
@@ -299,6 +309,9 @@ pub struct Preset {
     pub failure_cost: f64,
     /// The β values `sweep` runs when `--betas` is not given.
     pub betas: Vec<f64>,
+    /// Cells of other trigger rules that `sweep` runs after the β grid when neither
+    /// `--betas` nor `--triggers` is given (the plant's `other_rules`).
+    pub other_rules: Vec<TriggerSpec>,
     /// `Q`, `R` in place of the plant's, if the protocol sets them.
     pub cost: Option<Cost>,
     /// `x(0)` in place of the plant's.
@@ -309,6 +322,17 @@ pub struct Preset {
     pub plant_parameters: BTreeMap<String, f64>,
     /// Weight re-draws after quick failures.
     pub redraw: Option<Redraw>,
+}
+
+impl Preset {
+    /// The cells `sweep` runs by default: eq. 25 at every β of the grid, then the other rules.
+    pub fn grid(&self) -> Vec<TriggerSpec> {
+        self.betas
+            .iter()
+            .map(|b| TriggerSpec::paper(*b))
+            .chain(self.other_rules.iter().copied())
+            .collect()
+    }
 }
 
 /// The plant's learning defaults, from its registry row (`None`: the paper's protocol).
@@ -355,8 +379,34 @@ mod tests {
                     preset.betas[0], 0.0,
                     "{p} on {plant}: the grid starts time-driven"
                 );
+                // The registry's other rules parse (the preset panics otherwise) and repeat
+                // no cell of the β grid.
+                let grid = preset.grid();
+                for (i, t) in grid.iter().enumerate() {
+                    assert!(!grid[..i].contains(t), "{p} on {plant}: {t} twice");
+                }
             }
         }
+    }
+
+    #[test]
+    fn the_default_sweep_runs_eq_25_then_the_plants_other_rules() {
+        // Eq. 25's threshold grows with ‖x‖: on a cart-pole that is falling it holds the
+        // control, so the default grid adds the value rule there; the linear plant (the
+        // paper's protocol) and the double-pole cart (which barely learns) run eq. 25 alone.
+        let grid = Protocol::Physics.preset("cartpole").grid();
+        assert_eq!(grid[0], TriggerSpec::paper(0.0));
+        let others: Vec<String> = grid
+            .iter()
+            .filter(|t| t.beta().is_none())
+            .map(ToString::to_string)
+            .collect();
+        assert_eq!(others, ["value:0.3", "value:0.5", "value:0.7"]);
+        for plant in ["linear", "double-cartpole"] {
+            let p = Protocol::default_for(plant).preset(plant);
+            assert!(p.other_rules.is_empty(), "{plant}");
+        }
+        assert!(Protocol::SiWang.preset("cartpole").other_rules.is_empty());
     }
 
     #[test]

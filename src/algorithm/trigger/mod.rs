@@ -214,6 +214,36 @@ impl FromStr for TriggerSpec {
     }
 }
 
+/// Trigger cells written as space-separated `RULE:P1,P2,…` groups (`--triggers`, a plant's
+/// frontier and its other sweep rules), in order; `""` is none. The error names the group or
+/// the cell at fault.
+///
+/// ```
+/// use edhdp::trigger::{parse_groups, TriggerSpec};
+///
+/// let cells = parse_groups("paper:0,0.1 value:0.5").unwrap();
+/// assert_eq!(cells, vec![TriggerSpec::paper(0.0), TriggerSpec::paper(0.1), "value:0.5".parse().unwrap()]);
+/// assert!(parse_groups("value:0.5 value:0.5").is_err()); // a cell twice
+/// ```
+pub fn parse_groups(s: &str) -> Result<Vec<TriggerSpec>, String> {
+    let mut out = Vec::new();
+    for group in s.split_whitespace() {
+        let (rule, values) = group
+            .split_once(':')
+            .ok_or_else(|| format!("'{group}' is not RULE:P1,P2,… (e.g. periodic:2,4,8)"))?;
+        for v in values.split(',') {
+            let spec: TriggerSpec = format!("{rule}:{}", v.trim()).parse()?;
+            if out.contains(&spec) {
+                return Err(format!(
+                    "{spec} is given twice (a sweep runs each cell once)"
+                ));
+            }
+            out.push(spec);
+        }
+    }
+    Ok(out)
+}
+
 impl Serialize for TriggerSpec {
     fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
         s.collect_str(self)
