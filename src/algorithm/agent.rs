@@ -538,11 +538,11 @@ impl Agent {
                 self.critic.hidden(&self.xn, &self.un, &mut self.phi_c);
             }
             let v_trained = self.critic.value_of(&self.phi_c);
-            self.train_actor(v_trained, l_a);
+            self.train_actor_any(v_trained, l_a);
         } else {
             // Actor first: eq. 17 uses ω_c(k) from before the critic update, so the actor
             // cycles all train against the critic as it was at the start of the step.
-            self.train_actor(v, l_a);
+            self.train_actor_any(v, l_a);
             self.train_critic(v, v_prev, r_prev, l_c);
             self.guard_critic();
         }
@@ -571,6 +571,106 @@ impl Agent {
                 &mut self.gram,
             );
             self.trigger.set_lipschitz(0.5 * sigma);
+        }
+    }
+
+    /// The actor's cycles: [`Agent::train_actor_single`] for one control, the general
+    /// [`Agent::train_actor`] otherwise (the same bits for one control).
+    #[inline]
+    fn train_actor_any(&mut self, v: f64, l_a: f64) {
+        #[cfg(test)]
+        let general = tests::GENERAL_ACTOR.with(std::cell::Cell::get);
+        #[cfg(not(test))]
+        let general = false;
+        if self.u.len() == 1 && !general {
+            self.train_actor_single(v, l_a);
+        } else {
+            self.train_actor(v, l_a);
+        }
+    }
+
+    /// [`Agent::train_actor`] for a single control (`n = 1`, every plant of the suite): the
+    /// same operations in the same order, so the same bits, with the one-element gradient
+    /// and control held in scalars instead of slices (a dot product of one element is its
+    /// product: `Sum` starts from −0). Most of a physics-protocol step is these cycles.
+    fn train_actor_single(&mut self, v: f64, l_a: f64) {
+        let m = self.m;
+        let learn = self.config.learn_input_weights;
+        let bipolar = self.config.bipolar_output;
+        let inv_u = self.inv_scale[m];
+        let cols = self.critic.input.cols();
+        let bias = cols > m + 1;
+        // ∂V̂/∂u = Σ_l ω_c[l] ½(1 − φ_c[l]²) τ_c[l, m], summed from 0 (value_gradient_u).
+        let gradient = |critic: &Critic, phi: &[f64]| {
+            let rows = critic.input.as_slice().chunks_exact(cols);
+            let mut g = 0.0;
+            for ((h, row), w) in phi.iter().zip(rows).zip(&critic.output) {
+                let w = w * 0.5 * (1.0 - h * h);
+                g += w * row[m];
+            }
+            g
+        };
+        let mut v_a = v;
+        let mut g = gradient(&self.critic, &self.phi_c) * inv_u;
+        let mut slope = 0.0;
+        if bipolar {
+            slope = 0.5 * (1.0 - self.u[0] * self.u[0]);
+            g *= slope;
+        }
+        if self.config.actor_cycles > 1 {
+            self.critic.state_part(&self.xn, &mut self.critic_base);
+        }
+        for cycle in 0..self.config.actor_cycles {
+            if cycle > 0 {
+                if learn {
+                    self.actor.hidden(&self.xn, &mut self.phi_a);
+                }
+                // u = ω_aᵀ φ_a from 0 (control_of), through the bipolar output.
+                let mut u = 0.0;
+                for (w, h) in self.actor.output.as_slice().iter().zip(&self.phi_a) {
+                    u += w * h;
+                }
+                if bipolar {
+                    u = bipolar_sigmoid(u);
+                    slope = 0.5 * (1.0 - u * u);
+                }
+                u *= inv_u;
+                // φ_c at [x; u] from the state's share (hidden_from).
+                let rows = self.critic.input.as_slice().chunks_exact(cols);
+                for ((h, row), b) in self.phi_scratch.iter_mut().zip(rows).zip(&self.critic_base) {
+                    let mut s = b + row[m] * u;
+                    if bias {
+                        s += row[m + 1];
+                    }
+                    *h = bipolar_sigmoid(s);
+                }
+                v_a = self.critic.value_of(&self.phi_scratch);
+                g = gradient(&self.critic, &self.phi_scratch) * inv_u;
+                if bipolar {
+                    g *= slope;
+                }
+            }
+            if 0.5 * v_a * v_a < self.config.actor_tolerance {
+                break;
+            }
+            let omega = self.actor.output.as_mut_slice();
+            if learn {
+                // τ_a ← τ_a − l_a V ((ω_a ∂V/∂u) ⊙ ½(1 − φ_a²)) xᵀ, with this cycle's ω_a.
+                for ((b, w), &h) in self.back.iter_mut().zip(omega.iter()).zip(&self.phi_a) {
+                    *b = l_a * v_a * (w * g) * 0.5 * (1.0 - h * h);
+                }
+                let rows = self.actor.input.as_mut_slice().chunks_exact_mut(m);
+                for (row, &b) in rows.zip(&self.back) {
+                    for (t, xj) in row.iter_mut().zip(&self.xn) {
+                        *t -= b * xj;
+                    }
+                }
+            }
+            // ω_a ← ω_a − l_a φ_a (ω_cᵀ C) V   (eq. 17)
+            for (w, &h) in omega.iter_mut().zip(&self.phi_a) {
+                let s = l_a * h * v_a;
+                *w -= s * g;
+            }
         }
     }
 
@@ -944,5 +1044,76 @@ fn act(actor: &Actor, bipolar: bool, phi_a: &[f64], u: &mut [f64]) {
 fn output_slope(u: &[f64], slope: &mut [f64]) {
     for (d, v) in slope.iter_mut().zip(u) {
         *d = 0.5 * (1.0 - v * v);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::networks::Dims;
+    use rand::rngs::Xoshiro256PlusPlus;
+    use rand::SeedableRng;
+
+    thread_local! {
+        /// Makes this thread's agents train the actor by the general path (for one control
+        /// too), so that the single-control path can be compared with it.
+        pub(super) static GENERAL_ACTOR: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+    }
+
+    #[test]
+    fn single_control_actor_matches_the_general_one() {
+        // The single-control actor training is a rewrite of the general one for n = 1 with
+        // the same operations in the same order: over every combination of the options that
+        // reach it, 40 time-driven steps of seeded states give the same weights and controls
+        // to the bit.
+        let mut rng = Xoshiro256PlusPlus::seed_from_u64(7);
+        let cost = Cost::diagonal(&[0.25, 0.1, 25.0, 1.0], &[0.001]);
+        for case in 0..32u32 {
+            let bit = |i: u32| case & (1 << i) != 0;
+            let config = AgentConfig {
+                critic_hidden: 7,
+                actor_hidden: 5,
+                critic_bias: bit(0),
+                learn_input_weights: bit(1),
+                bipolar_output: bit(2),
+                critic_first: bit(3),
+                critic_cycles: if bit(4) { 50 } else { 1 },
+                actor_cycles: if bit(4) { 100 } else { 1 },
+                critic_tolerance: 0.05,
+                actor_tolerance: 0.005,
+                input_scale: Some(vec![2.4, 2.0, 0.21, 2.0, 10.0]),
+                l_c: 0.05,
+                l_a: 0.3,
+                alpha: 0.95,
+                ..AgentConfig::default()
+            };
+            let dims = Dims {
+                m: 4,
+                n: 1,
+                critic_hidden: 7,
+                actor_hidden: 5,
+                critic_bias: config.critic_bias,
+            };
+            let w = Weights::random(&mut rng, dims, 0.6);
+            let mut single = Agent::new(&config, &cost, &w, 4, 1).unwrap();
+            let mut general = single.clone();
+            for k in 0..40 {
+                let x: Vec<f64> = (0..4).map(|_| rng.random_range(-0.3..0.3)).collect();
+                single.step(&x);
+                GENERAL_ACTOR.with(|g| g.set(true));
+                general.step(&x);
+                GENERAL_ACTOR.with(|g| g.set(false));
+                let bits = |a: &Agent| {
+                    let w = a.weights();
+                    let mut v: Vec<u64> = a.control().iter().map(|u| u.to_bits()).collect();
+                    for m in [&w.critic_input, &w.actor_input, &w.actor_output] {
+                        v.extend(m.iter().flatten().map(|x| x.to_bits()));
+                    }
+                    v.extend(w.critic_output.iter().map(|x| x.to_bits()));
+                    v
+                };
+                assert_eq!(bits(&single), bits(&general), "case {case:05b}, step {k}");
+            }
+        }
     }
 }
