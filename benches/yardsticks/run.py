@@ -48,9 +48,15 @@ def edhdp(seed, steps, out, trace=None):
     return cell["runs"][0], cell["timing"]["ns_per_step"]
 
 
+# edhdp's expm1 is the pure-Rust libm crate's (fdlibm's, no fused multiply-add), which glibc's
+# plain expm1 matches bit for bit; on a CPU with FMA glibc takes its FMA variant instead, whose
+# last bits differ. The C loop runs with glibc told to take the plain code paths.
+PLAIN_LIBM = {**os.environ, "GLIBC_TUNABLES": "glibc.cpu.hwcaps=-AVX2,-FMA"}
+
+
 def yardstick(cmd):
     """Runs dhdp.c or dhdp_numpy.py; returns its `name value...` lines as a dict of lists."""
-    return {l.split()[0]: l.split()[1:] for l in sh(cmd).splitlines() if l.strip()}
+    return {l.split()[0]: l.split()[1:] for l in sh(cmd, env=PLAIN_LIBM).splitlines() if l.strip()}
 
 
 def write_weights(w, path):

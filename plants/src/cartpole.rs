@@ -74,7 +74,7 @@ impl CartPoleParams {
     #[inline]
     pub fn force(&self, u: f64) -> f64 {
         if self.saturate {
-            self.force_limit * (u / self.force_limit).tanh()
+            self.force_limit * libm::tanh(u / self.force_limit)
         } else {
             u
         }
@@ -119,7 +119,7 @@ impl CartPoleParams {
     /// `ẍ = [f + m_p l (θ̇² sinθ - θ̈ cosθ) - μ_c sgn ẋ] / (m_c + m_p)`.
     #[inline]
     pub fn acceleration(&self, theta: f64, theta_dot: f64, x_dot: f64, f: f64) -> (f64, f64) {
-        let (s, c) = theta.sin_cos();
+        let (s, c) = (libm::sin(theta), libm::cos(theta));
         let total = self.cart_mass + self.pole_mass;
         let l = self.pole_half_length;
         let friction = self.cart_friction * sgn(x_dot);
@@ -152,7 +152,7 @@ pub(crate) const LEARNING: crate::LearningDefaults = crate::LearningDefaults {
     decrement: 0.01,
     betas: &[0.0, 0.01, 0.03, 0.1, 0.12, 0.15, 0.3],
     // The critic's value at the held control moving by 30-70 %: 100/100 at 0.28 and 0.23
-    // updates per step, 97/100 at 0.19, on seeds 2000-2099.
+    // updates per step, 98/100 at 0.19, on seeds 2000-2099.
     other_rules: "value:0.3,0.5,0.7",
     figure_betas: &[0.0, 0.03, 0.1, 0.12],
     redraw: Some((3, 20)),

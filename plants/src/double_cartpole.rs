@@ -67,7 +67,7 @@ impl DoubleCartPoleParams {
     /// The force on the cart for a control `u`: `F_max tanh(u / F_max)`.
     #[inline]
     pub fn force(&self, u: f64) -> f64 {
-        self.force_limit * (u / self.force_limit).tanh()
+        self.force_limit * libm::tanh(u / self.force_limit)
     }
 
     /// The accelerations `(ẍ, θ̈₁, θ̈₂)` of Wieland's equations (θ = 0 upright, positive when a
@@ -97,7 +97,7 @@ impl DoubleCartPoleParams {
         let mut trig = [(0.0, 0.0); 2];
         for i in 0..2 {
             let (m, l) = poles[i];
-            let (s, c) = theta[i].sin_cos();
+            let (s, c) = (libm::sin(theta[i]), libm::cos(theta[i]));
             trig[i] = (s, c);
             friction[i] = self.pole_friction * theta_dot[i] / (m * l);
             force += m * l * theta_dot[i] * theta_dot[i] * s + 0.75 * m * c * (friction[i] - g * s);

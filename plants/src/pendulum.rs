@@ -46,7 +46,7 @@ impl PendulumParams {
     /// The torque at the pivot for a control `u`: `τ_max tanh(u / τ_max)`.
     #[inline]
     pub fn torque(&self, u: f64) -> f64 {
-        self.torque_limit * (u / self.torque_limit).tanh()
+        self.torque_limit * libm::tanh(u / self.torque_limit)
     }
 
     /// The angular acceleration `θ̈ = (m g l sinθ - b θ̇ + τ) / (4 m l²/3)`, θ = 0 upright and
@@ -54,7 +54,7 @@ impl PendulumParams {
     #[inline]
     pub fn acceleration(&self, theta: f64, theta_dot: f64, torque: f64) -> f64 {
         let l = self.half_length;
-        (self.mass * self.gravity * l * theta.sin() - self.friction * theta_dot + torque)
+        (self.mass * self.gravity * l * libm::sin(theta) - self.friction * theta_dot + torque)
             / (4.0 / 3.0 * self.mass * l * l)
     }
 
@@ -100,7 +100,7 @@ const LEARNING: crate::LearningDefaults = crate::LearningDefaults {
     rates: (0.15, 0.15),
     decrement: 0.05,
     betas: &[0.0, 1e-3, 3e-3, 7e-3, 1e-2, 3e-2],
-    // 98/100 at 0.17 and 99/100 at 0.10 updates per step on seeds 2000-2099.
+    // 99/100 at 0.17 and 100/100 at 0.10 updates per step on seeds 2000-2099.
     other_rules: "value:0.3,1",
     figure_betas: &[0.0, 3e-3, 7e-3, 1e-2],
     // It learns within a few trials; nothing to re-draw.

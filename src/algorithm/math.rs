@@ -179,7 +179,7 @@ pub fn spectral_norm_in(tau: &[f64], cols: usize, col_scale: &[f64], gram: &mut 
 /// (`docs/performance.md`).
 #[inline]
 pub fn bipolar_sigmoid(s: f64) -> f64 {
-    let m = (-s.abs()).exp_m1();
+    let m = libm::expm1(-s.abs());
     (-m / (2.0 + m)).copysign(s)
 }
 

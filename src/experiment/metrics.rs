@@ -91,7 +91,7 @@ impl Summary {
             return Some(s);
         }
         let big = values.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-        let k = big.log2().ceil() as i32;
+        let k = libm::log2(big).ceil() as i32;
         let scaled: Vec<f64> = values.iter().map(|v| ldexp(*v, -k)).collect();
         let t = Self::plain(&scaled, seed);
         let back = |x: f64| ldexp(x, k);

@@ -1,8 +1,9 @@
 //! Seeded noise on the process, the sensor or the actuator, in a window of steps (`docs/algorithm.md`, noise).
 
 use rand::rngs::Xoshiro256PlusPlus;
+use rand::RngExt;
 use rand::SeedableRng;
-use rand_distr::{Distribution as _, Normal, Uniform};
+use rand_distr::{Distribution as _, Uniform};
 use serde::{Deserialize, Serialize};
 use std::fmt;
 use std::str::FromStr;
@@ -288,7 +289,11 @@ impl FromStr for NoiseSpec {
 /// A sampler ready to draw.
 #[derive(Clone, Debug)]
 enum Sampler {
-    Gaussian(Normal<f64>),
+    /// `mean + std · z`, `z` standard normal by Marsaglia's polar method.
+    Gaussian {
+        mean: f64,
+        std: f64,
+    },
     Uniform(Uniform<f64>),
     Constant(f64),
 }
@@ -296,10 +301,10 @@ enum Sampler {
 impl Sampler {
     fn new(law: &Law) -> Self {
         match *law {
-            Law::Gaussian { mean, std } => match Normal::new(mean, std) {
-                Ok(n) if std > 0.0 => Sampler::Gaussian(n),
-                _ => Sampler::Constant(mean),
-            },
+            Law::Gaussian { mean, std } if std > 0.0 && std.is_finite() => {
+                Sampler::Gaussian { mean, std }
+            }
+            Law::Gaussian { mean, .. } => Sampler::Constant(mean),
             Law::Uniform { low, high } => match Uniform::new_inclusive(low, high) {
                 Ok(u) if high > low => Sampler::Uniform(u),
                 _ => Sampler::Constant(low),
@@ -310,9 +315,26 @@ impl Sampler {
     #[inline]
     fn sample(&self, rng: &mut Xoshiro256PlusPlus) -> f64 {
         match self {
-            Sampler::Gaussian(n) => n.sample(rng),
+            Sampler::Gaussian { mean, std } => mean + std * standard_normal(rng),
             Sampler::Uniform(u) => u.sample(rng),
             Sampler::Constant(c) => *c,
+        }
+    }
+}
+
+/// A standard normal draw by Marsaglia's polar method (the first of each accepted pair): two
+/// uniforms in (−1, 1) until `0 < s = v₁² + v₂² < 1`, then `v₁ √(−2 ln s / s)`. Only `ln` and
+/// `√` of the portable `libm` (sqrt is exact everywhere), so a seed gives the same noise on
+/// every machine; `rand_distr`'s ziggurat calls the platform's `exp` and `ln`, whose last bits
+/// differ between libm builds (glibc picks an FMA variant on CPUs that have it).
+#[inline]
+fn standard_normal(rng: &mut Xoshiro256PlusPlus) -> f64 {
+    loop {
+        let v1 = 2.0 * rng.random::<f64>() - 1.0;
+        let v2 = 2.0 * rng.random::<f64>() - 1.0;
+        let s = v1 * v1 + v2 * v2;
+        if s > 0.0 && s < 1.0 {
+            return v1 * (-2.0 * libm::log(s) / s).sqrt();
         }
     }
 }
@@ -390,6 +412,23 @@ mod tests {
         assert!(serde_json::from_str::<NoiseSpec>(typo).is_err());
         let mixed = r#"{"site":"process","law":"gaussian","mean":0,"std":1,"low":3}"#;
         assert!(serde_json::from_str::<NoiseSpec>(mixed).is_err());
+    }
+
+    #[test]
+    fn polar_normal_has_the_moments_of_a_standard_normal() {
+        // 200,000 seeded draws: mean 0 ± 0.01, variance 1 ± 0.01, fourth moment 3 ± 0.05
+        // (about 4 standard errors each), and about 4.55 % beyond two standard deviations.
+        let mut rng = Xoshiro256PlusPlus::seed_from_u64(11);
+        let n = 200_000;
+        let z: Vec<f64> = (0..n).map(|_| standard_normal(&mut rng)).collect();
+        let mean = z.iter().sum::<f64>() / n as f64;
+        let var = z.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / n as f64;
+        let m4 = z.iter().map(|v| (v - mean).powi(4)).sum::<f64>() / n as f64;
+        let beyond = z.iter().filter(|v| v.abs() > 2.0).count() as f64 / n as f64;
+        assert!(mean.abs() < 0.01, "mean {mean}");
+        assert!((var - 1.0).abs() < 0.01, "variance {var}");
+        assert!((m4 - 3.0).abs() < 0.05, "fourth moment {m4}");
+        assert!((beyond - 0.0455).abs() < 0.002, "beyond 2σ {beyond}");
     }
 
     #[test]
