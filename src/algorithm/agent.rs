@@ -1,7 +1,7 @@
 //! The event-driven dHDP agent: one step of `docs/algorithm.md` (paper eqs. 2, 7, 14, 17, 18, 25, 26).
 
 use crate::math::{
-    bipolar_sigmoid, dist_sq, dot, norm_sq, quad_form, spectral_norm_in, symmetric_eigen_range,
+    bipolar_sigmoid, dist_sq, dot, norm_sq, quad_form, spectral_norm_in, symmetric_eigen_range, Mat,
 };
 use crate::networks::{Actor, Critic, Weights};
 use crate::trigger::{actor_lipschitz, Rule, Setup, Situation, TriggerSpec, Verdict};
@@ -659,12 +659,7 @@ impl Agent {
                 for ((b, w), &h) in self.back.iter_mut().zip(omega.iter()).zip(&self.phi_a) {
                     *b = l_a * v_a * (w * g) * 0.5 * (1.0 - h * h);
                 }
-                let rows = self.actor.input.as_mut_slice().chunks_exact_mut(m);
-                for (row, &b) in rows.zip(&self.back) {
-                    for (t, xj) in row.iter_mut().zip(&self.xn) {
-                        *t -= b * xj;
-                    }
-                }
+                descend_actor_input(&mut self.actor.input, &self.back, &self.xn);
             }
             // ω_a ← ω_a − l_a φ_a (ω_cᵀ C) V   (eq. 17)
             for (w, &h) in omega.iter_mut().zip(&self.phi_a) {
@@ -729,12 +724,7 @@ impl Agent {
                 for ((b, row), &h) in self.back.iter_mut().zip(rows).zip(&self.phi_a) {
                     *b = l_a * v_a * dot(row, &self.grad) * 0.5 * (1.0 - h * h);
                 }
-                let rows = self.actor.input.as_mut_slice().chunks_exact_mut(m);
-                for (row, &b) in rows.zip(&self.back) {
-                    for (t, xj) in row.iter_mut().zip(&self.xn) {
-                        *t -= b * xj;
-                    }
-                }
+                descend_actor_input(&mut self.actor.input, &self.back, &self.xn);
             }
             // ω_a ← ω_a - l_a φ_a (ω_cᵀ C) V   (eq. 17)
             let rows = self.actor.output.as_mut_slice().chunks_exact_mut(n);
@@ -975,6 +965,17 @@ impl Agent {
         let mut h = vec![0.0; self.critic.hidden_units()];
         self.critic.hidden(&xn, &un, &mut h);
         dot(&self.critic.output, &h)
+    }
+}
+
+/// `τ_a ← τ_a − b xᵀ`: row `l` of the actor's input weights descends by `back[l] · x`.
+#[inline]
+fn descend_actor_input(tau_a: &mut Mat, back: &[f64], x: &[f64]) {
+    let rows = tau_a.as_mut_slice().chunks_exact_mut(x.len());
+    for (row, &b) in rows.zip(back) {
+        for (t, xj) in row.iter_mut().zip(x) {
+            *t -= b * xj;
+        }
     }
 }
 
