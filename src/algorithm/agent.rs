@@ -1,7 +1,8 @@
 //! The event-driven dHDP agent: one step of `docs/algorithm.md` (paper eqs. 2, 7, 14, 17, 18, 25, 26).
 
 use crate::math::{
-    bipolar_sigmoid, dist_sq, dot, norm_sq, quad_form, spectral_norm_in, symmetric_eigen_range, Mat,
+    bipolar_sigmoid, copy_short, dist_sq, dot, norm_sq, quad_form, spectral_norm_in,
+    symmetric_eigen_range, Mat,
 };
 use crate::networks::{Actor, Critic, Weights};
 use crate::trigger::{actor_lipschitz, Rule, Setup, Situation, TriggerSpec, Verdict};
@@ -441,7 +442,7 @@ impl Agent {
         };
         if verdict.event {
             self.counters.events += 1;
-            self.x_event.copy_from_slice(x);
+            copy_short(&mut self.x_event, x);
             // u(k) = ω_a(k)ᵀ φ_a(x(k)), with the weights before this step's update; the
             // networks see [x; u] divided by the input scale.
             let (inv_x, inv_u) = self.inv_scale.split_at(self.m);
@@ -475,11 +476,12 @@ impl Agent {
             }
             // Critic first, V(k-1) is recomputed at the next step with the critic as it is then.
             self.v_prev = (!self.config.critic_first).then_some(v);
+            copy_short(&mut self.u_prev, &self.u);
         } else {
+            // u(k) = u(k-1) is held, and u_prev is already u(k-1).
             self.v_prev = None;
         }
-        self.x_prev.copy_from_slice(x);
-        self.u_prev.copy_from_slice(&self.u);
+        copy_short(&mut self.x_prev, x);
         self.k += 1;
         self.total += 1;
         info
@@ -825,6 +827,12 @@ impl Agent {
     pub fn command(&self, out: &mut [f64]) {
         out.copy_from_slice(&self.u);
         self.actuate(out);
+    }
+
+    /// Whether [`Agent::actuate`] leaves every action as it is (no bang-bang actuator): the
+    /// plant can then take the agent's control directly.
+    pub fn actuates_as_is(&self) -> bool {
+        self.config.bang_bang <= 0.0
     }
 
     /// Maps an action `u` to the plant's input in place, as [`Agent::command`] maps the

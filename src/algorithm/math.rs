@@ -183,6 +183,26 @@ pub fn bipolar_sigmoid(s: f64) -> f64 {
     (-m / (2.0 + m)).copysign(s)
 }
 
+/// `dst ← src` for the short vectors of a step (states, controls): element by element up to
+/// 8 elements, where `copy_from_slice` calls `memcpy`, which costs more than the copy.
+#[inline(always)]
+pub fn copy_short(dst: &mut [f64], src: &[f64]) {
+    assert_eq!(dst.len(), src.len(), "copy_short: lengths differ");
+    match dst.len() {
+        1 => dst[0] = src[0],
+        2 => {
+            dst[0] = src[0];
+            dst[1] = src[1];
+        }
+        3..=8 => {
+            for (d, s) in dst.iter_mut().zip(src) {
+                *d = *s;
+            }
+        }
+        _ => dst.copy_from_slice(src),
+    }
+}
+
 /// Dot product.
 #[inline]
 pub fn dot(a: &[f64], b: &[f64]) -> f64 {

@@ -3,7 +3,7 @@
 
 use crate::agent::{Agent, AgentError, StepInfo};
 use crate::config::Config;
-use crate::math::norm;
+use crate::math::{copy_short, norm};
 use crate::metrics::{Divergence, RunMetrics};
 use crate::networks::{Dims, Weights};
 use crate::noise::{Noise, Site};
@@ -132,11 +132,13 @@ pub struct Episode<'c> {
     resets: Xoshiro256PlusPlus,
     /// The configuration's trial spread, if it overrides the plant's seeded starts.
     spread: Option<Vec<f64>>,
+    /// `x(k)`, the plant's state at the start of the step.
+    x_now: Vec<f64>,
+    /// `x(k)` as the controller sees it, when sensor noise perturbs it.
     x_seen: Vec<f64>,
     u_applied: Vec<f64>,
     x_next: Vec<f64>,
     x_start: Vec<f64>,
-    last_good: Vec<f64>,
 }
 
 impl<'c> Episode<'c> {
@@ -163,11 +165,11 @@ impl<'c> Episode<'c> {
             noise: Noise::new(&config.noise, stream_seed(seed, Stream::Noise)),
             resets: Xoshiro256PlusPlus::seed_from_u64(stream_seed(seed, Stream::Resets)),
             spread: config.trial_spread.clone(),
+            x_now: vec![0.0; m],
             x_seen: vec![0.0; m],
             u_applied: vec![0.0; n],
             x_next: vec![0.0; m],
             x_start: config.x0.clone(),
-            last_good: config.x0.clone(),
         })
     }
 
@@ -186,11 +188,11 @@ impl<'c> Episode<'c> {
             mut noise,
             mut resets,
             spread,
+            mut x_now,
             mut x_seen,
             mut u_applied,
             mut x_next,
             mut x_start,
-            mut last_good,
         } = self;
         plant.reset(&config.x0).map_err(RunError::Plant)?;
         let (sensor, action, actuator, process) = (
@@ -199,10 +201,16 @@ impl<'c> Episode<'c> {
             noise.has(Site::Actuator),
             noise.has(Site::Process),
         );
+        // Without action or actuator noise and with an actuator that passes the control as it
+        // is, the plant takes the agent's control directly.
+        let direct = !action && !actuator && agent.actuates_as_is();
         let limit = config.divergence_limit;
         let mut cost = 0.0;
         let mut max_state_norm = norm(&config.x0);
         let mut divergence = None;
+        // Whether the run diverged after the plant moved to a bad `x(k+1)`: its last good
+        // state is then `x(k)`, otherwise the plant's state.
+        let mut diverged_moving = false;
         // Plant steps over all trials; the index of noise windows and of the observer.
         let mut k = 0;
         let mut trials = 0;
@@ -227,14 +235,17 @@ impl<'c> Episode<'c> {
                 plant.reset(&x_start).map_err(RunError::Plant)?;
                 agent.new_trial();
             }
-            last_good.copy_from_slice(&x_start);
             for t in 0..config.steps {
-                x_seen.copy_from_slice(plant.state());
-                if sensor {
+                copy_short(&mut x_now, plant.state());
+                let x_seen: &[f64] = if sensor {
+                    copy_short(&mut x_seen, &x_now);
                     noise.apply(Site::Sensor, k, &mut x_seen);
-                }
-                let info = agent.step(&x_seen);
-                observer.observe(k, &x_seen, &agent, &info);
+                    &x_seen
+                } else {
+                    &x_now
+                };
+                let info = agent.step(x_seen);
+                observer.observe(k, x_seen, &agent, &info);
                 // Step k counts from here: the agent acted on x(k), even if the run stops
                 // before the plant moves (so events <= steps, always).
                 last_trial_steps = t + 1;
@@ -243,7 +254,7 @@ impl<'c> Episode<'c> {
                     k += 1;
                     break 'trials;
                 }
-                let r = agent.cost(plant.state(), agent.control());
+                let r = agent.cost(&x_now, agent.control());
                 // Both r(k) and the running sum J must stay finite.
                 if !(cost + r).is_finite() {
                     divergence = Some(Divergence {
@@ -255,15 +266,19 @@ impl<'c> Episode<'c> {
                 }
                 cost += r;
 
-                u_applied.copy_from_slice(agent.control());
-                if action {
-                    noise.apply(Site::Action, k, &mut u_applied);
+                if direct {
+                    plant.step(agent.control());
+                } else {
+                    copy_short(&mut u_applied, agent.control());
+                    if action {
+                        noise.apply(Site::Action, k, &mut u_applied);
+                    }
+                    agent.actuate(&mut u_applied);
+                    if actuator {
+                        noise.apply(Site::Actuator, k, &mut u_applied);
+                    }
+                    plant.step(&u_applied);
                 }
-                agent.actuate(&mut u_applied);
-                if actuator {
-                    noise.apply(Site::Actuator, k, &mut u_applied);
-                }
-                plant.step(&u_applied);
                 k += 1;
                 if process {
                     x_next.copy_from_slice(plant.state());
@@ -274,6 +289,7 @@ impl<'c> Episode<'c> {
                             step: k - 1,
                             cause: "state is not finite".into(),
                         });
+                        diverged_moving = true;
                         break 'trials;
                     }
                 }
@@ -293,10 +309,10 @@ impl<'c> Episode<'c> {
                     Ok(size) => size,
                     Err(d) => {
                         divergence = Some(d);
+                        diverged_moving = true;
                         break 'trials;
                     }
                 };
-                last_good.copy_from_slice(plant.state());
                 max_state_norm = max_state_norm.max(size);
                 if plant.failed() {
                     // The failed state ends the trial; the agent learns that its last step led
@@ -328,6 +344,11 @@ impl<'c> Episode<'c> {
             break;
         }
 
+        let last_good = if diverged_moving {
+            x_now
+        } else {
+            plant.state().to_vec()
+        };
         let counters = agent.counters();
         let metrics = RunMetrics {
             steps: k,
@@ -398,21 +419,24 @@ fn check_weights(
     None
 }
 
-/// The plant's new state `x(k+1)` must be finite and within `limit`; returns its norm.
+/// The plant's new state `x(k+1)` must be finite and within `limit`; returns its norm. One pass
+/// over `x`: [`norm`] is not finite when a component is not, and the cause is told apart only
+/// on the way out.
 #[inline]
 fn check_state(x: &[f64], k: usize, limit: f64) -> Result<f64, Divergence> {
-    if x.iter().any(|v| !v.is_finite()) {
-        return Err(Divergence {
-            step: k,
-            cause: "state is not finite".into(),
-        });
-    }
     let size = norm(x);
-    if size > limit {
-        return Err(Divergence {
-            step: k,
-            cause: format!("state norm {size:.3e} exceeds the limit {limit:e}"),
-        });
+    if size.is_finite() && size <= limit {
+        return Ok(size);
     }
-    Ok(size)
+    Err(state_divergence(x, size, k, limit))
+}
+
+#[cold]
+fn state_divergence(x: &[f64], size: f64, k: usize, limit: f64) -> Divergence {
+    let cause = if x.iter().any(|v| !v.is_finite()) {
+        "state is not finite".into()
+    } else {
+        format!("state norm {size:.3e} exceeds the limit {limit:e}")
+    };
+    Divergence { step: k, cause }
 }
