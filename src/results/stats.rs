@@ -42,9 +42,25 @@ pub fn bootstrap_mean_ci(values: &[f64], seed: u64) -> (f64, f64) {
         return (m, m);
     }
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
-    let mut means: Vec<f64> = (0..BOOTSTRAP_RESAMPLES)
-        .map(|_| (0..n).map(|_| values[rng.random_range(0..n)]).sum::<f64>() / n as f64)
-        .collect();
+    // Resample r is the r-th run of n draws, summed in draw order from −0 (as `Sum` does).
+    // LANES resamples are drawn, then summed side by side: the same sums in the same order,
+    // without one long chain of dependent additions.
+    const LANES: usize = 4;
+    let mut draws = vec![0usize; LANES * n];
+    let mut means = Vec::with_capacity(BOOTSTRAP_RESAMPLES);
+    while means.len() < BOOTSTRAP_RESAMPLES {
+        let lanes = LANES.min(BOOTSTRAP_RESAMPLES - means.len());
+        for d in draws[..lanes * n].iter_mut() {
+            *d = rng.random_range(0..n);
+        }
+        let mut sums = [-0.0f64; LANES];
+        for i in 0..n {
+            for (lane, sum) in sums[..lanes].iter_mut().enumerate() {
+                *sum += values[draws[lane * n + i]];
+            }
+        }
+        means.extend(sums[..lanes].iter().map(|s| s / n as f64));
+    }
     means.sort_by(f64::total_cmp);
     let at = |q: f64| {
         let i = (q * (BOOTSTRAP_RESAMPLES - 1) as f64).round() as usize;
@@ -112,6 +128,40 @@ mod tests {
         let (lo, hi) = bootstrap_mean_ci(&v, 9);
         assert!(lo < mean && mean < hi);
         assert_eq!((lo, hi), bootstrap_mean_ci(&v, 9));
+    }
+
+    #[test]
+    fn bootstrap_sums_in_lanes_give_the_one_chain_bits() {
+        // Summing LANES resamples side by side must not change a bit of the interval: each
+        // resample is still its own draws summed in order from −0. Signed zeros, ties and a
+        // huge value (whose sums round) included; n not a multiple of anything.
+        let one_chain = |values: &[f64], seed: u64| {
+            let n = values.len();
+            let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
+            let mut means: Vec<f64> = (0..BOOTSTRAP_RESAMPLES)
+                .map(|_| (0..n).map(|_| values[rng.random_range(0..n)]).sum::<f64>() / n as f64)
+                .collect();
+            means.sort_by(f64::total_cmp);
+            let at = |q: f64| means[(q * (BOOTSTRAP_RESAMPLES - 1) as f64).round() as usize];
+            (at(0.025).to_bits(), at(0.975).to_bits())
+        };
+        let mut rng = Xoshiro256PlusPlus::seed_from_u64(1);
+        for n in [2, 3, 7, 41, 1000] {
+            let values: Vec<f64> = (0..n)
+                .map(|i| match i % 5 {
+                    0 => -0.0,
+                    1 => 0.0,
+                    2 => 1e300,
+                    _ => rng.random_range(-1.0..1.0),
+                })
+                .collect();
+            let (lo, hi) = bootstrap_mean_ci(&values, 11);
+            assert_eq!(
+                (lo.to_bits(), hi.to_bits()),
+                one_chain(&values, 11),
+                "n = {n}"
+            );
+        }
     }
 
     #[test]
