@@ -135,7 +135,7 @@ pub struct Episode<'c> {
     /// `x(k)`, the plant's state at the start of the step.
     x_now: Vec<f64>,
     /// `x(k)` as the controller sees it, when sensor noise perturbs it.
-    x_seen: Vec<f64>,
+    x_sensed: Vec<f64>,
     u_applied: Vec<f64>,
     x_next: Vec<f64>,
     x_start: Vec<f64>,
@@ -166,7 +166,7 @@ impl<'c> Episode<'c> {
             resets: Xoshiro256PlusPlus::seed_from_u64(stream_seed(seed, Stream::Resets)),
             spread: config.trial_spread.clone(),
             x_now: vec![0.0; m],
-            x_seen: vec![0.0; m],
+            x_sensed: vec![0.0; m],
             u_applied: vec![0.0; n],
             x_next: vec![0.0; m],
             x_start: config.x0.clone(),
@@ -189,7 +189,7 @@ impl<'c> Episode<'c> {
             mut resets,
             spread,
             mut x_now,
-            mut x_seen,
+            mut x_sensed,
             mut u_applied,
             mut x_next,
             mut x_start,
@@ -238,9 +238,9 @@ impl<'c> Episode<'c> {
             for t in 0..config.steps {
                 copy_short(&mut x_now, plant.state());
                 let x_seen: &[f64] = if sensor {
-                    copy_short(&mut x_seen, &x_now);
-                    noise.apply(Site::Sensor, k, &mut x_seen);
-                    &x_seen
+                    copy_short(&mut x_sensed, &x_now);
+                    noise.apply(Site::Sensor, k, &mut x_sensed);
+                    &x_sensed
                 } else {
                     &x_now
                 };
