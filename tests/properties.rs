@@ -168,5 +168,5 @@ fn counter_example_to_monotone_events() {
     };
     let (low, high) = (count(0.001), count(0.003));
     println!("pendulum seed 1: {low} events at beta 0.001, {high} at beta 0.003");
-    assert_eq!((low, high), (1704, 3404));
+    assert_eq!((low, high), (797, 2112));
 }

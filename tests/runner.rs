@@ -316,3 +316,43 @@ fn a_diverged_run_reports_the_last_state_within_the_limit() {
         assert!(o.metrics.final_state_norm <= 2.0);
     }
 }
+
+/// Records, at each step, the state seen and whether it was an event.
+struct Events(Vec<(Vec<f64>, bool)>);
+
+impl edhdp::runner::Observer for Events {
+    fn observe(
+        &mut self,
+        _: usize,
+        x: &[f64],
+        _: &edhdp::agent::Agent,
+        info: &edhdp::agent::StepInfo,
+    ) {
+        self.0.push((x.to_vec(), info.event));
+    }
+}
+
+#[test]
+fn a_dead_band_keeps_eq_25_from_firing_on_moves_below_it() {
+    // The paper's plant converges to the origin, and eq. 25's threshold shrinks with ‖x‖², so
+    // as it settles eq. 25 keeps firing on moves of any size. With a dead band ε every event
+    // after the first step has moved by more than ε since the last one; without it, some
+    // events move by less.
+    let (mut plant, mut c) = config(1e-4, 2000);
+    let smallest_move = |c: &Config, plant: &mut dyn Plant| {
+        let mut seen = Events(Vec::new());
+        run(c, plant, 1, None, &mut seen).unwrap();
+        let mut last = seen.0[0].0.clone();
+        let mut smallest = f64::INFINITY;
+        for (x, event) in &seen.0[1..] {
+            if *event {
+                smallest = smallest.min(edhdp::math::dist_sq(x, &last).sqrt());
+                last = x.clone();
+            }
+        }
+        smallest
+    };
+    assert!(smallest_move(&c, plant.as_mut()) < 1e-3);
+    c.agent.dead_band = 1e-3;
+    assert!(smallest_move(&c, plant.as_mut()) > 1e-3);
+}

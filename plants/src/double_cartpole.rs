@@ -161,6 +161,7 @@ const LEARNING: crate::LearningDefaults = crate::LearningDefaults {
     rates: crate::cartpole::LEARNING.rates,
     decrement: crate::cartpole::LEARNING.decrement,
     betas: crate::cartpole::LEARNING.betas,
+    dead_band: crate::cartpole::LEARNING.dead_band,
     // No rule saves updates on a plant that barely learns time-driven.
     other_rules: "",
     figure_betas: crate::cartpole::LEARNING.figure_betas,

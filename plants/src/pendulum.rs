@@ -100,6 +100,8 @@ const LEARNING: crate::LearningDefaults = crate::LearningDefaults {
     rates: (0.15, 0.15),
     decrement: 0.05,
     betas: &[0.0, 1e-3, 3e-3, 7e-3, 1e-2, 3e-2],
+    // 3 mrad, 3 mrad/s, as on the cart-pole.
+    dead_band: 3e-3,
     // 99/100 at 0.17 and 100/100 at 0.10 updates per step on seeds 2000-2099.
     other_rules: "value:0.3,1",
     figure_betas: &[0.0, 3e-3, 7e-3, 1e-2],

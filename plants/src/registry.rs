@@ -24,6 +24,10 @@ pub struct LearningDefaults {
     pub decrement: f64,
     /// The default β grid of `sweep`: the range where eq. 25 saves updates and still learns.
     pub betas: &'static [f64],
+    /// The state trigger rules' dead band ε in the plant's units: eq. 25 (and `relative`,
+    /// `absolute`) fire only when also `‖e(k)‖ > ε`. Eq. 25's threshold shrinks with `‖x‖²`,
+    /// so without a floor a converging state keeps firing far below any sensor's resolution.
+    pub dead_band: f64,
     /// Cells of other trigger rules in the default grid of `sweep`, after eq. 25's `betas`:
     /// `RULE:P,P,...` groups separated by spaces (`""` for none). Eq. 25's threshold grows with
     /// `‖x‖`, so on a plant that can fail it holds the control while the plant falls; a rule

@@ -117,6 +117,14 @@ pub struct AgentConfig {
     /// the cost still see `u`. Default 0 (the plant receives `u`).
     #[serde(default, skip_serializing_if = "is_zero")]
     pub bang_bang: f64,
+    /// The dead band ε ≥ 0 of the state rules, in the plant's units: at a parameter > 0,
+    /// `paper` (eq. 25), `relative` and `absolute` fire only when also `‖e(k)‖ > ε`, so eq. 25
+    /// becomes `‖e(k)‖² > max(T(k), ε²)`: a relative threshold with an absolute floor, the
+    /// mixed condition of event-triggered control (Heemels, Johansson & Tabuada 2012). Eq. 25's
+    /// `T(k)` shrinks with `‖x(k)‖²`, so without a floor a state that converges keeps firing at
+    /// scales no sensor resolves (`docs/algorithm.md`). Default 0: eq. 25 as the paper states it.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub dead_band: f64,
 }
 
 fn is_zero(v: &f64) -> bool {
@@ -146,6 +154,7 @@ impl Default for AgentConfig {
             bipolar_output: false,
             critic_first: false,
             bang_bang: 0.0,
+            dead_band: 0.0,
         }
     }
 }
@@ -169,6 +178,7 @@ impl AgentConfig {
         nonneg("actor_tolerance", self.actor_tolerance)?;
         nonneg("critic_rescale", self.critic_rescale)?;
         nonneg("bang_bang", self.bang_bang)?;
+        nonneg("dead_band", self.dead_band)?;
         if let Some(s) = &self.input_scale {
             if s.iter().any(|v| !v.is_finite() || *v <= 0.0) {
                 return Err(format!(
@@ -366,6 +376,7 @@ impl Agent {
             lambda_min_q: lq,
             lambda_max_r: lr,
             lipschitz_a: lipschitz,
+            dead_band: config.dead_band,
         });
         let actor_norm_sq = norm_sq(actor.output.as_slice());
         Ok(Self {

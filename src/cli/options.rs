@@ -112,6 +112,9 @@ pub struct RunArgs {
     /// A bang-bang actuator: the plant receives +B if u >= 0, else -B; 0 is off. [default: the protocol's]
     #[arg(long, allow_negative_numbers = true)]
     pub bang_bang: Option<f64>,
+    /// The state rules' dead band ε (plant units): eq. 25, relative and absolute fire only when also ‖e(k)‖ > ε; 0 is none, eq. 25 as the paper states it. [default: the protocol's]
+    #[arg(long, allow_negative_numbers = true)]
+    pub dead_band: Option<f64>,
     /// Physical parameters of the plant, NAME=VALUE comma-separated (`edhdp plants` lists them), e.g. saturate=0. [default: the protocol's]
     #[arg(long, allow_hyphen_values = true)]
     pub plant_param: Option<String>,
@@ -161,6 +164,7 @@ impl RunArgs {
         set(&mut c.agent.bipolar_output, self.bipolar_output);
         set(&mut c.agent.critic_first, self.critic_first);
         set(&mut c.agent.bang_bang, self.bang_bang);
+        set(&mut c.agent.dead_band, self.dead_band);
         if let Some(s) = &self.plant_param {
             for (name, value) in parse_assignments("--plant-param", s)? {
                 c.plant_parameters.insert(name, value);
@@ -279,6 +283,7 @@ const FLAGS: &[(&str, &str)] = &[
     ("x0", "--x0"),
     ("input_scale", "--input-scale"),
     ("bang_bang", "--bang-bang"),
+    ("dead_band", "--dead-band"),
     ("plant_parameters", "--plant-param"),
     ("trial_spread", "--trial-spread"),
     ("redraw.failures", "--redraw"),

@@ -81,6 +81,14 @@ fn values(c: &Config, preset: &Preset) -> Vec<(&'static str, String)> {
                 "off".into()
             },
         ),
+        (
+            "dead_band",
+            if a.dead_band > 0.0 {
+                a.dead_band.to_string()
+            } else {
+                "none".into()
+            },
+        ),
         ("l_c, l_a", format!("{}, {}", a.l_c, a.l_a)),
         (
             "rate decrement / every / floor",

@@ -116,6 +116,7 @@ impl Protocol {
                         every: 50,
                         floor: 0.005,
                     },
+                    dead_band: s.dead_band,
                     ..si_wang_dhdp()
                 },
                 steps: 5000,
@@ -183,6 +184,10 @@ impl Protocol {
                     "this suite: trials of 5000 steps (100 s) within 1000",
                 ),
                 ("betas", "this suite: the plant's useful range of eq. 25"),
+                (
+                    "dead_band",
+                    "this suite: eq. 25 with an absolute floor of 3e-3 (3 mm, 3 mrad; mixed triggering, Heemels et al. 2012), chosen over seeds 1000-1059 and checked over 2000-2099: without it a converging state keeps firing far below any sensor's resolution",
+                ),
                 (
                     "other rules",
                     "this suite: the value rule where it saves updates at equal success (cart-pole, pendulum), chosen over seeds 1000-1059 and checked over 2000-2099",

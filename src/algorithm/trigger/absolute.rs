@@ -6,15 +6,21 @@ use super::{nonnegative, Rule, RuleRow, Situation, Verdict};
 pub const ROW: RuleRow = RuleRow {
     name: "absolute",
     parameter: "ε",
-    doc: "‖e(k)‖ > ε (in the plant's units); ε = 0 is time-driven",
+    doc: "‖e(k)‖ > ε (in the plant's units), and > the dead band; ε = 0 is time-driven",
     check: nonnegative,
-    build: |epsilon, _| Box::new(Absolute { epsilon }),
+    build: |epsilon, setup| {
+        Box::new(Absolute {
+            epsilon,
+            floor: setup.dead_band * setup.dead_band,
+        })
+    },
 };
 
-/// Step `k > 0` is an event iff `ε = 0` or `‖e(k)‖ > ε` (compared as `‖e(k)‖² > ε²`).
+/// Step `k > 0` is an event iff `ε = 0` or `‖e(k)‖ > max(ε, dead band)` (compared as squares).
 #[derive(Clone, Debug)]
 pub struct Absolute {
     epsilon: f64,
+    floor: f64,
 }
 
 impl Rule for Absolute {
@@ -23,7 +29,7 @@ impl Rule for Absolute {
         if self.epsilon == 0.0 {
             return Verdict::ALWAYS;
         }
-        let threshold = self.epsilon * self.epsilon;
+        let threshold = (self.epsilon * self.epsilon).max(self.floor);
         Verdict {
             event: s.error_sq > threshold,
             threshold,

@@ -51,6 +51,9 @@ pub struct Setup {
     pub lambda_max_r: f64,
     /// `L_a`, the actor's Lipschitz constant in the plant's units.
     pub lipschitz_a: f64,
+    /// The state rules' dead band ε ([`crate::agent::AgentConfig::dead_band`]): at a parameter
+    /// `> 0` they fire only when also `‖e(k)‖ > ε`. 0 is none.
+    pub dead_band: f64,
 }
 
 /// What a rule sees at step `k > 0` of a trial.
@@ -271,6 +274,50 @@ fn nonnegative(v: f64) -> Result<(), String> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_dead_band_gates_the_state_rules_only() {
+        // A move of 9e-4 that ends near the origin: far above the relative thresholds there,
+        // below a dead band of 1e-2. The state rules (paper, relative, absolute) then hold; at
+        // a parameter of 0 they stay time-driven, and periodic and value ignore the band.
+        let setup = |dead_band| Setup {
+            lambda_min_q: 1.0,
+            lambda_max_r: 0.1,
+            lipschitz_a: 0.3,
+            dead_band,
+        };
+        let (x, x_event) = ([1e-4, 0.0], [1e-3, 0.0]);
+        let at = Situation {
+            k: 3,
+            x: &x,
+            x_event: &x_event,
+            error_sq: crate::math::dist_sq(&x_event, &x),
+            actor_norm_sq: 0.5,
+            values: (1.0, 0.0),
+        };
+        for rule in ["paper:0.1", "relative:0.1", "absolute:1e-4"] {
+            let spec: TriggerSpec = rule.parse().unwrap();
+            assert!(
+                spec.build(&setup(0.0)).test(&at).event,
+                "{rule} without a band"
+            );
+            let gated = spec.build(&setup(1e-2)).test(&at);
+            assert!(
+                !gated.event && gated.threshold == 1e-2 * 1e-2,
+                "{rule} with a band"
+            );
+        }
+        for rule in [
+            "paper:0",
+            "relative:0",
+            "absolute:0",
+            "periodic:3",
+            "value:0.5",
+        ] {
+            let spec: TriggerSpec = rule.parse().unwrap();
+            assert!(spec.build(&setup(1e-2)).test(&at).event, "{rule}");
+        }
+    }
 
     #[test]
     fn every_rule_parses_and_prints_back() {

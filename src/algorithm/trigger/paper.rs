@@ -7,14 +7,15 @@ use crate::math::norm_sq;
 pub const ROW: RuleRow = RuleRow {
     name: "paper",
     parameter: "β",
-    doc: "eq. 25: ‖e(k)‖² > β λ_min(Q) ‖x(k)‖² / (2 λ_max(R) ‖ω_a‖² L_a²); β = 0 is time-driven",
+    doc: "eq. 25: ‖e(k)‖² > β λ_min(Q) ‖x(k)‖² / (2 λ_max(R) ‖ω_a‖² L_a²), and > ε² with a dead band ε; β = 0 is time-driven",
     check: nonnegative,
     build: |beta, setup| Box::new(Paper::new(beta, setup)),
 };
 
 /// Step `k > 0` is an event iff `β = 0` (time-driven dHDP) or `‖e(k)‖² > T(k)` with
 /// `e(k) = x(δ) − x(k)` (eq. 3) and the threshold of eq. 25,
-/// `T(k) = β λ_min(Q) / (2 λ_max(R) ‖ω_a(k)‖_F² L_a²) · ‖x(k)‖²`.
+/// `T(k) = β λ_min(Q) / (2 λ_max(R) ‖ω_a(k)‖_F² L_a²) · ‖x(k)‖²`; with a dead band `ε > 0`,
+/// iff `‖e(k)‖² > max(T(k), ε²)`.
 #[derive(Clone, Debug)]
 pub struct Paper {
     /// `β ≥ 0`, the scale of the threshold; `0` is time-driven.
@@ -23,6 +24,8 @@ pub struct Paper {
     lambda_max_r: f64,
     /// `β λ_min(Q) / (2 λ_max(R) L_a²)`: the part of eq. 25 that changes only with `τ_a`.
     gain: f64,
+    /// `ε²` of the dead band (0: none).
+    floor: f64,
 }
 
 impl Paper {
@@ -33,6 +36,7 @@ impl Paper {
             lambda_min_q: setup.lambda_min_q,
             lambda_max_r: setup.lambda_max_r,
             gain: 0.0,
+            floor: setup.dead_band * setup.dead_band,
         };
         t.set_lipschitz(setup.lipschitz_a);
         t
@@ -64,7 +68,7 @@ impl Rule for Paper {
         if self.beta == 0.0 {
             return Verdict::ALWAYS;
         }
-        let threshold = self.threshold(s.actor_norm_sq, s.x);
+        let threshold = self.threshold(s.actor_norm_sq, s.x).max(self.floor);
         Verdict {
             event: s.error_sq > threshold,
             threshold,
@@ -106,6 +110,7 @@ mod tests {
             lambda_min_q: 1.0,
             lambda_max_r: 0.1,
             lipschitz_a: la,
+            dead_band: 0.0,
         }
     }
 
@@ -163,6 +168,7 @@ mod tests {
                 lambda_min_q: lq,
                 lambda_max_r: lr,
                 lipschitz_a: la,
+                dead_band: 0.0,
             },
         );
         assert!((t.threshold(wa2, &x) - direct).abs() < 1e-14 * direct);

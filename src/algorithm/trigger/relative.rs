@@ -8,15 +8,22 @@ use crate::math::norm_sq;
 pub const ROW: RuleRow = RuleRow {
     name: "relative",
     parameter: "σ",
-    doc: "‖e(k)‖² > σ² ‖x(k)‖²; no network or cost enters it; σ = 0 is time-driven",
+    doc: "‖e(k)‖² > σ² ‖x(k)‖², and > ε² with a dead band ε; no network or cost enters it; σ = 0 is time-driven",
     check: nonnegative,
-    build: |sigma, _| Box::new(Relative { sigma }),
+    build: |sigma, setup| {
+        Box::new(Relative {
+            sigma,
+            floor: setup.dead_band * setup.dead_band,
+        })
+    },
 };
 
-/// Step `k > 0` is an event iff `σ = 0` or `‖e(k)‖² > σ² ‖x(k)‖²`.
+/// Step `k > 0` is an event iff `σ = 0` or `‖e(k)‖² > max(σ² ‖x(k)‖², ε²)` (`ε` the dead band,
+/// 0 without one).
 #[derive(Clone, Debug)]
 pub struct Relative {
     sigma: f64,
+    floor: f64,
 }
 
 impl Rule for Relative {
@@ -25,7 +32,7 @@ impl Rule for Relative {
         if self.sigma == 0.0 {
             return Verdict::ALWAYS;
         }
-        let threshold = self.sigma * self.sigma * norm_sq(s.x);
+        let threshold = (self.sigma * self.sigma * norm_sq(s.x)).max(self.floor);
         Verdict {
             event: s.error_sq > threshold,
             threshold,
