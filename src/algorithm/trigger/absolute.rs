@@ -11,7 +11,7 @@ pub const ROW: RuleRow = RuleRow {
     build: |epsilon, setup| {
         Box::new(Absolute {
             epsilon,
-            floor: setup.dead_band * setup.dead_band,
+            floor: setup.floor(),
         })
     },
 };

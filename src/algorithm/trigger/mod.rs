@@ -56,6 +56,13 @@ pub struct Setup {
     pub dead_band: f64,
 }
 
+impl Setup {
+    /// `ε²`, the floor under a state rule's squared threshold (0 without a dead band).
+    pub fn floor(&self) -> f64 {
+        self.dead_band * self.dead_band
+    }
+}
+
 /// What a rule sees at step `k > 0` of a trial.
 #[derive(Clone, Copy, Debug)]
 pub struct Situation<'a> {

@@ -36,7 +36,7 @@ impl Paper {
             lambda_min_q: setup.lambda_min_q,
             lambda_max_r: setup.lambda_max_r,
             gain: 0.0,
-            floor: setup.dead_band * setup.dead_band,
+            floor: setup.floor(),
         };
         t.set_lipschitz(setup.lipschitz_a);
         t

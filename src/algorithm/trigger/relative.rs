@@ -13,7 +13,7 @@ pub const ROW: RuleRow = RuleRow {
     build: |sigma, setup| {
         Box::new(Relative {
             sigma,
-            floor: setup.dead_band * setup.dead_band,
+            floor: setup.floor(),
         })
     },
 };
