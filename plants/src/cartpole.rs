@@ -153,9 +153,10 @@ pub(crate) const LEARNING: crate::LearningDefaults = crate::LearningDefaults {
     betas: &[0.0, 0.01, 0.03, 0.1, 0.12, 0.15, 0.3],
     // 3 mm, 3 mrad, 3 mm/s, 3 mrad/s: a cheap encoder's resolution.
     dead_band: 3e-3,
-    // The critic's value at the held control moving by 30-70 %: 100/100 at 0.28 and 0.23
+    // The dead band alone (absolute at `dead_band`), the control for eq. 25 with its band;
+    // then the critic's value at the held control moving by 30-70 %: 100/100 at 0.28 and 0.23
     // updates per step, 98/100 at 0.19, on seeds 2000-2099.
-    other_rules: "value:0.3,0.5,0.7",
+    other_rules: "absolute:0.003 value:0.3,0.5,0.7",
     figure_betas: &[0.0, 0.03, 0.1, 0.12],
     redraw: Some((3, 20)),
 };

@@ -102,8 +102,9 @@ const LEARNING: crate::LearningDefaults = crate::LearningDefaults {
     betas: &[0.0, 1e-3, 3e-3, 7e-3, 1e-2, 3e-2],
     // 3 mrad, 3 mrad/s, as on the cart-pole.
     dead_band: 3e-3,
-    // 99/100 at 0.17 and 100/100 at 0.10 updates per step on seeds 2000-2099.
-    other_rules: "value:0.3,1",
+    // The dead band alone (absolute at `dead_band`), then the value rule: 99/100 at 0.17 and
+    // 100/100 at 0.10 updates per step on seeds 2000-2099.
+    other_rules: "absolute:0.003 value:0.3,1",
     figure_betas: &[0.0, 3e-3, 7e-3, 1e-2],
     // It learns within a few trials; nothing to re-draw.
     redraw: None,

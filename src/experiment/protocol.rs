@@ -190,7 +190,7 @@ impl Protocol {
                 ),
                 (
                     "other rules",
-                    "this suite: the value rule where it saves updates at equal success (cart-pole, pendulum), chosen over seeds 1000-1059 and checked over 2000-2099",
+                    "this suite: the dead band alone (absolute:0.003), the control for eq. 25 with its band; the value rule where it saves updates at equal success (cart-pole, pendulum), chosen over seeds 1000-1059 and checked over 2000-2099",
                 ),
             ],
             Protocol::SiWang => &[
@@ -397,8 +397,9 @@ mod tests {
     #[test]
     fn the_default_sweep_runs_eq_25_then_the_plants_other_rules() {
         // Eq. 25's threshold grows with ‖x‖: on a cart-pole that is falling it holds the
-        // control, so the default grid adds the value rule there; the linear plant (the
-        // paper's protocol) and the double-pole cart (which barely learns) run eq. 25 alone.
+        // control, so the default grid adds the value rule there, after the dead band alone
+        // (absolute at the band) as the control for eq. 25 with its band; the linear plant
+        // (the paper's protocol) and the double-pole cart (which barely learns) run eq. 25 alone.
         let grid = Protocol::Physics.preset("cartpole").grid();
         assert_eq!(grid[0], TriggerSpec::paper(0.0));
         let others: Vec<String> = grid
@@ -406,7 +407,10 @@ mod tests {
             .filter(|t| t.beta().is_none())
             .map(ToString::to_string)
             .collect();
-        assert_eq!(others, ["value:0.3", "value:0.5", "value:0.7"]);
+        assert_eq!(
+            others,
+            ["absolute:0.003", "value:0.3", "value:0.5", "value:0.7"]
+        );
         for plant in ["linear", "double-cartpole"] {
             let p = Protocol::default_for(plant).preset(plant);
             assert!(p.other_rules.is_empty(), "{plant}");
