@@ -280,43 +280,6 @@ fn action_noise_reaches_the_plant_through_the_bang_bang_sign() {
     assert_ne!(plain.final_state, noisy.final_state);
 }
 
-/// Records the state each step acted on.
-struct States(Vec<Vec<f64>>);
-
-impl edhdp::runner::Observer for States {
-    fn observe(
-        &mut self,
-        _: usize,
-        x: &[f64],
-        _: &edhdp::agent::Agent,
-        _: &edhdp::agent::StepInfo,
-    ) {
-        self.0.push(x.to_vec());
-    }
-}
-
-#[test]
-fn a_diverged_run_reports_the_last_state_within_the_limit() {
-    // With a divergence limit of 2 the paper's plant leaves the ball within a few steps,
-    // seed 0 by its state (x(k+1) beyond the limit: the last good state is x(k), the one
-    // step k acted on), seed 2 by its weights (checked before the plant moves: the plant's
-    // state is x(k) itself). Either way the run reports x(k), never the state past the limit.
-    let (mut plant, mut c) = config(0.0, 2000);
-    c.divergence_limit = 2.0;
-    for (seed, cause) in [(0, "state norm"), (2, "weight norm")] {
-        let mut seen = States(Vec::new());
-        let o = run(&c, plant.as_mut(), seed, None, &mut seen).unwrap();
-        let d = o.metrics.divergence.clone().expect("the run diverges");
-        assert!(d.cause.starts_with(cause), "seed {seed}: {}", d.cause);
-        assert_eq!(o.final_state, seen.0[d.step], "seed {seed}");
-        assert_eq!(
-            o.metrics.final_state_norm,
-            edhdp::math::norm(&o.final_state)
-        );
-        assert!(o.metrics.final_state_norm <= 2.0);
-    }
-}
-
 /// Records, at each step, the state seen and whether it was an event.
 struct Events(Vec<(Vec<f64>, bool)>);
 
@@ -329,6 +292,28 @@ impl edhdp::runner::Observer for Events {
         info: &edhdp::agent::StepInfo,
     ) {
         self.0.push((x.to_vec(), info.event));
+    }
+}
+
+#[test]
+fn a_diverged_run_reports_the_last_state_within_the_limit() {
+    // With a divergence limit of 2 the paper's plant leaves the ball within a few steps,
+    // seed 0 by its state (x(k+1) beyond the limit: the last good state is x(k), the one
+    // step k acted on), seed 2 by its weights (checked before the plant moves: the plant's
+    // state is x(k) itself). Either way the run reports x(k), never the state past the limit.
+    let (mut plant, mut c) = config(0.0, 2000);
+    c.divergence_limit = 2.0;
+    for (seed, cause) in [(0, "state norm"), (2, "weight norm")] {
+        let mut seen = Events(Vec::new());
+        let o = run(&c, plant.as_mut(), seed, None, &mut seen).unwrap();
+        let d = o.metrics.divergence.clone().expect("the run diverges");
+        assert!(d.cause.starts_with(cause), "seed {seed}: {}", d.cause);
+        assert_eq!(o.final_state, seen.0[d.step].0, "seed {seed}");
+        assert_eq!(
+            o.metrics.final_state_norm,
+            edhdp::math::norm(&o.final_state)
+        );
+        assert!(o.metrics.final_state_norm <= 2.0);
     }
 }
 
