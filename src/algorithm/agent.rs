@@ -850,11 +850,12 @@ impl Agent {
     /// agent's own (`±B` by sign with a bang-bang actuator, else unchanged): for an action
     /// that noise has perturbed on its way to the actuator.
     pub fn actuate(&self, u: &mut [f64]) {
+        if self.actuates_as_is() {
+            return;
+        }
         let b = self.config.bang_bang;
-        if b > 0.0 {
-            for o in u.iter_mut() {
-                *o = if *o >= 0.0 { b } else { -b };
-            }
+        for o in u.iter_mut() {
+            *o = if *o >= 0.0 { b } else { -b };
         }
     }
 
