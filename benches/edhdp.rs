@@ -377,9 +377,39 @@ fn statistics(c: &mut Criterion) {
     g.finish();
 }
 
+/// `φ` over a hidden layer of N units (seeded arguments in ±8, the range of the networks' inputs):
+/// one `bipolar_sigmoid` per unit against `bipolar_sigmoid_in_place` over the layer (same bits).
+fn sigmoid(c: &mut Criterion) {
+    let mut g = c.benchmark_group("sigmoid");
+    for n in [6usize, 12, 128, 512] {
+        let mut rng = Xoshiro256PlusPlus::seed_from_u64(n as u64);
+        let s: Vec<f64> = (0..n).map(|_| rng.random_range(-8.0..8.0)).collect();
+        let mut v = s.clone();
+        g.throughput(Throughput::Elements(n as u64));
+        g.bench_function(BenchmarkId::new("scalar", n), |b| {
+            b.iter(|| {
+                v.copy_from_slice(black_box(&s));
+                for x in v.iter_mut() {
+                    *x = edhdp::math::bipolar_sigmoid(*x);
+                }
+                black_box(&v);
+            })
+        });
+        g.bench_function(BenchmarkId::new("lanes", n), |b| {
+            b.iter(|| {
+                v.copy_from_slice(black_box(&s));
+                edhdp::math::bipolar_sigmoid_in_place(&mut v);
+                black_box(&v);
+            })
+        });
+    }
+    g.finish();
+}
+
 criterion_group!(
     benches,
     plant_step,
+    sigmoid,
     agent_step,
     trigger_rules,
     overhead,

@@ -6,11 +6,16 @@
  * same order, so that the result is bit-identical; see README.md.
  *
  *   cc -std=c99 -O2 -ffp-contract=off -o dhdp dhdp.c -lm
+ *   cc -std=c99 -O3 -mavx2 -ffp-contract=off -DVECTOR_PHI -DNH=128 -o dhdp128 dhdp.c -lm
  *   ./dhdp WEIGHTS K [TRACE.csv]
  *
- * WEIGHTS: 42 numbers separated by white space, the run's initial weights in the layout of a
- * results file's `initial_weights`: tau_c (6 rows of 3), omega_c (6), tau_a (6 rows of 2),
- * omega_a (6 rows of 1). run.py writes it from an edhdp results file.
+ * NH (default 6): the hidden units of both networks. VECTOR_PHI: phi over a whole layer
+ * without branches (the C of src/algorithm/sigmoid.rs, the same bits), in a loop the compiler
+ * vectorises; without it, one call of libm's expm1 per unit.
+ *
+ * WEIGHTS: 7 NH numbers separated by white space (42 for NH = 6), the run's initial weights in
+ * the layout of a results file's `initial_weights`: tau_c (NH rows of 3), omega_c (NH), tau_a
+ * (NH rows of 2), omega_a (NH rows of 1). run.py writes it from an edhdp results file.
  * TRACE: a per-step CSV like `edhdp bench --trace` (k, x1, x2, u, V, |omega_c|, |omega_a|);
  * writing it slows the loop, so its timing means nothing.
  *
@@ -18,21 +23,29 @@
  * and ns_per_step, timed with clock_gettime around the step loop only. */
 #define _POSIX_C_SOURCE 199309L
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 #include <time.h>
 
 #define M 2   /* state dimension */
 #define N 1   /* control dimension */
-#define NHC 6 /* critic hidden units */
-#define NHA 6 /* actor hidden units */
+#ifndef NH
+#define NH 6
+#endif
+#define NHC NH /* critic hidden units */
+#define NHA NH /* actor hidden units */
 
 static const double A[M][M] = {{0.9996, 0.0099}, {-0.0887, 0.99}};
 static const double B[M] = {0.0, 0.1};
 static const double Q[M * M] = {1.0, 0.0, 0.0, 1.0};
 static const double R[N * N] = {0.1};
 static const double X0[M] = {-1.0, 1.0};
-static const double L_C = 0.1, L_A = 0.1, ALPHA = 1.0;
+#ifndef RATE
+#define RATE 0.1 /* l_c = l_a, the paper's; wide networks need less (run.py --rate) */
+#endif
+static const double L_C = RATE, L_A = RATE, ALPHA = 1.0;
 static const double LIMIT = 1e6; /* divergence_limit */
 static const double TINY = 1e-75;
 
@@ -75,11 +88,126 @@ static double norm(const double *a, int n) {
     return big * sqrt(s);
 }
 
+static const double LN2_HI = 6.93147180369123816490e-01, LN2_LO = 1.90821492927058770002e-10,
+                    INVLN2 = 1.44269504088896338700e+00, Q1 = -3.33333333333331316428e-02,
+                    Q2 = 1.58730158725481460165e-03, Q3 = -7.93650757867487942473e-05,
+                    Q4 = 4.00821782732936239552e-06, Q5 = -2.01099218183624371326e-07;
+
+static double from_bits(uint64_t b) {
+    double d;
+    memcpy(&d, &b, 8);
+    return d;
+}
+
+/* fdlibm's expm1 for x <= 0 (FreeBSD's s_expm1.c as the libm crate has it, which edhdp calls):
+ * glibc's own expm1 differs from it in the last bit for a few arguments. */
+static double fdlibm_expm1(double x) {
+    uint64_t ui;
+    memcpy(&ui, &x, 8);
+    uint32_t hx = (uint32_t)(ui >> 32) & 0x7fffffff;
+    double hi, lo, c, t;
+    int k;
+    if (hx >= 0x4043687A) { /* |x| >= 56 ln 2 */
+        if (isnan(x)) return x;
+        return -1.0; /* x < 0 here */
+    }
+    if (hx > 0x3fd62e42) { /* |x| > 0.5 ln 2 */
+        if (hx < 0x3FF0A2B2) { /* and |x| < 1.5 ln 2 */
+            hi = x + LN2_HI;
+            lo = -LN2_LO;
+            k = -1;
+        } else {
+            k = (int)(INVLN2 * x + -0.5);
+            t = (double)k;
+            hi = x - t * LN2_HI;
+            lo = t * LN2_LO;
+        }
+        x = hi - lo;
+        c = (hi - x) - lo;
+    } else if (hx < 0x3c900000) { /* |x| < 2^-54 */
+        return x;
+    } else {
+        c = 0.0;
+        k = 0;
+    }
+    double hfx = 0.5 * x, hxs = x * hfx;
+    double r1 = 1.0 + hxs * (Q1 + hxs * (Q2 + hxs * (Q3 + hxs * (Q4 + hxs * Q5))));
+    t = 3.0 - r1 * hfx;
+    double e = hxs * ((r1 - t) / (6.0 - x * t));
+    if (k == 0) return x - (x * e - hxs);
+    e = x * (e - c) - c;
+    e -= hxs;
+    if (k == -1) return 0.5 * (x - e) - 0.5;
+    double twopk = from_bits((uint64_t)(0x3ff + k) << 52); /* k <= -2 */
+    return (x - e + 1.0) * twopk - 1.0;
+}
+
 /* The bipolar sigmoid as math::bipolar_sigmoid computes it. */
-static double phi(double s) {
-    double m = expm1(-fabs(s));
+static inline double phi(double s) {
+    double m = fdlibm_expm1(-fabs(s));
     return copysign(-m / (2.0 + m), s);
 }
+
+#ifdef VECTOR_PHI
+/* fdlibm_expm1 with every branch computed and the right one selected per element:
+ * sigmoid::bipolar_sigmoid_in_place, the bits of phi(). */
+/* fdlibm's bounds on the high word of |x|, as numbers. */
+static const double TINY_X = 0x1p-54, HALF_LN2 = 0x1.62e43p-2, THREE_HALVES_LN2 = 0x1.0a2b2p+0,
+                    SATURATE = 0x1.3687ap+5;
+static const double EXPONENT_BIAS_MAGIC = 4503599627371519.0; /* 2^52 + 1023 */
+static const double ROUND_MAGIC = 6755399441055744.0;         /* 1.5 2^52 */
+
+static void phi_layer(double *restrict v, int n) {
+    /* A layer whose every input is below 2^-54 (a state at the origin) takes expm1's first
+     * branch only, as the calls of phi() would. */
+    int past = 0;
+    for (int i = 0; i < n; i++) past |= !(fabs(v[i]) < TINY_X);
+    if (!past) {
+        for (int i = 0; i < n; i++) {
+            double m = -fabs(v[i]);
+            v[i] = copysign(-m / (2.0 + m), v[i]);
+        }
+        return;
+    }
+    for (int i = 0; i < n; i++) {
+        double s = v[i], a = fabs(s), x = -a;
+        double w = INVLN2 * x + -0.5;
+        double r = (w + ROUND_MAGIC) - ROUND_MAGIC;
+        double tg = r < w ? r + 1.0 : r; /* (int)w, truncation towards zero, for w < 0 */
+        int near = a < THREE_HALVES_LN2;
+        double t = near ? -1.0 : tg;
+        double hi = near ? x + LN2_HI : x - t * LN2_HI;
+        double lo = near ? -LN2_LO : t * LN2_LO;
+        double xr = hi - lo;
+        double c = (hi - xr) - lo;
+        int small = a < HALF_LN2;
+        double y = small ? x : xr;
+        double hfx = 0.5 * y, hxs = y * hfx;
+        double r1 = 1.0 + hxs * (Q1 + hxs * (Q2 + hxs * (Q3 + hxs * (Q4 + hxs * Q5))));
+        double t3 = 3.0 - r1 * hfx;
+        double e = hxs * ((r1 - t3) / (6.0 - y * t3));
+        double m_k0 = y - (y * e - hxs);
+        e = y * (e - c) - c;
+        e = e - hxs;
+        double m_km1 = 0.5 * (y - e) - 0.5;
+        double tb = t + EXPONENT_BIAS_MAGIC, twopk;
+        uint64_t bits;
+        memcpy(&bits, &tb, 8);
+        bits <<= 52; /* 2^k */
+        memcpy(&twopk, &bits, 8);
+        double m_k = (y - e + 1.0) * twopk - 1.0;
+        double m = t == -1.0 ? m_km1 : m_k;
+        m = small ? m_k0 : m;
+        m = a < TINY_X ? -a : m;
+        m = a >= SATURATE ? -1.0 : m;
+        v[i] = copysign(-m / (2.0 + m), s);
+    }
+}
+#else
+static void phi_layer(double *v, int n) {
+    for (int i = 0; i < n; i++) v[i] = phi(v[i]);
+}
+#endif
 
 typedef struct {
     double tau_c[NHC][M + N], w_c[NHC], tau_a[NHA][M], w_a[NHA][N];
@@ -109,12 +237,14 @@ static Outcome run(Weights *w, long K, FILE *trace) {
         /* Agent::step. beta = 0: every step is an event. */
         int updated = 0;
         o.events++;
-        for (int l = 0; l < NHA; l++) phi_a[l] = phi(dot(w->tau_a[l], x, M));
+        for (int l = 0; l < NHA; l++) phi_a[l] = dot(w->tau_a[l], x, M);
+        phi_layer(phi_a, NHA);
         for (int i = 0; i < N; i++) u[i] = 0.0; /* Actor::control_of */
         for (int l = 0; l < NHA; l++)
             for (int i = 0; i < N; i++) u[i] += w->w_a[l][i] * phi_a[l];
         for (int l = 0; l < NHC; l++)
-            phi_c[l] = phi(dot(w->tau_c[l], x, M) + dot(w->tau_c[l] + M, u, N));
+            phi_c[l] = dot(w->tau_c[l], x, M) + dot(w->tau_c[l] + M, u, N);
+        phi_layer(phi_c, NHC);
         double v = dot(w->w_c, phi_c, NHC);
         if (t > 0) { /* Agent::update, actor first */
             double r_prev = quad_form(Q, x_prev, M) + quad_form(R, u_prev, N);
@@ -227,7 +357,7 @@ int main(int argc, char **argv) {
     for (int p = 0; p < 4; p++)
         for (int i = 0; i < len[p]; i++)
             if (fscanf(f, "%lf", &all[p][i]) != 1) {
-                fprintf(stderr, "%s: expected 42 numbers\n", argv[1]);
+                fprintf(stderr, "%s: expected %d numbers\n", argv[1], 7 * NH);
                 return 1;
             }
     fclose(f);

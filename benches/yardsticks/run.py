@@ -3,11 +3,14 @@
 
     python3 benches/yardsticks/run.py [--steps 200000] [--numpy-steps 20000] [--seeds 1,2]
                                       [--repeats 5] [--numpy-repeats 3] [--python PY]
+                                      [--hidden 6] [--rate 0.1]
 
-For every seed: builds edhdp (cargo build --release) and dhdp.c; runs `edhdp bench --plant
-linear --beta 0` for K steps with a trace, gives dhdp.c the run's initial weights and checks
-that its every step (x, u, V, |omega_c|, |omega_a|) and the run's cost, eta, max |x|, final
-state are bit-identical; then times both (best of --repeats, alternating) and dhdp_numpy.py
+For every seed: builds edhdp (cargo build --release) and dhdp.c twice (phi through libm's
+expm1 one unit at a time, and phi over the layer in vector lanes, -DVECTOR_PHI); runs `edhdp
+bench --plant linear --beta 0` for K steps with a trace, gives both C programs the run's
+initial weights and checks that their every step (x, u, V, |omega_c|, |omega_a|) and the run's
+cost, eta, max |x|, final state are bit-identical; then times all three (best of --repeats,
+alternating) and dhdp_numpy.py
 at --numpy-steps beside edhdp at the same K, reporting NumPy's largest difference to edhdp.
 edhdp's time is the results file's cells[0].timing.ns_per_step. Standard library only; the
 NumPy yardstick runs under --python (default: this interpreter if it has numpy, else
@@ -29,6 +32,10 @@ WORK = TARGET / "yardsticks"
 EDHDP = TARGET / "release" / "edhdp"
 CC = os.environ.get("CC", "cc")
 CFLAGS = ["-std=c99", "-O2", "-ffp-contract=off"]
+# The vectorised build: the branch-free phi needs -fno-trapping-math for GCC to if-convert it
+# (no result changes: the default rounding mode, no traps), -mavx2 for four lanes.
+CFLAGS_LANES = ["-std=c99", "-O3", "-mavx2", "-ffp-contract=off", "-fno-trapping-math",
+                "-DVECTOR_PHI"]
 COLUMNS = ["x1", "x2", "u", "V", "critic_norm", "actor_norm"]
 
 
@@ -37,10 +44,15 @@ def sh(cmd, **kw):
                           **kw).stdout
 
 
+HIDDEN = 6
+RATE = 0.1
+
+
 def edhdp(seed, steps, out, trace=None):
     """One `edhdp bench` run; returns its run record and ns/step."""
     cmd = [EDHDP, "bench", "--plant", "linear", "--beta", "0", "--seeds", "1", "--seed", seed,
-           "--steps", steps, "--threads", "1", "--out", out, "--force"]
+           "--steps", steps, "--threads", "1", "--out", out, "--force",
+           "--critic-hidden", HIDDEN, "--actor-hidden", HIDDEN, "--l-c", RATE, "--l-a", RATE]
     if trace:
         cmd += ["--trace", trace]
     sh(cmd)
@@ -48,15 +60,11 @@ def edhdp(seed, steps, out, trace=None):
     return cell["runs"][0], cell["timing"]["ns_per_step"]
 
 
-# edhdp's expm1 is the pure-Rust libm crate's (fdlibm's, no fused multiply-add), which glibc's
-# plain expm1 matches bit for bit; on a CPU with FMA glibc takes its FMA variant instead, whose
-# last bits differ. The C loop runs with glibc told to take the plain code paths.
-PLAIN_LIBM = {**os.environ, "GLIBC_TUNABLES": "glibc.cpu.hwcaps=-AVX2,-FMA"}
-
-
 def yardstick(cmd):
-    """Runs dhdp.c or dhdp_numpy.py; returns its `name value...` lines as a dict of lists."""
-    return {l.split()[0]: l.split()[1:] for l in sh(cmd, env=PLAIN_LIBM).splitlines() if l.strip()}
+    """Runs dhdp.c or dhdp_numpy.py; returns its `name value...` lines as a dict of lists.
+    (dhdp.c carries fdlibm's expm1, the one edhdp calls through the libm crate: glibc's differs
+    from it in the last bit for a few arguments, its FMA variant for many.)"""
+    return {l.split()[0]: l.split()[1:] for l in sh(cmd).splitlines() if l.strip()}
 
 
 def write_weights(w, path):
@@ -118,24 +126,35 @@ def main():
     p.add_argument("--repeats", type=int, default=9, help="timed runs of edhdp and C")
     p.add_argument("--numpy-repeats", type=int, default=3, help="timed runs of NumPy")
     p.add_argument("--python", help="an interpreter with numpy")
+    p.add_argument("--hidden", type=int, default=6,
+                   help="hidden units of both networks (NumPy: only 6)")
+    p.add_argument("--rate", type=float, default=0.1,
+                   help="l_c = l_a (the paper's 0.1 diverges at --hidden 128: try 0.001)")
     a = p.parse_args()
+    global HIDDEN, RATE
+    HIDDEN, RATE = a.hidden, a.rate
+    if a.hidden != 6 or a.rate != 0.1:
+        a.numpy_steps = 0
 
     WORK.mkdir(parents=True, exist_ok=True)
     print("building edhdp (cargo build --release) and dhdp.c", flush=True)
     sh(["cargo", "build", "--release", "--quiet"], cwd=ROOT)
-    c_bin = WORK / "dhdp"
-    sh([CC, *CFLAGS, "-o", c_bin, HERE / "dhdp.c", "-lm"])
+    c_bin = WORK / f"dhdp-{a.hidden}-{a.rate}"
+    lanes_bin = WORK / f"dhdp-lanes-{a.hidden}-{a.rate}"
+    shape = [f"-DNH={a.hidden}", f"-DRATE={a.rate!r}"]
+    sh([CC, *CFLAGS, *shape, "-o", c_bin, HERE / "dhdp.c", "-lm"])
+    sh([CC, *CFLAGS_LANES, *shape, "-o", lanes_bin, HERE / "dhdp.c", "-lm"])
     py = numpy_python(a.python) if a.numpy_steps > 0 else None
     if a.numpy_steps > 0 and py is None:
         print("no python with numpy (see README.md): NumPy skipped")
     K, KN = a.steps, a.numpy_steps
-    print(f"{CC} {' '.join(CFLAGS)} -lm; best of {a.repeats} runs (NumPy: {a.numpy_repeats})")
+    print(f"C: {CC} {' '.join(CFLAGS)}; C lanes: {CC} {' '.join(CFLAGS_LANES)}; "
+          f"N_h = {a.hidden}, l_c = l_a = {a.rate}; best of {a.repeats} runs (NumPy: {a.numpy_repeats})")
     summary = []
     for seed in [int(s) for s in a.seeds.split(",")]:
         f = lambda name: WORK / f"seed{seed}-{name}"
         run, _ = edhdp(seed, K, f("edhdp.json"), f("edhdp.csv"))
         write_weights(run["initial_weights"], f("weights.txt"))
-        out = yardstick([c_bin, f("weights.txt"), K, f("c.csv")])
         m = run["metrics"]
         if m["final_state_norm"] == 0.0:
             with open(f("edhdp.csv")) as t:
@@ -147,26 +166,32 @@ def main():
         else:
             kind = f"not at 0 by step K: |x(K)| = {m['final_state_norm']:.4g}"
         print(f"\nseed {seed} ({kind}), K = {K}")
-        bad, diff = compare_runs(run, out)
-        rows, first, tdiff = compare_traces(f("edhdp.csv"), f("c.csv"))
-        if not bad and first is None:
-            print(f"  C is bit-identical to edhdp: x, u, V, |w_c|, |w_a| at all {rows} steps; "
-                  "cost, eta, max |x|, final state")
-        else:
-            print(f"  C differs from edhdp: fields {bad}, first step {first}, max |diff| "
-                  f"{ {**diff, **tdiff} }")
-        print("  C's final weights (edhdp's results file has none): omega_c",
-              " ".join(out["critic_output"]), "; omega_a", " ".join(out["actor_output"]))
+        for name, binary in (("C", c_bin), ("C lanes", lanes_bin)):
+            out = yardstick([binary, f("weights.txt"), K, f("c.csv")])
+            bad, diff = compare_runs(run, out)
+            rows, first, tdiff = compare_traces(f("edhdp.csv"), f("c.csv"))
+            if not bad and first is None:
+                print(f"  {name} is bit-identical to edhdp: x, u, V, |w_c|, |w_a| at all {rows} "
+                      "steps; cost, eta, max |x|, final state")
+            else:
+                print(f"  {name} differs from edhdp: fields {bad}, first step {first}, max |diff| "
+                      f"{ {**diff, **tdiff} }")
+        if a.hidden == 6:
+            print("  C's final weights (edhdp's results file has none): omega_c",
+                  " ".join(out["critic_output"]), "; omega_a", " ".join(out["actor_output"]))
 
-        t_e, t_c = [], []
-        for _ in range(a.repeats):  # alternating, so that both see the same load
+        t_e, t_c, t_l = [], [], []
+        for _ in range(a.repeats):  # alternating, so that all see the same load
             t_e.append(edhdp(seed, K, f("time.json"))[1])
             t_c.append(float(yardstick([c_bin, f("weights.txt"), K])["ns_per_step"][0]))
-        e, c = min(t_e), min(t_c)
-        print(f"  edhdp  {e:8.1f} ns/step  (runs: {', '.join(f'{t:.1f}' for t in t_e)})")
-        print(f"  C      {c:8.1f} ns/step  (runs: {', '.join(f'{t:.1f}' for t in t_c)})")
-        print(f"  edhdp / C = {e / c:.2f}   (issue #13: <= 1.2)")
-        row = [seed, K, e, c, e / c]
+            t_l.append(float(yardstick([lanes_bin, f("weights.txt"), K])["ns_per_step"][0]))
+        e, c, l = min(t_e), min(t_c), min(t_l)
+        print(f"  edhdp    {e:8.1f} ns/step  (runs: {', '.join(f'{t:.1f}' for t in t_e)})")
+        print(f"  C        {c:8.1f} ns/step  (runs: {', '.join(f'{t:.1f}' for t in t_c)})")
+        print(f"  C lanes  {l:8.1f} ns/step  (runs: {', '.join(f'{t:.1f}' for t in t_l)})")
+        print(f"  edhdp / C = {e / c:.2f}   (issue #13: <= 1.2); edhdp / C lanes = {e / l:.2f}"
+              "   (issue #13, wide networks: <= 2)")
+        row = [seed, K, e, c, e / c, l, e / l]
 
         if py:
             runn, _ = edhdp(seed, KN, f("edhdp-np.json"), f("edhdp-np.csv"))
@@ -193,12 +218,14 @@ def main():
             row += [KN, e, n, n * 1e3 / e]
         summary.append(row)
 
-    print("\nseed        K  edhdp ns/step  C ns/step  edhdp/C" +
+    print(f"\nN_h = {a.hidden}\nseed        K  edhdp ns/step  C ns/step  edhdp/C  C lanes ns/step"
+          "  edhdp/C lanes" +
           ("  |      K  edhdp ns/step  NumPy us/step  NumPy/edhdp" if py else ""))
     for r in summary:
-        line = f"{r[0]:4}  {r[1]:7}  {r[2]:13.1f}  {r[3]:9.1f}  {r[4]:7.2f}"
-        if len(r) > 5:
-            line += f"  |  {r[5]:5}  {r[6]:13.1f}  {r[7]:13.2f}  {r[8]:11.0f}"
+        line = (f"{r[0]:4}  {r[1]:7}  {r[2]:13.1f}  {r[3]:9.1f}  {r[4]:7.2f}  {r[5]:15.1f}"
+                f"  {r[6]:13.2f}")
+        if len(r) > 7:
+            line += f"  |  {r[7]:5}  {r[8]:13.1f}  {r[9]:13.2f}  {r[10]:11.0f}"
         print(line)
 
 

@@ -1,8 +1,8 @@
 //! The event-driven dHDP agent: one step of `docs/algorithm.md` (paper eqs. 2, 7, 14, 17, 18, 25, 26).
 
 use crate::math::{
-    bipolar_sigmoid, copy_short, dist_sq, dot, norm_sq, quad_form, spectral_norm_in,
-    symmetric_eigen_range, Mat,
+    bipolar_sigmoid, bipolar_sigmoid_in_place, copy_short, dist_sq, dot, norm_sq, quad_form,
+    spectral_norm_in, symmetric_eigen_range, Mat,
 };
 use crate::networks::{Actor, Critic, Weights};
 use crate::trigger::{actor_lipschitz, Rule, Setup, Situation, TriggerSpec, Verdict};
@@ -655,8 +655,9 @@ impl Agent {
                     if bias {
                         s += row[m + 1];
                     }
-                    *h = bipolar_sigmoid(s);
+                    *h = s;
                 }
+                bipolar_sigmoid_in_place(&mut self.phi_scratch);
                 v_a = self.critic.value_of(&self.phi_scratch);
                 g = gradient(&self.critic, &self.phi_scratch) * inv_u;
                 if bipolar {

@@ -169,19 +169,7 @@ pub fn spectral_norm_in(tau: &[f64], cols: usize, col_scale: &[f64], gram: &mut 
     symmetric_max_eigen_in_place(gram, cols).max(0.0).sqrt()
 }
 
-/// The bipolar sigmoid `φ(s) = (1 - e^-s) / (1 + e^-s) = tanh(s/2)` (`docs/algorithm.md`).
-///
-/// Computed on `|s|` through `m = e^-|s| - 1` (`expm1`, so that `e^-|s|` never overflows and
-/// small arguments keep their digits) as `φ(|s|) = -m / (2 + m)`, then signed. The paper's
-/// form `(1 - e) / (1 + e)` loses every digit of `1 - e` for `|s| < 1.1e-16` and returns 0;
-/// this one stays within a few ulp of `tanh(s/2)` down to the smallest `s`. One `expm1` costs
-/// about what one `exp` does, less than half libm's `tanh`, and this is the loop's hot spot
-/// (`docs/performance.md`).
-#[inline]
-pub fn bipolar_sigmoid(s: f64) -> f64 {
-    let m = libm::expm1(-s.abs());
-    (-m / (2.0 + m)).copysign(s)
-}
+pub use crate::algorithm::sigmoid::{bipolar_sigmoid, bipolar_sigmoid_in_place};
 
 /// `dst ← src` for the short vectors of a step (states, controls): element by element up to
 /// 8 elements, where `copy_from_slice` calls `memcpy`, which costs more than the copy.

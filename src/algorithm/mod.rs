@@ -4,4 +4,5 @@
 pub mod agent;
 pub mod math;
 pub mod networks;
+pub mod sigmoid;
 pub mod trigger;

@@ -1,7 +1,7 @@
 //! The critic and actor networks of paper eqs. 10-11: one bipolar-sigmoid hidden layer with fixed
 //! random input weights `τ` and learned linear output weights `ω` (`docs/algorithm.md`).
 
-use crate::math::{bipolar_sigmoid, dot, Mat};
+use crate::math::{bipolar_sigmoid_in_place, dot, Mat};
 use rand::{Rng, RngExt};
 use serde::{Deserialize, Serialize};
 
@@ -37,8 +37,10 @@ impl Critic {
             if bias {
                 s += rest[n];
             }
-            *h = bipolar_sigmoid(s);
+            *h = s;
         }
+        debug_assert_eq!(hidden.len(), self.input.rows(), "one φ per hidden unit");
+        bipolar_sigmoid_in_place(hidden);
     }
 
     /// The state's share `τ_c[:, ..m] x` of every hidden unit's input, written to `base`:
@@ -69,8 +71,10 @@ impl Critic {
             if bias {
                 s += rest[n];
             }
-            *h = bipolar_sigmoid(s);
+            *h = s;
         }
+        debug_assert_eq!(hidden.len(), self.input.rows(), "one φ per hidden unit");
+        bipolar_sigmoid_in_place(hidden);
     }
 
     /// The value `V̂ = ω_cᵀ φ_c` of a hidden layer.
@@ -117,8 +121,10 @@ impl Actor {
             .iter_mut()
             .zip(self.input.as_slice().chunks_exact(x.len()))
         {
-            *h = bipolar_sigmoid(dot(row, x));
+            *h = dot(row, x);
         }
+        debug_assert_eq!(hidden.len(), self.input.rows(), "one φ per hidden unit");
+        bipolar_sigmoid_in_place(hidden);
     }
 
     /// The control `û = ω_aᵀ φ_a` of a hidden layer, written to `u`.
