@@ -1,7 +1,8 @@
-//! Criterion benches, one binary with topic groups: the plant step alone, the agent alone (an
-//! event step and a non-event step), the non-event step of every trigger rule, closed loops of
-//! every plant across β, with each episode's step and update counts printed next to its timing,
-//! a converging run, and a cell's statistics against its runs. Inputs are seeded.
+//! Criterion benches, one binary with topic groups: the plant step alone, φ over a hidden layer
+//! (one call per unit against the vector lanes), the agent alone (an event step and a non-event
+//! step), the non-event step of every trigger rule, closed loops of every plant across β, with
+//! each episode's step and update counts printed next to its timing, a converging run, and a
+//! cell's statistics against its runs. Inputs are seeded.
 //!
 //! `cargo bench` measures; `cargo bench -- --test` runs every bench once, unmeasured.
 
