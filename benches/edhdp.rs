@@ -7,11 +7,11 @@
 //! `cargo bench` measures; `cargo bench -- --test` runs every bench once, unmeasured.
 
 use criterion::{criterion_group, BatchSize, BenchmarkId, Criterion, Throughput};
-use edhdp::agent::{Agent, AgentConfig};
+use edhdp::agent::{Agent, AgentConfig, StepInfo};
 use edhdp::config::Config;
 use edhdp::metrics::{Aggregate, RunMetrics};
 use edhdp::plants::{by_name, Plant};
-use edhdp::runner::{initial_weights, run, Episode, Silent};
+use edhdp::runner::{initial_weights, run, Episode, Observer, Silent};
 use rand::rngs::Xoshiro256PlusPlus;
 use rand::{RngExt, SeedableRng};
 use std::hint::black_box;
@@ -233,6 +233,106 @@ fn overhead(c: &mut Criterion) {
     g.finish();
 }
 
+/// The seeds of the whole runs of [`whole_runs`].
+const RUN_SEEDS: [u64; 2] = [1, 2];
+
+/// Every step's state and the input the plant took, in order, over a whole run.
+#[derive(Default)]
+struct Recorder {
+    states: Vec<f64>,
+    inputs: Vec<f64>,
+}
+
+impl Observer for Recorder {
+    fn observe(&mut self, _: usize, x_seen: &[f64], agent: &Agent, _: &StepInfo) {
+        self.states.extend_from_slice(x_seen);
+        let start = self.inputs.len();
+        self.inputs.extend_from_slice(agent.control());
+        agent.actuate(&mut self.inputs[start..]);
+    }
+}
+
+/// The plant's own work in a recorded run: from each recorded state the recorded input,
+/// resetting the plant where the run started a trial (its state is then not the recorded one).
+/// Returns the number of resets.
+fn replay(p: &mut dyn Plant, r: &Recorder) -> usize {
+    let (m, n) = (p.state_dim(), p.control_dim());
+    let mut resets = 0;
+    for (x, u) in r.states.chunks_exact(m).zip(r.inputs.chunks_exact(n)) {
+        if p.state() != x {
+            p.reset(x).unwrap();
+            resets += 1;
+        }
+        p.step(u);
+        black_box(p.failed());
+    }
+    resets
+}
+
+/// What learning costs over whole runs of the default protocol (seeds [`RUN_SEEDS`], every
+/// trial until success or the trial limit), against the plant alone replaying those runs'
+/// inputs from their trials' starts: the agent's share as a run spends it, early cycles that
+/// run to their limit and late ones that stop at once alike. (`overhead/protocol` above is the
+/// first 200 steps of a fresh agent only.)
+fn whole_runs(c: &mut Criterion) {
+    let mut g = c.benchmark_group("overhead");
+    g.sample_size(10).measurement_time(Duration::from_secs(5));
+    for name in primary().into_iter().filter(|n| *n != "linear") {
+        let p = by_name(name).unwrap();
+        let config = Config::for_plant(p.as_ref());
+        let mut records = Vec::new();
+        let (mut steps, mut trials, mut replay_resets) = (0, 0, 0);
+        for seed in RUN_SEEDS {
+            let mut p = by_name(name).unwrap();
+            let mut r = Recorder::default();
+            let o = run(&config, p.as_mut(), seed, None, &mut r).unwrap();
+            // The replay does the run's plant work: it resets at least where each trial began.
+            // (A rapier plant reset from a state it reported can differ from the run's in the
+            // last bit of its internal rotation, so the pendulum replay resets a few more times.)
+            let resets = replay(by_name(name).unwrap().as_mut(), &r);
+            assert!(
+                resets >= o.metrics.trials,
+                "{name}: the replay left the run"
+            );
+            steps += o.metrics.steps;
+            trials += o.metrics.trials;
+            replay_resets += resets;
+            records.push(r);
+        }
+        println!(
+            "overhead {name}: whole runs of seeds {RUN_SEEDS:?}: {steps} steps, {trials} trials; \
+             the replay resets {replay_resets} times"
+        );
+        g.throughput(Throughput::Elements(steps as u64));
+        g.bench_function(BenchmarkId::new("runs", name), |b| {
+            b.iter_batched(
+                || {
+                    RUN_SEEDS.map(|seed| {
+                        let p = by_name(name).unwrap();
+                        let e = Episode::new(&config, p.as_ref(), seed, None).unwrap();
+                        (p, e)
+                    })
+                },
+                |runs| {
+                    for (mut p, e) in runs {
+                        black_box(e.run(p.as_mut(), &mut Silent).unwrap());
+                    }
+                },
+                BatchSize::LargeInput,
+            )
+        });
+        let mut plants: Vec<_> = RUN_SEEDS.iter().map(|_| by_name(name).unwrap()).collect();
+        g.bench_function(BenchmarkId::new("replay", name), |b| {
+            b.iter(|| {
+                for (p, r) in plants.iter_mut().zip(&records) {
+                    black_box(replay(p.as_mut(), r));
+                }
+            })
+        });
+    }
+    g.finish();
+}
+
 /// Criterion's point estimate of the mean time of `group/id` in this run, in ns.
 /// When this bench process started: estimates written before it are another run's.
 static STARTED: std::sync::OnceLock<std::time::SystemTime> = std::sync::OnceLock::new();
@@ -269,6 +369,14 @@ fn ratios() {
                     100.0 * (q - 1.0)
                 ));
             }
+        }
+    }
+    for name in primary().into_iter().filter(|n| *n != "linear") {
+        if let Some(q) = r(&format!("runs/{name}"), &format!("replay/{name}")) {
+            lines.push(format!(
+                "{name}: over whole default runs (seeds {RUN_SEEDS:?}) learning adds {:+.1} % to the plant's own steps",
+                100.0 * (q - 1.0)
+            ));
         }
     }
     let per_step = |steps: f64, id: &str| Some(estimate("convergence", id)? / steps);
@@ -414,6 +522,7 @@ criterion_group!(
     agent_step,
     trigger_rules,
     overhead,
+    whole_runs,
     closed_loop,
     convergence,
     statistics
