@@ -20,15 +20,20 @@
 /// (`docs/performance.md`).
 #[inline]
 pub fn bipolar_sigmoid(s: f64) -> f64 {
-    let m = libm::expm1(-s.abs());
+    from_expm1(libm::expm1(-s.abs()), s)
+}
+
+/// `φ(s)` from `m = expm1(-|s|)`: `-m / (2 + m)`, signed as `s`.
+#[inline(always)]
+fn from_expm1(m: f64, s: f64) -> f64 {
     (-m / (2.0 + m)).copysign(s)
 }
 
 /// `v[i] ← φ(v[i])` for every element: the bits of [`bipolar_sigmoid`], several lanes at a time
-/// from [`LANES_FROM`] elements on (one call per element below).
+/// from one block of [`LANES`] elements on (one call per element below).
 #[inline]
 pub fn bipolar_sigmoid_in_place(v: &mut [f64]) {
-    if v.len() < LANES_FROM {
+    if v.len() < LANES {
         for x in v.iter_mut() {
             *x = bipolar_sigmoid(*x);
         }
@@ -61,42 +66,29 @@ unsafe fn sigmoid_avx(v: &mut [f64]) {
     sigmoid_lanes(v);
 }
 
-/// The shortest layer taken in lanes: one block. Every lane computes all three branches, which
-/// loses to the calls only where the calls' branches are all predicted: `agent_step/event/linear`
-/// (`N_h = 6`, the same input at every iteration) took 212-222 ns with lanes against 163-172 ns
-/// with the calls, while a 100-seed pendulum sweep (`N_h = 6`) took 14.8-17.8 s against
-/// 18.7-18.9 s (`docs/performance.md`).
-const LANES_FROM: usize = LANES;
-
-/// Lanes per block. A slice shorter than a block is padded into one; a longer one whose length is
-/// not a multiple ends with a block over its last `LANES` elements (read before any is written,
-/// so the ones it shares with the block before get the same values again).
+/// Lanes per block, and the shortest layer taken in lanes. Every lane computes all three
+/// branches, which loses to the calls only where the calls' branches are all predicted:
+/// `agent_step/event/linear` (`N_h = 6`, the same input at every iteration) took 212-222 ns with
+/// lanes against 163-172 ns with the calls, while a 100-seed pendulum sweep (`N_h = 6`) took
+/// 14.8-17.8 s against 18.7-18.9 s (`docs/performance.md`).
 const LANES: usize = 4;
 
+/// φ over `v` (at least [`LANES`] long) in blocks of [`LANES`]; a length that is not a multiple
+/// ends with a block over the last `LANES` elements (read before any is written, so the ones it
+/// shares with the block before get the same values again).
 #[inline(always)]
 fn sigmoid_lanes(v: &mut [f64]) {
+    debug_assert!(v.len() >= LANES, "shorter layers take the calls");
     // A layer whose every input is below 2^-54 in size (a state that has converged to 0 gives
     // exactly 0) takes fdlibm's first branch only, expm1(x) = x, as the scalar calls would.
     // (An AND over the layer, not a max: it vectorises. A NaN is not below.)
     if v.iter().fold(true, |below, s| below & (s.abs() < TINY)) {
         for s in v.iter_mut() {
-            let m = -s.abs();
-            *s = (-m / (2.0 + m)).copysign(*s);
+            *s = from_expm1(-s.abs(), *s);
         }
         return;
     }
     let n = v.len();
-    if n < LANES {
-        let mut s = [0.0; LANES];
-        for (s, v) in s.iter_mut().zip(v.iter()) {
-            *s = *v;
-        }
-        let out = sigmoid_block(s);
-        for (v, o) in v.iter_mut().zip(out) {
-            *v = o;
-        }
-        return;
-    }
     let mut last = [0.0; LANES];
     last.copy_from_slice(&v[n - LANES..]);
     let mut blocks = v.chunks_exact_mut(LANES);
@@ -148,8 +140,7 @@ const ROUND_MAGIC: f64 = 6_755_399_441_055_744.0;
 /// `φ(s)` through [`expm1_of_minus`].
 #[inline(always)]
 fn sigmoid_lane(s: f64) -> f64 {
-    let m = expm1_of_minus(s.abs());
-    (-m / (2.0 + m)).copysign(s)
+    from_expm1(expm1_of_minus(s.abs()), s)
 }
 
 /// `expm1(-a)` for `a = |s|` (or NaN) with every branch of fdlibm's `expm1` computed and the
@@ -210,7 +201,11 @@ mod tests {
         let mut batch = values.to_vec();
         bipolar_sigmoid_in_place(&mut batch);
         let mut plain = values.to_vec();
-        sigmoid_lanes(&mut plain);
+        if plain.len() >= LANES {
+            sigmoid_lanes(&mut plain);
+        } else {
+            bipolar_sigmoid_in_place(&mut plain);
+        }
         for ((s, b), p) in values.iter().zip(&batch).zip(&plain) {
             let want = bipolar_sigmoid(*s);
             assert!(
@@ -226,7 +221,7 @@ mod tests {
 
     #[test]
     fn the_lanes_give_the_scalar_bits() {
-        const { assert!(LANES_FROM <= 13, "the lengths below must reach the lanes") };
+        const { assert!(LANES <= 13, "the lengths below must reach the lanes") };
         // fdlibm's expm1 has five regimes (|x| < 2^-54, ≤ ½ ln 2, < 1.5 ln 2, reduced, ≥ 56 ln 2)
         // chosen on the high word of |x|; the lanes must pick the same regime and, in each, do
         // the same operations. Random arguments over every scale, both signs, and every bound
