@@ -437,14 +437,13 @@ fn lipschitz_constant_is_taken_in_the_plants_units() {
     };
     let threshold = |a: &Agent| {
         a.trigger()
-            .test(&edhdp::trigger::Situation {
-                k: 1,
-                x: &[1.0, 0.0, 0.0],
-                x_event: &[0.0; 3],
-                error_sq: 1.0,
-                actor_norm_sq: 1.0,
-                values: (0.0, 0.0),
-            })
+            .test(&edhdp::trigger::Situation::new(
+                1,
+                &[1.0, 0.0, 0.0],
+                &[0.0; 3],
+                1.0,
+                (0.0, 0.0),
+            ))
             .threshold
     };
     let agent = Agent::new(&config, &cost(), &w, M, N).unwrap();

@@ -262,6 +262,8 @@ pub struct Agent {
     critic: Critic,
     actor: Actor,
     trigger: Box<dyn Rule>,
+    /// The trigger's [`Rule::needs_values`], asked once.
+    needs_values: bool,
     config: AgentConfig,
     q: Vec<f64>,
     r: Vec<f64>,
@@ -280,6 +282,9 @@ pub struct Agent {
     v_prev: Option<f64>,
     /// `‖ω_a‖_F²`, refreshed after every update.
     actor_norm_sq: f64,
+    /// `uᵀ R u` of the held control `u` (which is also `u_prev` once a step has ended),
+    /// refreshed at the end of every event: the control's share of the cost `r`.
+    held_cost: f64,
     counters: Counters,
     // Scratch, sized once.
     phi_a: Vec<f64>,
@@ -382,6 +387,7 @@ impl Agent {
         Ok(Self {
             critic,
             actor,
+            needs_values: trigger.needs_values(),
             trigger,
             config: config.clone(),
             q: cost.q.clone(),
@@ -395,6 +401,7 @@ impl Agent {
             u_prev: vec![0.0; n],
             v_prev: None,
             actor_norm_sq,
+            held_cost: 0.0,
             counters: Counters::default(),
             phi_a: vec![0.0; nha],
             phi_c: vec![0.0; nhc],
@@ -423,24 +430,33 @@ impl Agent {
 
     /// One step at the observed state `x(k)` (`docs/algorithm.md`, one step, 1-3). The control to apply is then
     /// [`Agent::control`].
+    ///
+    /// # Panics
+    ///
+    /// If `x` does not have the plant's state dimension.
+    #[inline(always)]
     pub fn step(&mut self, x: &[f64]) -> StepInfo {
+        // Inlined into the caller's loop: the trigger's test is here, the event's work in
+        // `Agent::event`, out of line, so that a step without an event stays short, and where
+        // the caller knows the length of x (the runner's loop does) the loops over it unroll.
+        let m = x.len();
+        assert_eq!(m, self.m, "Agent::step: x has the wrong dimension");
         let k = self.k;
         let mut verdict = if k == 0 {
             Verdict::ALWAYS
         } else {
-            let values = if self.trigger.needs_values() {
+            let values = if self.needs_values {
                 self.held_values(x)
             } else {
                 (0.0, 0.0)
             };
-            self.trigger.test(&Situation {
+            self.trigger.test(&Situation::new(
                 k,
                 x,
-                x_event: &self.x_event,
-                error_sq: dist_sq(&self.x_event, x),
-                actor_norm_sq: self.actor_norm_sq,
+                &self.x_event[..m],
+                self.actor_norm_sq,
                 values,
-            })
+            ))
         };
         if self.total < self.config.time_driven_steps {
             verdict.event = true;
@@ -452,6 +468,22 @@ impl Agent {
             value: None,
         };
         if verdict.event {
+            self.event(x, k, &mut info);
+        } else {
+            // u(k) = u(k-1) is held, and u_prev is already u(k-1).
+            self.v_prev = None;
+        }
+        copy_short(&mut self.x_prev[..m], x);
+        self.k += 1;
+        self.total += 1;
+        info
+    }
+
+    /// The work of an event at step `k` (`docs/algorithm.md`, one step, 2-3): the actor's
+    /// control, the critic's value, the update when `k > 0`.
+    #[inline(never)]
+    fn event(&mut self, x: &[f64], k: usize, info: &mut StepInfo) {
+        {
             self.counters.events += 1;
             copy_short(&mut self.x_event, x);
             // u(k) = ω_a(k)ᵀ φ_a(x(k)), with the weights before this step's update; the
@@ -488,14 +520,8 @@ impl Agent {
             // Critic first, V(k-1) is recomputed at the next step with the critic as it is then.
             self.v_prev = (!self.config.critic_first).then_some(v);
             copy_short(&mut self.u_prev, &self.u);
-        } else {
-            // u(k) = u(k-1) is held, and u_prev is already u(k-1).
-            self.v_prev = None;
+            self.held_cost = quad_form(&self.r, &self.u);
         }
-        copy_short(&mut self.x_prev, x);
-        self.k += 1;
-        self.total += 1;
-        info
     }
 
     /// `V̂(x(k), u(δ))` and `V̂(x(δ), u(δ))` with the current critic, for the value trigger;
@@ -531,7 +557,7 @@ impl Agent {
                 self.critic.value_of(&self.phi_scratch)
             }
         };
-        let r_prev = quad_form(&self.q, &self.x_prev) + quad_form(&self.r, &self.u_prev);
+        let r_prev = quad_form(&self.q, &self.x_prev) + self.held_cost;
 
         // Eq. 26, checked at every update and counted.
         if l_c * norm_sq(&self.phi_c) >= 1.0 || l_a * norm_sq(&self.phi_a) >= 1.0 {
@@ -801,7 +827,7 @@ impl Agent {
         self.critic
             .hidden(&self.xn, &self.un, &mut self.phi_scratch);
         let v = self.critic.value_of(&self.phi_scratch);
-        let r = quad_form(&self.q, &self.x_prev) + quad_form(&self.r, &self.u_prev);
+        let r = quad_form(&self.q, &self.x_prev) + self.held_cost;
         let e_c = r + penalty - v;
         if l_c * norm_sq(&self.phi_scratch) >= 1.0 {
             self.counters.lr_violations += 1;
@@ -975,6 +1001,14 @@ impl Agent {
     #[inline]
     pub fn cost(&self, x: &[f64], u: &[f64]) -> f64 {
         quad_form(&self.q, x) + quad_form(&self.r, u)
+    }
+
+    /// The cost `r(k) = xᵀ Q x + u(k)ᵀ R u(k)` of the state `x` under the control the agent
+    /// holds ([`Agent::control`]): the same bits as [`Agent::cost`], with `u(k)ᵀ R u(k)`
+    /// computed once per event instead of once per step.
+    #[inline]
+    pub fn cost_held(&self, x: &[f64]) -> f64 {
+        quad_form(&self.q, x) + self.held_cost
     }
 
     /// `V̂(x, u)` with the critic's current weights. Allocates: for traces and tests, not the loop.

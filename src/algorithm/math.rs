@@ -235,10 +235,12 @@ pub fn dist_sq(a: &[f64], b: &[f64]) -> f64 {
 /// The quadratic form `vᵀ M v` for a square row-major `M` of side `v.len()`.
 #[inline]
 pub fn quad_form(m: &[f64], v: &[f64]) -> f64 {
-    let n = v.len();
+    if v.is_empty() {
+        return 0.0;
+    }
     let mut s = 0.0;
-    for i in 0..n {
-        s += v[i] * dot(&m[i * n..(i + 1) * n], v);
+    for (row, vi) in m.chunks_exact(v.len()).zip(v) {
+        s += vi * dot(row, v);
     }
     s
 }

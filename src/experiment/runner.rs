@@ -180,6 +180,23 @@ impl<'c> Episode<'c> {
         plant: &mut dyn Plant,
         observer: &mut O,
     ) -> Result<RunOutcome, RunError> {
+        // The state dimensions of the registered plants as constants, so that the step's
+        // loops over x unroll; any other dimension runs the same code with a variable one.
+        match self.x_now.len() {
+            2 => self.run_with(plant, observer, 2),
+            4 => self.run_with(plant, observer, 4),
+            6 => self.run_with(plant, observer, 6),
+            m => self.run_with(plant, observer, m),
+        }
+    }
+
+    #[inline(always)]
+    fn run_with<O: Observer>(
+        self,
+        plant: &mut dyn Plant,
+        observer: &mut O,
+        m: usize,
+    ) -> Result<RunOutcome, RunError> {
         let Episode {
             config,
             seed,
@@ -194,6 +211,8 @@ impl<'c> Episode<'c> {
             mut x_next,
             mut x_start,
         } = self;
+        let (mut x_now, mut x_next, x_sensed) =
+            (&mut x_now[..m], &mut x_next[..m], &mut x_sensed[..m]);
         plant.reset(&config.x0).map_err(RunError::Plant)?;
         let (sensor, action, actuator, process) = (
             noise.has(Site::Sensor),
@@ -235,14 +254,14 @@ impl<'c> Episode<'c> {
                 plant.reset(&x_start).map_err(RunError::Plant)?;
                 agent.new_trial();
             }
+            copy_short(x_now, plant.state());
             for t in 0..config.steps {
-                copy_short(&mut x_now, plant.state());
                 let x_seen: &[f64] = if sensor {
-                    copy_short(&mut x_sensed, &x_now);
-                    noise.apply(Site::Sensor, k, &mut x_sensed);
-                    &x_sensed
+                    copy_short(x_sensed, x_now);
+                    noise.apply(Site::Sensor, k, x_sensed);
+                    x_sensed
                 } else {
-                    &x_now
+                    x_now
                 };
                 let info = agent.step(x_seen);
                 observer.observe(k, x_seen, &agent, &info);
@@ -254,7 +273,7 @@ impl<'c> Episode<'c> {
                     k += 1;
                     break 'trials;
                 }
-                let r = agent.cost(&x_now, agent.control());
+                let r = agent.cost_held(x_now);
                 // Both r(k) and the running sum J must stay finite.
                 if !(cost + r).is_finite() {
                     divergence = Some(Divergence {
@@ -280,11 +299,10 @@ impl<'c> Episode<'c> {
                     plant.step(&u_applied);
                 }
                 k += 1;
-                if process {
-                    x_next.copy_from_slice(plant.state());
-                    if noise.apply(Site::Process, k - 1, &mut x_next)
-                        && plant.reset(&x_next).is_err()
-                    {
+                // x(k+1), read from the plant once; it becomes x_now at the end of the step.
+                copy_short(x_next, plant.state());
+                if process && noise.apply(Site::Process, k - 1, x_next) {
+                    if plant.reset(x_next).is_err() {
                         divergence = Some(Divergence {
                             step: k - 1,
                             cause: "state is not finite".into(),
@@ -292,20 +310,21 @@ impl<'c> Episode<'c> {
                         diverged_moving = true;
                         break 'trials;
                     }
+                    copy_short(x_next, plant.state());
                 }
                 // A state component below TINY in magnitude is set to 0 (docs/algorithm.md):
                 // a converging run would otherwise reach subnormal numbers, whose arithmetic
                 // is many times slower, and stay there.
-                if plant.state().iter().any(|v| *v != 0.0 && v.abs() < TINY) {
-                    x_next.copy_from_slice(plant.state());
+                if x_next.iter().any(|v| *v != 0.0 && v.abs() < TINY) {
                     for v in x_next.iter_mut() {
                         if v.abs() < TINY {
                             *v = 0.0;
                         }
                     }
-                    plant.reset(&x_next).map_err(RunError::Plant)?;
+                    plant.reset(x_next).map_err(RunError::Plant)?;
+                    copy_short(x_next, plant.state());
                 }
-                let size = match check_state(plant.state(), k - 1, limit) {
+                let size = match check_state(x_next, k - 1, limit) {
                     Ok(size) => size,
                     Err(d) => {
                         divergence = Some(d);
@@ -339,13 +358,14 @@ impl<'c> Episode<'c> {
                     }
                     continue 'trials;
                 }
+                std::mem::swap(&mut x_now, &mut x_next);
             }
             success = true;
             break;
         }
 
         let last_good = if diverged_moving {
-            x_now
+            x_now.to_vec()
         } else {
             plant.state().to_vec()
         };
@@ -383,7 +403,7 @@ impl<'c> Episode<'c> {
 }
 
 /// After an update: the weights must be finite and within `limit`; refreshes `eta` if so.
-#[inline]
+#[inline(always)]
 fn check_weights(
     agent: &Agent,
     info: &StepInfo,

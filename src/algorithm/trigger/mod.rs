@@ -74,11 +74,36 @@ pub struct Situation<'a> {
     pub x_event: &'a [f64],
     /// `‖e(k)‖² = ‖x(δ) − x(k)‖²`.
     pub error_sq: f64,
+    /// `‖x(k)‖²`.
+    pub state_norm_sq: f64,
     /// `‖ω_a(k)‖_F²`.
     pub actor_norm_sq: f64,
     /// `V̂(x(k), u(δ))` and `V̂(x(δ), u(δ))` with the current critic, when the rule asked for
     /// them ([`Rule::needs_values`]); 0 otherwise.
     pub values: (f64, f64),
+}
+
+impl<'a> Situation<'a> {
+    /// The situation at step `k` of a trial at `x(k)` after the event at `x(δ)`, with
+    /// `‖e(k)‖²` and `‖x(k)‖²` computed here, once for whichever rule reads them.
+    #[inline]
+    pub fn new(
+        k: usize,
+        x: &'a [f64],
+        x_event: &'a [f64],
+        actor_norm_sq: f64,
+        values: (f64, f64),
+    ) -> Self {
+        Self {
+            k,
+            x,
+            x_event,
+            error_sq: crate::math::dist_sq(x_event, x),
+            state_norm_sq: crate::math::norm_sq(x),
+            actor_norm_sq,
+            values,
+        }
+    }
 }
 
 /// The decision of a rule at one step.
@@ -294,14 +319,7 @@ mod tests {
             dead_band,
         };
         let (x, x_event) = ([1e-4, 0.0], [1e-3, 0.0]);
-        let at = Situation {
-            k: 3,
-            x: &x,
-            x_event: &x_event,
-            error_sq: crate::math::dist_sq(&x_event, &x),
-            actor_norm_sq: 0.5,
-            values: (1.0, 0.0),
-        };
+        let at = Situation::new(3, &x, &x_event, 0.5, (1.0, 0.0));
         for rule in ["paper:0.1", "relative:0.1", "absolute:1e-4"] {
             let spec: TriggerSpec = rule.parse().unwrap();
             assert!(

@@ -47,13 +47,19 @@ impl Paper {
     /// or when infinite weights meet an infinite `‖x‖²` (never NaN).
     #[inline]
     pub fn threshold(&self, actor_output_norm_sq: f64, x: &[f64]) -> f64 {
+        self.threshold_at(actor_output_norm_sq, norm_sq(x))
+    }
+
+    /// [`Paper::threshold`] from `‖x(k)‖²`.
+    #[inline]
+    fn threshold_at(&self, actor_output_norm_sq: f64, state_norm_sq: f64) -> f64 {
         if self.beta == 0.0 {
             return 0.0;
         }
         if actor_output_norm_sq == 0.0 || actor_output_norm_sq.is_nan() || !self.gain.is_finite() {
             return f64::INFINITY;
         }
-        let t = self.gain / actor_output_norm_sq * norm_sq(x);
+        let t = self.gain / actor_output_norm_sq * state_norm_sq;
         if t.is_nan() {
             0.0
         } else {
@@ -68,7 +74,9 @@ impl Rule for Paper {
         if self.beta == 0.0 {
             return Verdict::ALWAYS;
         }
-        let threshold = self.threshold(s.actor_norm_sq, s.x).max(self.floor);
+        let threshold = self
+            .threshold_at(s.actor_norm_sq, s.state_norm_sq)
+            .max(self.floor);
         Verdict {
             event: s.error_sq > threshold,
             threshold,
@@ -115,14 +123,7 @@ mod tests {
     }
 
     fn at<'a>(x: &'a [f64], x_event: &'a [f64], wa2: f64) -> Situation<'a> {
-        Situation {
-            k: 3,
-            x,
-            x_event,
-            error_sq: crate::math::dist_sq(x_event, x),
-            actor_norm_sq: wa2,
-            values: (0.0, 0.0),
-        }
+        Situation::new(3, x, x_event, wa2, (0.0, 0.0))
     }
 
     #[test]

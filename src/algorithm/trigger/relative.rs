@@ -2,7 +2,6 @@
 //! an event when the state has moved by more than a fraction σ of its size.
 
 use super::{nonnegative, Rule, RuleRow, Situation, Verdict};
-use crate::math::norm_sq;
 
 /// The registry row.
 pub const ROW: RuleRow = RuleRow {
@@ -32,7 +31,7 @@ impl Rule for Relative {
         if self.sigma == 0.0 {
             return Verdict::ALWAYS;
         }
-        let threshold = (self.sigma * self.sigma * norm_sq(s.x)).max(self.floor);
+        let threshold = (self.sigma * self.sigma * s.state_norm_sq).max(self.floor);
         Verdict {
             event: s.error_sq > threshold,
             threshold,
