@@ -254,6 +254,30 @@ pub struct Counters {
     pub weight_variation: f64,
 }
 
+/// The sizes of an event's loops: `m`, `n`, `N_hc`, `N_ha` and the critic's input width
+/// `cols` (`m + n`, or `m + n + 1` with a bias input). [`Agent::event`] passes them as constants
+/// for the registered plants' default networks.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+struct Shape {
+    m: usize,
+    n: usize,
+    nhc: usize,
+    nha: usize,
+    cols: usize,
+}
+
+impl Shape {
+    const fn new(m: usize, n: usize, nhc: usize, nha: usize, cols: usize) -> Self {
+        Self {
+            m,
+            n,
+            nhc,
+            nha,
+            cols,
+        }
+    }
+}
+
 /// The event-driven dHDP agent: both networks, the trigger, and the memory of the last steps.
 ///
 /// [`Agent::step`] never allocates.
@@ -264,6 +288,8 @@ pub struct Agent {
     trigger: Box<dyn Rule>,
     /// The trigger's [`Rule::needs_values`], asked once.
     needs_values: bool,
+    /// The networks' sizes.
+    shape: Shape,
     config: AgentConfig,
     q: Vec<f64>,
     r: Vec<f64>,
@@ -388,6 +414,7 @@ impl Agent {
             critic,
             actor,
             needs_values: trigger.needs_values(),
+            shape: Shape::new(m, n, nhc, nha, m + n + usize::from(dims.critic_bias)),
             trigger,
             config: config.clone(),
             q: cost.q.clone(),
@@ -480,48 +507,62 @@ impl Agent {
     }
 
     /// The work of an event at step `k` (`docs/algorithm.md`, one step, 2-3): the actor's
-    /// control, the critic's value, the update when `k > 0`.
+    /// control, the critic's value, the update when `k > 0`. The registered plants' default
+    /// networks run it with their [`Shape`] as constants, so that its loops have fixed lengths
+    /// and unroll; any other shape runs the same code with variable ones.
     #[inline(never)]
     fn event(&mut self, x: &[f64], k: usize, info: &mut StepInfo) {
-        {
-            self.counters.events += 1;
-            copy_short(&mut self.x_event, x);
-            // u(k) = ω_a(k)ᵀ φ_a(x(k)), with the weights before this step's update; the
-            // networks see [x; u] divided by the input scale.
-            let (inv_x, inv_u) = self.inv_scale.split_at(self.m);
-            scale_into(x, inv_x, &mut self.xn);
-            self.actor.hidden(&self.xn, &mut self.phi_a);
-            act(
-                &self.actor,
-                self.config.bipolar_output,
-                &self.phi_a,
-                &mut self.u,
-            );
-            scale_into(&self.u, inv_u, &mut self.un);
-            self.critic.hidden(&self.xn, &self.un, &mut self.phi_c);
-            let v = self.critic.value_of(&self.phi_c);
-            info.value = Some(v);
-            if k > 0 {
-                self.update(v);
-                info.updated = true;
-                if self.config.critic_first {
-                    // Si & Wang: the control applied is the trained actor's.
-                    if self.config.learn_input_weights {
-                        self.actor.hidden(&self.xn, &mut self.phi_a);
-                    }
-                    act(
-                        &self.actor,
-                        self.config.bipolar_output,
-                        &self.phi_a,
-                        &mut self.u,
-                    );
-                }
-            }
-            // Critic first, V(k-1) is recomputed at the next step with the critic as it is then.
-            self.v_prev = (!self.config.critic_first).then_some(v);
-            copy_short(&mut self.u_prev, &self.u);
-            self.held_cost = quad_form(&self.r, &self.u);
+        const LINEAR: Shape = Shape::new(2, 1, 6, 6, 3);
+        const CARTPOLE: Shape = Shape::new(4, 1, 12, 12, 5);
+        const DOUBLE_CARTPOLE: Shape = Shape::new(6, 1, 12, 12, 7);
+        match self.shape {
+            LINEAR => self.event_in(x, k, info, LINEAR),
+            CARTPOLE => self.event_in(x, k, info, CARTPOLE),
+            DOUBLE_CARTPOLE => self.event_in(x, k, info, DOUBLE_CARTPOLE),
+            shape => self.event_in(x, k, info, shape),
         }
+    }
+
+    /// [`Agent::event`] for the networks' shape `sh`.
+    #[inline(always)]
+    fn event_in(&mut self, x: &[f64], k: usize, info: &mut StepInfo, sh: Shape) {
+        let Shape {
+            m,
+            n,
+            nhc,
+            nha,
+            cols,
+        } = sh;
+        let x = &x[..m];
+        let bipolar = self.config.bipolar_output;
+        self.counters.events += 1;
+        copy_short(&mut self.x_event[..m], x);
+        // u(k) = ω_a(k)ᵀ φ_a(x(k)), with the weights before this step's update; the
+        // networks see [x; u] divided by the input scale.
+        let (inv_x, inv_u) = self.inv_scale[..m + n].split_at(m);
+        scale_into(x, inv_x, &mut self.xn[..m]);
+        self.actor.hidden(&self.xn[..m], &mut self.phi_a[..nha]);
+        act(&self.actor, bipolar, &self.phi_a[..nha], &mut self.u[..n]);
+        scale_into(&self.u[..n], inv_u, &mut self.un[..n]);
+        self.critic
+            .hidden_in(&self.xn[..m], &self.un[..n], &mut self.phi_c[..nhc], cols);
+        let v = self.critic.value_of(&self.phi_c[..nhc]);
+        info.value = Some(v);
+        if k > 0 {
+            self.update(v, sh);
+            info.updated = true;
+            if self.config.critic_first {
+                // Si & Wang: the control applied is the trained actor's.
+                if self.config.learn_input_weights {
+                    self.actor.hidden(&self.xn[..m], &mut self.phi_a[..nha]);
+                }
+                act(&self.actor, bipolar, &self.phi_a[..nha], &mut self.u[..n]);
+            }
+        }
+        // Critic first, V(k-1) is recomputed at the next step with the critic as it is then.
+        self.v_prev = (!self.config.critic_first).then_some(v);
+        copy_short(&mut self.u_prev[..n], &self.u[..n]);
+        self.held_cost = quad_form(&self.r[..n * n], &self.u[..n]);
     }
 
     /// `V̂(x(k), u(δ))` and `V̂(x(δ), u(δ))` with the current critic, for the value trigger;
@@ -540,57 +581,75 @@ impl Agent {
     }
 
     /// The weight update of an event step `k > 0` (eqs. 14, 17, 18), with the scaled inputs
-    /// `x(k)`, `u(k)` and `φ_a(k)`, `φ_c(k)` in scratch and `v = V(k)`.
-    fn update(&mut self, v: f64) {
-        let m = self.m;
+    /// `x(k)`, `u(k)` and `φ_a(k)`, `φ_c(k)` in scratch and `v = V(k)`, for the networks'
+    /// shape `sh`.
+    #[inline(always)]
+    fn update(&mut self, v: f64, sh: Shape) {
+        let Shape {
+            m,
+            n,
+            nhc,
+            nha,
+            cols,
+        } = sh;
         let l_c = self.config.rate_schedule.rate(self.config.l_c, self.k);
         let l_a = self.config.rate_schedule.rate(self.config.l_a, self.k);
         // V(k-1) with ω_c(k-1): cached if k-1 was an event; otherwise ω_c(k-1) = ω_c(k).
         let v_prev = match self.v_prev {
             Some(v) => v,
             None => {
-                let (inv_x, inv_u) = self.inv_scale.split_at(m);
-                scale_into(&self.x_prev, inv_x, &mut self.x_scratch);
-                scale_into(&self.u_prev, inv_u, &mut self.u_scratch);
-                self.critic
-                    .hidden(&self.x_scratch, &self.u_scratch, &mut self.phi_scratch);
-                self.critic.value_of(&self.phi_scratch)
+                let (inv_x, inv_u) = self.inv_scale[..m + n].split_at(m);
+                scale_into(&self.x_prev[..m], inv_x, &mut self.x_scratch[..m]);
+                scale_into(&self.u_prev[..n], inv_u, &mut self.u_scratch[..n]);
+                self.critic.hidden_in(
+                    &self.x_scratch[..m],
+                    &self.u_scratch[..n],
+                    &mut self.phi_scratch[..nhc],
+                    cols,
+                );
+                self.critic.value_of(&self.phi_scratch[..nhc])
             }
         };
-        let r_prev = quad_form(&self.q, &self.x_prev) + self.held_cost;
+        let r_prev = quad_form(&self.q[..m * m], &self.x_prev[..m]) + self.held_cost;
 
         // Eq. 26, checked at every update and counted.
-        if l_c * norm_sq(&self.phi_c) >= 1.0 || l_a * norm_sq(&self.phi_a) >= 1.0 {
+        if l_c * norm_sq(&self.phi_c[..nhc]) >= 1.0 || l_a * norm_sq(&self.phi_a[..nha]) >= 1.0 {
             self.counters.lr_violations += 1;
         }
 
-        self.critic_before.copy_from_slice(&self.critic.output);
-        self.actor_before
-            .copy_from_slice(self.actor.output.as_slice());
+        copy_short(&mut self.critic_before[..nhc], &self.critic.output[..nhc]);
+        copy_short(
+            &mut self.actor_before[..nha * n],
+            &self.actor.output.as_slice()[..nha * n],
+        );
 
         if self.config.critic_first {
             // Si & Wang: the critic first; the actor then trains against the trained critic,
             // from φ_c, V and ∂V/∂u re-evaluated with it.
-            self.train_critic(v, v_prev, r_prev, l_c);
-            self.guard_critic();
+            self.train_critic(v, v_prev, r_prev, l_c, sh);
+            self.guard_critic(nhc);
             if self.config.learn_input_weights {
-                self.critic.hidden(&self.xn, &self.un, &mut self.phi_c);
+                self.critic
+                    .hidden_in(&self.xn[..m], &self.un[..n], &mut self.phi_c[..nhc], cols);
             }
-            let v_trained = self.critic.value_of(&self.phi_c);
-            self.train_actor_any(v_trained, l_a);
+            let v_trained = self.critic.value_of(&self.phi_c[..nhc]);
+            self.train_actor_any(v_trained, l_a, sh);
         } else {
             // Actor first: eq. 17 uses ω_c(k) from before the critic update, so the actor
             // cycles all train against the critic as it was at the start of the step.
-            self.train_actor_any(v, l_a);
-            self.train_critic(v, v_prev, r_prev, l_c);
-            self.guard_critic();
+            self.train_actor_any(v, l_a, sh);
+            self.train_critic(v, v_prev, r_prev, l_c, sh);
+            self.guard_critic(nhc);
         }
 
-        let dc = dist_sq(&self.critic.output, &self.critic_before);
-        let da = dist_sq(self.actor.output.as_slice(), &self.actor_before);
+        let dc = dist_sq(&self.critic.output[..nhc], &self.critic_before[..nhc]);
+        let da = dist_sq(
+            &self.actor.output.as_slice()[..nha * n],
+            &self.actor_before[..nha * n],
+        );
         self.counters.weight_variation += dc + da;
         self.counters.updates += 1;
-        self.actor_norm_sq = norm_sq(self.actor.output.as_slice());
+        self.actor_norm_sq = norm_sq(&self.actor.output.as_slice()[..nha * n]);
         if self.config.learn_input_weights {
             // L_a of eq. 25 follows τ_a: the next step's threshold uses τ_a as it is now.
             self.refresh_lipschitz();
@@ -615,14 +674,14 @@ impl Agent {
 
     /// The actor's cycles: [`Agent::train_actor_single`] for one control, the general
     /// [`Agent::train_actor`] otherwise (the same bits for one control).
-    #[inline]
-    fn train_actor_any(&mut self, v: f64, l_a: f64) {
+    #[inline(always)]
+    fn train_actor_any(&mut self, v: f64, l_a: f64, sh: Shape) {
         #[cfg(test)]
         let general = tests::GENERAL_ACTOR.with(std::cell::Cell::get);
         #[cfg(not(test))]
         let general = false;
-        if self.u.len() == 1 && !general {
-            self.train_actor_single(v, l_a);
+        if sh.n == 1 && !general {
+            self.train_actor_single(v, l_a, sh);
         } else {
             self.train_actor(v, l_a);
         }
@@ -632,41 +691,50 @@ impl Agent {
     /// same operations in the same order, so the same bits, with the one-element gradient
     /// and control held in scalars instead of slices (a dot product of one element is its
     /// product: `Sum` starts from −0). Most of a physics-protocol step is these cycles.
-    fn train_actor_single(&mut self, v: f64, l_a: f64) {
-        let m = self.m;
+    #[inline(always)]
+    fn train_actor_single(&mut self, v: f64, l_a: f64, sh: Shape) {
+        let Shape {
+            m, nhc, nha, cols, ..
+        } = sh;
         let learn = self.config.learn_input_weights;
         let bipolar = self.config.bipolar_output;
         let inv_u = self.inv_scale[m];
-        let cols = self.critic.input.cols();
         let bias = cols > m + 1;
+        let xn = &self.xn[..m];
         // ∂V̂/∂u = Σ_l ω_c[l] ½(1 − φ_c[l]²) τ_c[l, m], summed from 0 (value_gradient_u).
-        let gradient = |critic: &Critic, phi: &[f64]| {
-            let rows = critic.input.as_slice().chunks_exact(cols);
+        #[inline(always)]
+        fn gradient(critic: &Critic, phi: &[f64], m: usize, cols: usize) -> f64 {
+            let nhc = phi.len();
+            let rows = critic.input.as_slice()[..nhc * cols].chunks_exact(cols);
             let mut g = 0.0;
-            for ((h, row), w) in phi.iter().zip(rows).zip(&critic.output) {
+            for ((h, row), w) in phi.iter().zip(rows).zip(&critic.output[..nhc]) {
                 let w = w * 0.5 * (1.0 - h * h);
                 g += w * row[m];
             }
             g
-        };
+        }
         let mut v_a = v;
-        let mut g = gradient(&self.critic, &self.phi_c) * inv_u;
+        let mut g = gradient(&self.critic, &self.phi_c[..nhc], m, cols) * inv_u;
         let mut slope = 0.0;
         if bipolar {
             slope = 0.5 * (1.0 - self.u[0] * self.u[0]);
             g *= slope;
         }
+        let base = &mut self.critic_base[..nhc];
         if self.config.actor_cycles > 1 {
-            self.critic.state_part(&self.xn, &mut self.critic_base);
+            self.critic.state_part_in(xn, base, cols);
         }
+        let phi_a = &mut self.phi_a[..nha];
+        let phi = &mut self.phi_scratch[..nhc];
+        let back = &mut self.back[..nha];
         for cycle in 0..self.config.actor_cycles {
             if cycle > 0 {
                 if learn {
-                    self.actor.hidden(&self.xn, &mut self.phi_a);
+                    self.actor.hidden(xn, phi_a);
                 }
                 // u = ω_aᵀ φ_a from 0 (control_of), through the bipolar output.
                 let mut u = 0.0;
-                for (w, h) in self.actor.output.as_slice().iter().zip(&self.phi_a) {
+                for (w, h) in self.actor.output.as_slice()[..nha].iter().zip(phi_a.iter()) {
                     u += w * h;
                 }
                 if bipolar {
@@ -675,17 +743,17 @@ impl Agent {
                 }
                 u *= inv_u;
                 // φ_c at [x; u] from the state's share (hidden_from).
-                let rows = self.critic.input.as_slice().chunks_exact(cols);
-                for ((h, row), b) in self.phi_scratch.iter_mut().zip(rows).zip(&self.critic_base) {
+                let rows = self.critic.input.as_slice()[..nhc * cols].chunks_exact(cols);
+                for ((h, row), b) in phi.iter_mut().zip(rows).zip(base.iter()) {
                     let mut s = b + row[m] * u;
                     if bias {
                         s += row[m + 1];
                     }
                     *h = s;
                 }
-                bipolar_sigmoid_in_place(&mut self.phi_scratch);
-                v_a = self.critic.value_of(&self.phi_scratch);
-                g = gradient(&self.critic, &self.phi_scratch) * inv_u;
+                bipolar_sigmoid_in_place(phi);
+                v_a = self.critic.value_of(phi);
+                g = gradient(&self.critic, phi, m, cols) * inv_u;
                 if bipolar {
                     g *= slope;
                 }
@@ -693,16 +761,16 @@ impl Agent {
             if 0.5 * v_a * v_a < self.config.actor_tolerance {
                 break;
             }
-            let omega = self.actor.output.as_mut_slice();
+            let omega = &mut self.actor.output.as_mut_slice()[..nha];
             if learn {
                 // τ_a ← τ_a − l_a V ((ω_a ∂V/∂u) ⊙ ½(1 − φ_a²)) xᵀ, with this cycle's ω_a.
-                for ((b, w), &h) in self.back.iter_mut().zip(omega.iter()).zip(&self.phi_a) {
+                for ((b, w), &h) in back.iter_mut().zip(omega.iter()).zip(phi_a.iter()) {
                     *b = l_a * v_a * (w * g) * 0.5 * (1.0 - h * h);
                 }
-                descend_actor_input(&mut self.actor.input, &self.back, &self.xn);
+                descend_actor_input(&mut self.actor.input, back, xn);
             }
             // ω_a ← ω_a − l_a φ_a (ω_cᵀ C) V   (eq. 17)
-            for (w, &h) in omega.iter_mut().zip(&self.phi_a) {
+            for (w, &h) in omega.iter_mut().zip(phi_a.iter()) {
                 let s = l_a * h * v_a;
                 *w -= s * g;
             }
@@ -764,7 +832,8 @@ impl Agent {
                 for ((b, row), &h) in self.back.iter_mut().zip(rows).zip(&self.phi_a) {
                     *b = l_a * v_a * dot(row, &self.grad) * 0.5 * (1.0 - h * h);
                 }
-                descend_actor_input(&mut self.actor.input, &self.back, &self.xn);
+                let nha = self.phi_a.len();
+                descend_actor_input(&mut self.actor.input, &self.back[..nha], &self.xn);
             }
             // ω_a ← ω_a - l_a φ_a (ω_cᵀ C) V   (eq. 17)
             let rows = self.actor.output.as_mut_slice().chunks_exact_mut(n);
@@ -778,16 +847,21 @@ impl Agent {
     }
 
     /// The critic's cycles (eq. 14, and τ_c with learned input weights) from `V(k) = v`.
-    fn train_critic(&mut self, v: f64, v_prev: f64, r_prev: f64, l_c: f64) {
+    #[inline(always)]
+    fn train_critic(&mut self, v: f64, v_prev: f64, r_prev: f64, l_c: f64, sh: Shape) {
         // Critic: e_c = α V(k) + r(k-1) - V(k-1); ω_c ← ω_c - l_c φ_c e_c   (eq. 14)
+        let Shape {
+            m, n, nhc, cols, ..
+        } = sh;
         let learn = self.config.learn_input_weights;
+        let (xn, un, phi_c) = (&self.xn[..m], &self.un[..n], &mut self.phi_c[..nhc]);
         let mut v_c = v;
         for cycle in 0..self.config.critic_cycles {
             if cycle > 0 {
                 if learn {
-                    self.critic.hidden(&self.xn, &self.un, &mut self.phi_c);
+                    self.critic.hidden_in(xn, un, phi_c, cols);
                 }
-                v_c = self.critic.value_of(&self.phi_c);
+                v_c = self.critic.value_of(phi_c);
             }
             let e_c = self.config.alpha * v_c + r_prev - v_prev;
             if 0.5 * e_c * e_c < self.config.critic_tolerance {
@@ -795,9 +869,9 @@ impl Agent {
             }
             if learn {
                 // τ_c ← τ_c - l_c e_c (ω_c ⊙ ½(1 - φ_c²)) zᵀ, z = [x; u(k)]   (learned input weights)
-                descend_critic_input(&mut self.critic, &self.phi_c, &self.xn, &self.un, l_c * e_c);
+                descend_critic_input(&mut self.critic, phi_c, xn, un, l_c * e_c, cols);
             }
-            for (w, h) in self.critic.output.iter_mut().zip(&self.phi_c) {
+            for (w, h) in self.critic.output[..nhc].iter_mut().zip(phi_c.iter()) {
                 *w -= l_c * h * e_c;
             }
         }
@@ -805,11 +879,11 @@ impl Agent {
 
     /// Si & Wang's guard: when the largest `|ω_c|` exceeds [`AgentConfig::critic_rescale`],
     /// `ω_c` is divided by it.
-    #[inline]
-    fn guard_critic(&mut self) {
+    #[inline(always)]
+    fn guard_critic(&mut self, nhc: usize) {
         let limit = self.config.critic_rescale;
         if limit > 0.0 {
-            rescale(&mut self.critic.output, limit);
+            rescale(&mut self.critic.output[..nhc], limit);
         }
     }
 
@@ -834,12 +908,14 @@ impl Agent {
         }
         if self.config.learn_input_weights {
             // The same descent through V(k) for τ_c (learned input weights), with ω_c before its update.
+            let cols = self.shape.cols;
             descend_critic_input(
                 &mut self.critic,
                 &self.phi_scratch,
                 &self.xn,
                 &self.un,
                 -l_c * e_c,
+                cols,
             );
         }
         let mut change = 0.0;
@@ -848,7 +924,7 @@ impl Agent {
             *w += d;
             change += d * d;
         }
-        self.guard_critic();
+        self.guard_critic(self.shape.nhc);
         self.counters.weight_variation += change;
         self.counters.updates += 1;
         StepInfo {
@@ -1024,9 +1100,9 @@ impl Agent {
 }
 
 /// `τ_a ← τ_a − b xᵀ`: row `l` of the actor's input weights descends by `back[l] · x`.
-#[inline]
+#[inline(always)]
 fn descend_actor_input(tau_a: &mut Mat, back: &[f64], x: &[f64]) {
-    let rows = tau_a.as_mut_slice().chunks_exact_mut(x.len());
+    let rows = tau_a.as_mut_slice()[..back.len() * x.len()].chunks_exact_mut(x.len());
     for (row, &b) in rows.zip(back) {
         for (t, xj) in row.iter_mut().zip(x) {
             *t -= b * xj;
@@ -1037,12 +1113,19 @@ fn descend_actor_input(tau_a: &mut Mat, back: &[f64], x: &[f64]) {
 /// `τ_c ← τ_c - s (ω_c ⊙ ½(1 - φ_c²)) zᵀ` with `z = [x; u]` (and a trailing 1 with a bias
 /// input), `φ_c` the hidden layer at `z` and `ω_c` as it is before its own update: the input
 /// weights' share of a critic step of size `s = l_c e_c` (`docs/algorithm.md`, learned input weights).
-#[inline]
-fn descend_critic_input(critic: &mut Critic, phi_c: &[f64], x: &[f64], u: &[f64], s: f64) {
-    let cols = critic.input.cols();
-    let (m, n) = (x.len(), u.len());
-    let rows = critic.input.as_mut_slice().chunks_exact_mut(cols);
-    for ((row, &w), &h) in rows.zip(&critic.output).zip(phi_c) {
+#[inline(always)]
+fn descend_critic_input(
+    critic: &mut Critic,
+    phi_c: &[f64],
+    x: &[f64],
+    u: &[f64],
+    s: f64,
+    cols: usize,
+) {
+    debug_assert_eq!(cols, critic.input.cols());
+    let (m, n, rows) = (x.len(), u.len(), phi_c.len());
+    let input = critic.input.as_mut_slice()[..rows * cols].chunks_exact_mut(cols);
+    for ((row, &w), &h) in input.zip(&critic.output[..rows]).zip(phi_c) {
         let b = s * w * 0.5 * (1.0 - h * h);
         let (row_x, rest) = row.split_at_mut(m);
         for (t, xj) in row_x.iter_mut().zip(x) {
@@ -1058,7 +1141,7 @@ fn descend_critic_input(critic: &mut Critic, phi_c: &[f64], x: &[f64], u: &[f64]
 }
 
 /// Divides `w` by its largest magnitude when that exceeds `limit`.
-#[inline]
+#[inline(always)]
 fn rescale(w: &mut [f64], limit: f64) {
     let largest = w.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
     if largest > limit {
@@ -1069,7 +1152,7 @@ fn rescale(w: &mut [f64], limit: f64) {
 }
 
 /// `dst = src ⊙ inv` (the networks' view of a state or a control).
-#[inline]
+#[inline(always)]
 fn scale_into(src: &[f64], inv: &[f64], dst: &mut [f64]) {
     for ((d, s), i) in dst.iter_mut().zip(src).zip(inv) {
         *d = s * i;
@@ -1085,7 +1168,7 @@ fn scale_in_place(v: &mut [f64], inv: &[f64]) {
 }
 
 /// `u = ω_aᵀ φ_a`, through the bipolar sigmoid when `bipolar`.
-#[inline]
+#[inline(always)]
 fn act(actor: &Actor, bipolar: bool, phi_a: &[f64], u: &mut [f64]) {
     actor.control_of(phi_a, u);
     if bipolar {

@@ -25,13 +25,18 @@ impl Critic {
     /// written to `hidden`.
     #[inline]
     pub fn hidden(&self, x: &[f64], u: &[f64], hidden: &mut [f64]) {
+        self.hidden_in(x, u, hidden, self.input.cols());
+    }
+
+    /// [`Critic::hidden`] with `τ_c`'s column count `cols` given, so that a caller that knows
+    /// it at compile time gets loops of fixed length (the agent's event step).
+    #[inline(always)]
+    pub(crate) fn hidden_in(&self, x: &[f64], u: &[f64], hidden: &mut [f64], cols: usize) {
+        debug_assert_eq!(cols, self.input.cols());
         let (m, n) = (x.len(), u.len());
-        let cols = self.input.cols();
         let bias = cols > m + n;
-        for (h, row) in hidden
-            .iter_mut()
-            .zip(self.input.as_slice().chunks_exact(cols))
-        {
+        let rows = self.input.as_slice()[..hidden.len() * cols].chunks_exact(cols);
+        for (h, row) in hidden.iter_mut().zip(rows) {
             let (row_x, rest) = row.split_at(m);
             let mut s = dot(row_x, x) + dot(&rest[..n], u);
             if bias {
@@ -48,11 +53,16 @@ impl Critic {
     /// fixed `x`).
     #[inline]
     pub fn state_part(&self, x: &[f64], base: &mut [f64]) {
+        self.state_part_in(x, base, self.input.cols());
+    }
+
+    /// [`Critic::state_part`] with `τ_c`'s column count given.
+    #[inline(always)]
+    pub(crate) fn state_part_in(&self, x: &[f64], base: &mut [f64], cols: usize) {
+        debug_assert_eq!(cols, self.input.cols());
         let m = x.len();
-        for (b, row) in base
-            .iter_mut()
-            .zip(self.input.as_slice().chunks_exact(self.input.cols()))
-        {
+        let rows = self.input.as_slice()[..base.len() * cols].chunks_exact(cols);
+        for (b, row) in base.iter_mut().zip(rows) {
             *b = dot(&row[..m], x);
         }
     }
@@ -64,7 +74,7 @@ impl Critic {
         let n = u.len();
         let cols = self.input.cols();
         let bias = cols > m + n;
-        let rows = self.input.as_slice().chunks_exact(cols);
+        let rows = self.input.as_slice()[..hidden.len() * cols].chunks_exact(cols);
         for ((h, row), b) in hidden.iter_mut().zip(rows).zip(base) {
             let rest = &row[m..];
             let mut s = b + dot(&rest[..n], u);
@@ -78,9 +88,9 @@ impl Critic {
     }
 
     /// The value `V̂ = ω_cᵀ φ_c` of a hidden layer.
-    #[inline]
+    #[inline(always)]
     pub fn value_of(&self, hidden: &[f64]) -> f64 {
-        dot(&self.output, hidden)
+        dot(&self.output[..hidden.len()], hidden)
     }
 
     /// `∂V̂/∂u = ω_cᵀ C` with `C_{l,i} = ½ (1 - φ_c,l²) τ_c[l, m+i]` (eq. 18), written to `grad`
@@ -89,7 +99,8 @@ impl Critic {
     pub fn value_gradient_u(&self, hidden: &[f64], m: usize, grad: &mut [f64]) {
         let n = grad.len();
         grad.fill(0.0);
-        let rows = self.input.as_slice().chunks_exact(self.input.cols());
+        let cols = self.input.cols();
+        let rows = self.input.as_slice()[..hidden.len() * cols].chunks_exact(cols);
         for ((h, row), w) in hidden.iter().zip(rows).zip(&self.output) {
             let w = w * 0.5 * (1.0 - h * h);
             for (g, t) in grad.iter_mut().zip(&row[m..m + n]) {
@@ -115,12 +126,10 @@ impl Actor {
     }
 
     /// The hidden layer `φ_a = φ(τ_a x)`, written to `hidden`.
-    #[inline]
+    #[inline(always)]
     pub fn hidden(&self, x: &[f64], hidden: &mut [f64]) {
-        for (h, row) in hidden
-            .iter_mut()
-            .zip(self.input.as_slice().chunks_exact(x.len()))
-        {
+        let rows = self.input.as_slice()[..hidden.len() * x.len()].chunks_exact(x.len());
+        for (h, row) in hidden.iter_mut().zip(rows) {
             *h = dot(row, x);
         }
         debug_assert_eq!(hidden.len(), self.input.rows(), "one φ per hidden unit");
@@ -128,10 +137,10 @@ impl Actor {
     }
 
     /// The control `û = ω_aᵀ φ_a` of a hidden layer, written to `u`.
-    #[inline]
+    #[inline(always)]
     pub fn control_of(&self, hidden: &[f64], u: &mut [f64]) {
         u.fill(0.0);
-        let rows = self.output.as_slice().chunks_exact(u.len());
+        let rows = self.output.as_slice()[..hidden.len() * u.len()].chunks_exact(u.len());
         for (h, row) in hidden.iter().zip(rows) {
             for (ui, w) in u.iter_mut().zip(row) {
                 *ui += w * h;
