@@ -267,6 +267,13 @@ struct Shape {
 }
 
 impl Shape {
+    /// The linear plant's and the pendulum's networks (`N_h = 6`, no critic bias).
+    const LINEAR: Shape = Shape::new(2, 1, 6, 6, 3);
+    /// The cart-pole's under the `physics` protocol (`N_h = 12`).
+    const CARTPOLE: Shape = Shape::new(4, 1, 12, 12, 5);
+    /// The double-pole cart's under the `physics` protocol (`N_h = 12`).
+    const DOUBLE_CARTPOLE: Shape = Shape::new(6, 1, 12, 12, 7);
+
     const fn new(m: usize, n: usize, nhc: usize, nha: usize, cols: usize) -> Self {
         Self {
             m,
@@ -512,13 +519,15 @@ impl Agent {
     /// and unroll; any other shape runs the same code with variable ones.
     #[inline(never)]
     fn event(&mut self, x: &[f64], k: usize, info: &mut StepInfo) {
-        const LINEAR: Shape = Shape::new(2, 1, 6, 6, 3);
-        const CARTPOLE: Shape = Shape::new(4, 1, 12, 12, 5);
-        const DOUBLE_CARTPOLE: Shape = Shape::new(6, 1, 12, 12, 7);
+        #[cfg(test)]
+        if tests::VARIABLE_SHAPE.with(std::cell::Cell::get) {
+            let shape = std::hint::black_box(self.shape);
+            return self.event_in(x, k, info, shape);
+        }
         match self.shape {
-            LINEAR => self.event_in(x, k, info, LINEAR),
-            CARTPOLE => self.event_in(x, k, info, CARTPOLE),
-            DOUBLE_CARTPOLE => self.event_in(x, k, info, DOUBLE_CARTPOLE),
+            Shape::LINEAR => self.event_in(x, k, info, Shape::LINEAR),
+            Shape::CARTPOLE => self.event_in(x, k, info, Shape::CARTPOLE),
+            Shape::DOUBLE_CARTPOLE => self.event_in(x, k, info, Shape::DOUBLE_CARTPOLE),
             shape => self.event_in(x, k, info, shape),
         }
     }
@@ -1197,6 +1206,96 @@ mod tests {
         /// Makes this thread's agents train the actor by the general path (for one control
         /// too), so that the single-control path can be compared with it.
         pub(super) static GENERAL_ACTOR: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+        /// Makes this thread's agents run an event with their shape as a run-time value even
+        /// where [`Agent::event`] has it as a constant, so that the two can be compared.
+        pub(super) static VARIABLE_SHAPE: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+    }
+
+    #[test]
+    fn fixed_shapes_give_the_bits_of_variable_ones() {
+        // An event of a registered shape runs with its sizes as compile-time constants (loops
+        // unrolled, bounds checks folded); it must be the same arithmetic in the same order as
+        // with the sizes read at run time. For each fixed shape and every combination of the
+        // options that change the event's path, 60 steps of a seeded random walk under eq. 25
+        // (so events and non-events both occur) give the same controls, weights, counters and
+        // thresholds to the bit.
+        let mut rng = Xoshiro256PlusPlus::seed_from_u64(11);
+        for shape in [Shape::LINEAR, Shape::CARTPOLE, Shape::DOUBLE_CARTPOLE] {
+            let Shape { m, n, nhc, nha, .. } = shape;
+            let mut q = vec![0.0; m * m];
+            for i in 0..m {
+                q[i * m + i] = 1.0 + i as f64;
+            }
+            let cost = Cost { q, r: vec![0.1] };
+            for case in 0..16u32 {
+                let bit = |i: u32| case & (1 << i) != 0;
+                let config = AgentConfig {
+                    trigger: crate::trigger::TriggerSpec::paper(0.01),
+                    critic_hidden: nhc,
+                    actor_hidden: nha,
+                    learn_input_weights: bit(0),
+                    bipolar_output: bit(1),
+                    critic_first: bit(2),
+                    critic_cycles: if bit(3) { 50 } else { 1 },
+                    actor_cycles: if bit(3) { 100 } else { 1 },
+                    critic_tolerance: 0.05,
+                    actor_tolerance: 0.005,
+                    critic_rescale: 1.5,
+                    input_scale: Some((1..=m + n).map(|i| 0.5 * i as f64).collect()),
+                    l_c: 0.05,
+                    l_a: 0.3,
+                    alpha: 0.95,
+                    ..AgentConfig::default()
+                };
+                let dims = Dims {
+                    m,
+                    n,
+                    critic_hidden: nhc,
+                    actor_hidden: nha,
+                    critic_bias: false,
+                };
+                let w = Weights::random(&mut rng, dims, 0.6);
+                let mut fixed = Agent::new(&config, &cost, &w, m, n).unwrap();
+                assert_eq!(fixed.shape, shape);
+                let mut variable = fixed.clone();
+                let (mut events, mut updates) = (0, 0);
+                // A random walk: the state drifts, so eq. 25 fires now and then.
+                let mut x: Vec<f64> = (0..m).map(|_| rng.random_range(-0.3..0.3)).collect();
+                for k in 0..60 {
+                    for v in x.iter_mut() {
+                        *v += rng.random_range(-0.03..0.03);
+                    }
+                    let a = fixed.step(&x);
+                    VARIABLE_SHAPE.with(|v| v.set(true));
+                    let b = variable.step(&x);
+                    VARIABLE_SHAPE.with(|v| v.set(false));
+                    events += usize::from(a.event);
+                    updates += usize::from(a.updated);
+                    let bits = |a: &Agent, i: &StepInfo| {
+                        let w = a.weights();
+                        let mut v: Vec<u64> = a.control().iter().map(|u| u.to_bits()).collect();
+                        for m in [&w.critic_input, &w.actor_input, &w.actor_output] {
+                            v.extend(m.iter().flatten().map(|x| x.to_bits()));
+                        }
+                        v.extend(w.critic_output.iter().map(|x| x.to_bits()));
+                        let c = a.counters();
+                        v.extend([c.events, c.updates, c.lr_violations]);
+                        v.extend([c.weight_variation.to_bits(), i.threshold.to_bits()]);
+                        v.push(i.value.map_or(1, f64::to_bits));
+                        v
+                    };
+                    assert_eq!(
+                        bits(&fixed, &a),
+                        bits(&variable, &b),
+                        "{shape:?}, case {case:04b}, step {k}"
+                    );
+                }
+                assert!(
+                    events > 1 && updates > 0 && events < 60,
+                    "{shape:?}, case {case:04b}: {events} events"
+                );
+            }
+        }
     }
 
     #[test]
