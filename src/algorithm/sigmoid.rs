@@ -30,7 +30,7 @@ fn from_expm1(m: f64, s: f64) -> f64 {
 }
 
 /// `v[i] ← φ(v[i])` for every element: the bits of [`bipolar_sigmoid`], several lanes at a time
-/// from one block of [`LANES`] elements on (one call per element below).
+/// from one block of `LANES` (4) elements on (one call per element below).
 #[inline]
 pub fn bipolar_sigmoid_in_place(v: &mut [f64]) {
     if v.len() < LANES {
