@@ -126,6 +126,17 @@ pub trait Plant: Send {
     /// and the analytic twins do not, `tests/alloc.rs`; rapier's step does).
     fn step(&mut self, u: &[f64]);
 
+    /// [`Plant::step`] under `u`, then the new state into `out` (length
+    /// [`Plant::state_dim`]); returns [`Plant::failed`] of the new state. One call where a
+    /// loop would make three: the runner's loop calls it at every step, through `dyn Plant`.
+    /// A plant may override it for speed, never for a different result.
+    #[inline]
+    fn advance(&mut self, u: &[f64], out: &mut [f64]) -> bool {
+        self.step(u);
+        out.copy_from_slice(self.state());
+        self.failed()
+    }
+
     /// The control the actuator applies for the command `u`, after saturation, into `out`
     /// (for listings such as `edhdp simulate`; [`Plant::step`] applies it itself). The command
     /// itself for a plant without an actuator limit.

@@ -127,3 +127,32 @@ fn seeded_trial_starts_are_deterministic_and_inside_the_spread() {
         }
     }
 }
+
+#[test]
+fn advance_is_step_then_state_then_failed() {
+    // `Plant::advance` is the runner's one call per step: the same motion as `step`, the new
+    // state as `state()` reads it and `failed()` of that state, bit for bit. A cart-pole
+    // pushed one way for long enough leaves its bounds, so the failure flag is checked on
+    // both sides of a failure, not only while it is false.
+    for r in REGISTRY {
+        let (mut a, mut b) = ((r.build)(), (r.build)());
+        let (m, n) = (a.state_dim(), a.control_dim());
+        let x0 = a.default_x0();
+        a.reset(&x0).unwrap();
+        b.reset(&x0).unwrap();
+        let mut out = vec![f64::NAN; m];
+        let mut failures = 0;
+        for k in 0..400 {
+            let u: Vec<f64> = (0..n).map(|i| 2.0 + ((k + i) as f64 * 0.3).sin()).collect();
+            let failed = a.advance(&u, &mut out);
+            b.step(&u);
+            assert_eq!(out, b.state(), "{}: step {k}", r.name);
+            assert_eq!(out, a.state(), "{}: step {k}", r.name);
+            assert_eq!(failed, b.failed(), "{}: step {k}", r.name);
+            failures += usize::from(failed);
+        }
+        if r.name.contains("cartpole") {
+            assert!(failures > 0, "{}: never failed", r.name);
+        }
+    }
+}

@@ -285,8 +285,10 @@ impl<'c> Episode<'c> {
                 }
                 cost += r;
 
-                if direct {
-                    plant.step(agent.control());
+                // x(k+1), read from the plant in the same call; it becomes x_now at the end of
+                // the step.
+                let mut failed = if direct {
+                    plant.advance(agent.control(), x_next)
                 } else {
                     copy_short(&mut u_applied, agent.control());
                     if action {
@@ -296,11 +298,9 @@ impl<'c> Episode<'c> {
                     if actuator {
                         noise.apply(Site::Actuator, k, &mut u_applied);
                     }
-                    plant.step(&u_applied);
-                }
+                    plant.advance(&u_applied, x_next)
+                };
                 k += 1;
-                // x(k+1), read from the plant once; it becomes x_now at the end of the step.
-                copy_short(x_next, plant.state());
                 if process && noise.apply(Site::Process, k - 1, x_next) {
                     if plant.reset(x_next).is_err() {
                         divergence = Some(Divergence {
@@ -311,6 +311,7 @@ impl<'c> Episode<'c> {
                         break 'trials;
                     }
                     copy_short(x_next, plant.state());
+                    failed = plant.failed();
                 }
                 // A state component below TINY in magnitude is set to 0 (docs/algorithm.md):
                 // a converging run would otherwise reach subnormal numbers, whose arithmetic
@@ -323,6 +324,7 @@ impl<'c> Episode<'c> {
                     }
                     plant.reset(x_next).map_err(RunError::Plant)?;
                     copy_short(x_next, plant.state());
+                    failed = plant.failed();
                 }
                 let size = match check_state(x_next, k - 1, limit) {
                     Ok(size) => size,
@@ -333,7 +335,7 @@ impl<'c> Episode<'c> {
                     }
                 };
                 max_state_norm = max_state_norm.max(size);
-                if plant.failed() {
+                if failed {
                     // The failed state ends the trial; the agent learns that its last step led
                     // there (at the failure cost), then the next trial starts.
                     let info = agent.fail(config.failure_cost);
