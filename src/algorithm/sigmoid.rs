@@ -81,10 +81,14 @@ fn sigmoid_lanes(v: &mut [f64]) {
     debug_assert!(v.len() >= LANES, "shorter layers take the calls");
     // A layer whose every input is below 2^-54 in size (a state that has converged to 0 gives
     // exactly 0) takes fdlibm's first branch only, expm1(x) = x, as the scalar calls would.
-    // (An AND over the layer, not a max: it vectorises. A NaN is not below.)
+    // (An AND over the layer, not a max: it vectorises. A NaN is not below.) There
+    // φ = −m/(2 + m) with m = −|s| is |s|/(2 − |s|), signed as s; below 2^-54, 2 − |s| rounds
+    // to 2 exactly, and a division by 2 is the multiplication by ½: the same real number,
+    // rounded the same (subnormals and ±0 included), without a division on the path of a
+    // converged run.
     if v.iter().fold(true, |below, s| below & (s.abs() < TINY)) {
         for s in v.iter_mut() {
-            *s = from_expm1(-s.abs(), *s);
+            *s *= 0.5;
         }
         return;
     }
@@ -297,5 +301,21 @@ mod tests {
         check(&layer);
         layer[4] = TINY;
         check(&layer);
+        // Layers all below 2^-54 at every scale down to the subnormals, and the 64 numbers
+        // just below 2^-54, with both signs.
+        let below: Vec<f64> = (1..=64u64)
+            .map(|d| f64::from_bits(TINY.to_bits() - d))
+            .chain((0..4000).map(|_| {
+                let e: f64 = rng.random_range(-324.0..-16.26);
+                10f64.powf(e)
+            }))
+            .flat_map(|s| [s, -s])
+            .filter(|s| s.abs() < TINY)
+            .collect();
+        for len in [4, 5, 6, 7, 12, 13] {
+            for layer in below.chunks_exact(len) {
+                check(layer);
+            }
+        }
     }
 }
