@@ -144,6 +144,9 @@ static double fdlibm_expm1(double x) {
 
 /* The bipolar sigmoid as math::bipolar_sigmoid computes it. */
 static inline double phi(double s) {
+    /* Below 2^-54, expm1(-|s|) = -|s| and 2 - |s| rounds to 2: phi is s / 2, which is s * 0.5
+     * (the same bits, without a division), as sigmoid.rs takes it for a layer at the origin. */
+    if (fabs(s) < 0x1p-54) return s * 0.5;
     double m = fdlibm_expm1(-fabs(s));
     return copysign(-m / (2.0 + m), s);
 }
@@ -163,10 +166,7 @@ static void phi_layer(double *restrict v, int n) {
     int past = 0;
     for (int i = 0; i < n; i++) past |= !(fabs(v[i]) < TINY_X);
     if (!past) {
-        for (int i = 0; i < n; i++) {
-            double m = -fabs(v[i]);
-            v[i] = copysign(-m / (2.0 + m), v[i]);
-        }
+        for (int i = 0; i < n; i++) v[i] *= 0.5; /* phi(s) = s / 2 there: see phi() */
         return;
     }
     for (int i = 0; i < n; i++) {
