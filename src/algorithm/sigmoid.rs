@@ -81,29 +81,49 @@ fn sigmoid_lanes(v: &mut [f64]) {
     debug_assert!(v.len() >= LANES, "shorter layers take the calls");
     // A layer whose every input is below 2^-54 in size (a state that has converged to 0 gives
     // exactly 0) takes fdlibm's first branch only, expm1(x) = x, as the scalar calls would.
-    // (An AND over the layer, not a max: it vectorises. A NaN is not below.) There
-    // φ = −m/(2 + m) with m = −|s| is |s|/(2 − |s|), signed as s; below 2^-54, 2 − |s| rounds
-    // to 2 exactly, and a division by 2 is the multiplication by ½: the same real number,
-    // rounded the same (subnormals and ±0 included), without a division on the path of a
-    // converged run.
-    if v.iter().fold(true, |below, s| below & (s.abs() < TINY)) {
+    // There φ = −m/(2 + m) with m = −|s| is |s|/(2 − |s|), signed as s; below 2^-54, 2 − |s|
+    // rounds to 2 exactly, and a division by 2 is the multiplication by ½: the same real
+    // number, rounded the same (subnormals and ±0 included), without a division on the path of
+    // a converged run. Both loops go unit by unit on purpose (the early exits keep them from
+    // being vectorised; a NaN is not below): the caller has just written the layer unit by unit,
+    // and a vector load of it would wait for those stores to reach the cache (a load wider than
+    // the stores it reads cannot be forwarded from them), which cost a converged run's step
+    // about 9 ns.
+    if v.iter().all(|s| s.abs() < TINY) {
         for s in v.iter_mut() {
+            if s.abs() >= TINY {
+                break; // never: every unit is below (and none is NaN), as just checked
+            }
             *s *= 0.5;
         }
         return;
     }
     let n = v.len();
-    let mut last = [0.0; LANES];
-    last.copy_from_slice(&v[n - LANES..]);
+    let last = gather(&v[n - LANES..]);
     let mut blocks = v.chunks_exact_mut(LANES);
     for block in &mut blocks {
-        let mut s = [0.0; LANES];
-        s.copy_from_slice(block);
-        block.copy_from_slice(&sigmoid_block(s));
+        block.copy_from_slice(&sigmoid_block(gather(block)));
     }
     if !blocks.into_remainder().is_empty() {
         v[n - LANES..].copy_from_slice(&sigmoid_block(last));
     }
+}
+
+/// A block's inputs, read one unit at a time. The layer was written unit by unit a moment
+/// before (each unit's dot product), and a vector load of it would wait for those stores to
+/// reach the cache: a load wider than the stores it reads cannot take their data from the store
+/// buffer. Separate reads can, and the block is then put together in a register. Volatile reads
+/// only so that the compiler does not merge them back into one vector load: the values are the
+/// same. `edhdp bench --plant linear --beta 0 --seed 2` (never at the origin): 176 → 166 ns a
+/// step.
+#[inline(always)]
+fn gather(block: &[f64]) -> [f64; LANES] {
+    let mut s = [0.0; LANES];
+    for (d, x) in s.iter_mut().zip(&block[..LANES]) {
+        // SAFETY: `x` is a reference to an initialised, aligned f64.
+        *d = unsafe { std::ptr::read_volatile(x) };
+    }
+    s
 }
 
 #[inline(always)]
