@@ -133,3 +133,42 @@ fn a_schema_1_file_reads_as_the_paper_rule() {
     assert_eq!(triggers, ["paper:0.001", "paper:0"]);
     assert!(file.cells[0].config.agent.trigger.beta() == Some(0.001));
 }
+
+#[test]
+fn a_rule_that_says_it_is_time_driven_gives_every_step_the_event_verdict() {
+    // The agent does not ask a rule's test when the rule says every step is an event
+    // (`Rule::time_driven`), and takes `Verdict::ALWAYS` instead: for every registered rule and
+    // parameter, with and without a dead band, a rule that says so must give exactly that
+    // verdict (its threshold included) at any step, state and weights.
+    use edhdp::trigger::{Setup, Situation, Verdict, RULES};
+    let mut said = 0;
+    for row in RULES {
+        for parameter in [0.0, 0.3, 1.0, 2.0, 7.0] {
+            for dead_band in [0.0, 3e-3] {
+                // Parameters a rule refuses (periodic takes whole periods ≥ 1) are skipped.
+                let Ok(spec) = format!("{}:{parameter}", row.name).parse::<TriggerSpec>() else {
+                    continue;
+                };
+                let setup = Setup {
+                    lambda_min_q: 1.0,
+                    lambda_max_r: 0.1,
+                    lipschitz_a: 0.4,
+                    dead_band,
+                };
+                let rule = spec.build(&setup);
+                if !rule.time_driven() {
+                    continue;
+                }
+                said += 1;
+                for k in 1..40usize {
+                    let t = k as f64;
+                    let x = [t.sin(), (2.0 * t).cos()];
+                    let x_event = [0.9 * t.cos(), 0.0];
+                    let s = Situation::new(k, &x, &x_event, 0.1 * t, (t, -t));
+                    assert_eq!(rule.test(&s), Verdict::ALWAYS, "{spec}, k = {k}");
+                }
+            }
+        }
+    }
+    assert!(said > 0, "no rule says it is time-driven");
+}

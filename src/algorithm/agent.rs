@@ -295,6 +295,8 @@ pub struct Agent {
     trigger: Box<dyn Rule>,
     /// The trigger's [`Rule::needs_values`], asked once.
     needs_values: bool,
+    /// The trigger's [`Rule::time_driven`], asked once: its test is then not asked.
+    time_driven: bool,
     /// The networks' sizes.
     shape: Shape,
     config: AgentConfig,
@@ -315,6 +317,9 @@ pub struct Agent {
     v_prev: Option<f64>,
     /// `‖ω_a‖_F²`, refreshed after every update.
     actor_norm_sq: f64,
+    /// `‖ω_c‖²`, refreshed wherever `ω_c` changes (an update, a failure, new weights): the
+    /// runner's weight check reads it after every update.
+    critic_norm_sq: f64,
     /// `uᵀ R u` of the held control `u` (which is also `u_prev` once a step has ended),
     /// refreshed at the end of every event: the control's share of the cost `r`.
     held_cost: f64,
@@ -417,10 +422,12 @@ impl Agent {
             dead_band: config.dead_band,
         });
         let actor_norm_sq = norm_sq(actor.output.as_slice());
+        let critic_norm_sq = norm_sq(&critic.output);
         Ok(Self {
             critic,
             actor,
             needs_values: trigger.needs_values(),
+            time_driven: trigger.time_driven(),
             shape: Shape::new(m, n, nhc, nha, m + n + usize::from(dims.critic_bias)),
             trigger,
             config: config.clone(),
@@ -435,6 +442,7 @@ impl Agent {
             u_prev: vec![0.0; n],
             v_prev: None,
             actor_norm_sq,
+            critic_norm_sq,
             held_cost: 0.0,
             counters: Counters::default(),
             phi_a: vec![0.0; nha],
@@ -476,7 +484,7 @@ impl Agent {
         let m = x.len();
         assert_eq!(m, self.m, "Agent::step: x has the wrong dimension");
         let k = self.k;
-        let mut verdict = if k == 0 {
+        let mut verdict = if k == 0 || self.time_driven {
             Verdict::ALWAYS
         } else {
             let values = if self.needs_values {
@@ -659,6 +667,7 @@ impl Agent {
         self.counters.weight_variation += dc + da;
         self.counters.updates += 1;
         self.actor_norm_sq = norm_sq(&self.actor.output.as_slice()[..nha * n]);
+        self.critic_norm_sq = norm_sq(&self.critic.output[..nhc]);
         if self.config.learn_input_weights {
             // L_a of eq. 25 follows τ_a: the next step's threshold uses τ_a as it is now.
             self.refresh_lipschitz();
@@ -934,6 +943,7 @@ impl Agent {
             change += d * d;
         }
         self.guard_critic(self.shape.nhc);
+        self.critic_norm_sq = norm_sq(&self.critic.output);
         self.counters.weight_variation += change;
         self.counters.updates += 1;
         StepInfo {
@@ -991,6 +1001,7 @@ impl Agent {
         self.critic = critic;
         self.actor = actor;
         self.actor_norm_sq = norm_sq(self.actor.output.as_slice());
+        self.critic_norm_sq = norm_sq(&self.critic.output);
         self.refresh_lipschitz();
         self.new_trial();
         Ok(())
@@ -1017,6 +1028,7 @@ impl Agent {
             }
         }
         self.actor_norm_sq = norm_sq(self.actor.output.as_slice());
+        self.critic_norm_sq = norm_sq(&self.critic.output);
         self.refresh_lipschitz();
         self.new_trial();
     }
@@ -1059,7 +1071,7 @@ impl Agent {
 
     /// `‖ω_c‖²` and `‖ω_a‖_F²` as they are now.
     pub fn output_norms_sq(&self) -> (f64, f64) {
-        (norm_sq(&self.critic.output), self.actor_norm_sq)
+        (self.critic_norm_sq, self.actor_norm_sq)
     }
 
     /// The largest squared norm of a learned weight array: `‖ω_c‖²`, `‖ω_a‖_F²`, and with
@@ -1295,6 +1307,69 @@ mod tests {
                     "{shape:?}, case {case:04b}: {events} events"
                 );
             }
+        }
+    }
+
+    #[test]
+    fn the_norms_it_holds_are_those_of_its_weights() {
+        // The agent keeps ‖ω_c‖² and ‖ω_a‖_F² instead of recomputing them for the runner's
+        // weight check after every update: through updates with the guard's rescaling,
+        // failures (which move ω_c alone), new weights and re-draws, the kept numbers are the
+        // norms of the weights as they are, to the bit, for a fixed shape and a variable one.
+        let mut rng = Xoshiro256PlusPlus::seed_from_u64(17);
+        for (m, nh) in [(4, 12), (3, 5)] {
+            let config = AgentConfig {
+                critic_hidden: nh,
+                actor_hidden: nh,
+                learn_input_weights: true,
+                critic_cycles: 20,
+                actor_cycles: 20,
+                critic_rescale: 1.5,
+                l_c: 0.3,
+                l_a: 0.3,
+                ..AgentConfig::default()
+            };
+            let cost = Cost::diagonal(&vec![1.0; m], &[0.1]);
+            let dims = Dims {
+                m,
+                n: 1,
+                critic_hidden: nh,
+                actor_hidden: nh,
+                critic_bias: false,
+            };
+            let w = Weights::random(&mut rng, dims, 0.6);
+            let mut a = Agent::new(&config, &cost, &w, m, 1).unwrap();
+            let held = |a: &Agent, when: &str| {
+                let want = (
+                    norm_sq(&a.critic().output),
+                    norm_sq(a.actor().output.as_slice()),
+                );
+                let got = a.output_norms_sq();
+                assert_eq!(
+                    (got.0.to_bits(), got.1.to_bits()),
+                    (want.0.to_bits(), want.1.to_bits()),
+                    "m = {m}: {when}"
+                );
+                let tau =
+                    norm_sq(a.critic().input.as_slice()).max(norm_sq(a.actor().input.as_slice()));
+                assert_eq!(a.learned_norm_sq(), want.0.max(want.1).max(tau), "{when}");
+            };
+            held(&a, "new");
+            for trial in 0..4 {
+                for k in 0..30 {
+                    let x: Vec<f64> = (0..m).map(|_| rng.random_range(-2.0..2.0)).collect();
+                    a.step(&x);
+                    held(&a, &format!("trial {trial}, step {k}"));
+                }
+                a.fail(1.0);
+                held(&a, &format!("trial {trial}, failure"));
+                a.new_trial();
+            }
+            a.set_weights(&Weights::random(&mut rng, dims, 0.6))
+                .unwrap();
+            held(&a, "set_weights");
+            a.redraw_weights(&mut rng, 0.6);
+            held(&a, "redraw_weights");
         }
     }
 

@@ -134,6 +134,13 @@ pub trait Rule: fmt::Debug + Send {
         false
     }
 
+    /// Whether every step is an event whatever the situation, with the verdict
+    /// [`Verdict::ALWAYS`] (`paper:0`, time-driven dHDP): the agent then does not ask
+    /// [`Rule::test`]. A rule that says so must return exactly that verdict from `test`.
+    fn time_driven(&self) -> bool {
+        false
+    }
+
     /// Whether the rule uses the actor's Lipschitz constant `L_a` (then the agent keeps it
     /// current when the actor's input weights learn).
     fn uses_lipschitz(&self) -> bool {

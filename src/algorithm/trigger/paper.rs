@@ -87,6 +87,10 @@ impl Rule for Paper {
         self.beta != 0.0
     }
 
+    fn time_driven(&self) -> bool {
+        self.beta == 0.0
+    }
+
     /// When the actor's input weights learn, eq. 25 uses `L_a` of `τ_a` as it is at the start
     /// of the step (`docs/algorithm.md`).
     #[inline]
