@@ -189,6 +189,19 @@ fn batch(p: &mut dyn Plant, a: &mut Agent, x: &mut [f64], x0: &[f64]) {
     }
 }
 
+/// The actor's and the critic's training cycles a step over one `overhead/protocol/P` batch
+/// (deterministic: the same agent from the same state).
+fn protocol_cycles(name: &str) -> (f64, f64) {
+    let mut p = by_name(name).unwrap();
+    let x0 = p.default_x0();
+    let mut a = agent_with(p.as_ref(), Config::for_plant(p.as_ref()).agent);
+    let mut x = x0.clone();
+    batch(p.as_mut(), &mut a, &mut x, &x0);
+    let c = a.counters();
+    let per_step = |n: u64| n as f64 / BATCH as f64;
+    (per_step(c.actor_cycles), per_step(c.critic_cycles))
+}
+
 /// What learning costs on top of the plant: per batch of `BATCH` steps, the plant alone, the
 /// plant with the paper's agent (one update cycle; β = 0, every step an event, and β huge, no
 /// event after the first) and, on the physics plants, with the default protocol's agent
@@ -370,6 +383,19 @@ fn ratios() {
                 ));
             }
         }
+    }
+    for name in primary().into_iter().filter(|n| *n != "linear") {
+        let (Some(protocol), Some(plant)) = (
+            estimate("overhead", &format!("protocol/{name}")),
+            estimate("overhead", &format!("plant/{name}")),
+        ) else {
+            continue;
+        };
+        let (actor, critic) = protocol_cycles(name);
+        lines.push(format!(
+            "{name}: the protocol's agent takes {:.0} ns per actor cycle, all its other work included ({actor:.1} actor and {critic:.1} critic cycles a step)",
+            (protocol - plant) / (BATCH as f64 * actor)
+        ));
     }
     for name in primary().into_iter().filter(|n| *n != "linear") {
         if let Some(q) = r(&format!("runs/{name}"), &format!("replay/{name}")) {

@@ -3,7 +3,7 @@
 
     python3 benches/yardsticks/run.py [--steps 200000] [--numpy-steps 20000] [--seeds 1,2]
                                       [--repeats 5] [--numpy-repeats 3] [--python PY]
-                                      [--hidden 6] [--rate 0.1]
+                                      [--hidden 6] [--rate 0.1] [--actor-cycles 0]
 
 For every seed: builds edhdp (cargo build --release) and dhdp.c twice (phi through libm's
 expm1 one unit at a time, and phi over the layer in vector lanes, -DVECTOR_PHI); runs `edhdp
@@ -12,6 +12,8 @@ initial weights and checks that their every step (x, u, V, |omega_c|, |omega_a|)
 cost, eta, max |x|, final state are bit-identical; then times all three (best of --repeats,
 alternating) and dhdp_numpy.py
 at --numpy-steps beside edhdp at the same K, reporting NumPy's largest difference to edhdp.
+With --actor-cycles C, also builds and times actor_cycles.c (item 6's floor: the cart-pole
+protocol's actor cycles in plain C) and prints its cost at C cycles a step.
 edhdp's time is the results file's cells[0].timing.ns_per_step. Standard library only; the
 NumPy yardstick runs under --python (default: this interpreter if it has numpy, else
 target/venv/bin/python). Scratch files go to $CARGO_TARGET_DIR/yardsticks."""
@@ -130,6 +132,10 @@ def main():
                    help="hidden units of both networks (NumPy: only 6)")
     p.add_argument("--rate", type=float, default=0.1,
                    help="l_c = l_a (the paper's 0.1 diverges at --hidden 128: try 0.001)")
+    p.add_argument("--actor-cycles", type=float, default=0,
+                   help="also time actor_cycles.c (the cart-pole protocol's actor cycles, "
+                        "issue #13 item 6) at this many cycles a step; cargo bench prints the "
+                        "protocol's own count (0: skip)")
     a = p.parse_args()
     global HIDDEN, RATE
     HIDDEN, RATE = a.hidden, a.rate
@@ -227,6 +233,23 @@ def main():
         if len(r) > 7:
             line += f"  |  {r[7]:5}  {r[8]:13.1f}  {r[9]:13.2f}  {r[10]:11.0f}"
         print(line)
+    if a.actor_cycles > 0:
+        actor_cycles(a.actor_cycles, a.repeats)
+
+
+def actor_cycles(per_step, repeats):
+    """Times actor_cycles.c three ways (phi in lanes, phi by calls, phi free) and prints
+    ns per cycle and, at `per_step` cycles a step, ns per step: item 6's floor."""
+    builds = {"C lanes": CFLAGS_LANES, "C": CFLAGS, "C lanes, phi free": CFLAGS_LANES + ["-DFREE_PHI"]}
+    cycles, steps = 39, 20000
+    print(f"\nactor_cycles.c: the cart-pole protocol's actor cycles (N_h = 12, m = 4, learned tau_a), "
+          f"{cycles} a step over {steps} steps, best of {repeats}; at {per_step} cycles a step:")
+    for name, flags in builds.items():
+        binary = WORK / ("actor-cycles-" + name.replace(" ", "").replace(",", "-"))
+        sh([CC, *flags, "-o", binary, HERE / "actor_cycles.c", "-lm"], cwd=HERE)
+        best = min(float(yardstick([binary, cycles, steps])["ns_per_cycle"][0])
+                   for _ in range(repeats))
+        print(f"  {name:18} {best:7.1f} ns per cycle, {best * per_step / 1e3:6.2f} us per step")
 
 
 if __name__ == "__main__":

@@ -252,6 +252,13 @@ pub struct Counters {
     pub lr_violations: u64,
     /// `Σ_j ‖ω_a(j+1) - ω_a(j)‖² + ‖ω_c(j+1) - ω_c(j)‖²`, the numerator of eq. 39.
     pub weight_variation: f64,
+    /// Critic training cycles run in updates (steps of eq. 14 taken: at most
+    /// [`AgentConfig::critic_cycles`] an update, fewer when `T_c` stops them): with
+    /// `actor_cycles`, the work that an update costs.
+    pub critic_cycles: u64,
+    /// Actor training cycles run in updates (steps of eq. 17 taken: at most
+    /// [`AgentConfig::actor_cycles`] an update, fewer when `T_a` stops them).
+    pub actor_cycles: u64,
 }
 
 /// The sizes of an event's loops: `m`, `n`, `N_hc`, `N_ha` and the critic's input width
@@ -779,6 +786,7 @@ impl Agent {
             if 0.5 * v_a * v_a < self.config.actor_tolerance {
                 break;
             }
+            self.counters.actor_cycles += 1;
             let omega = &mut self.actor.output.as_mut_slice()[..nha];
             if learn {
                 // τ_a ← τ_a − l_a V ((ω_a ∂V/∂u) ⊙ ½(1 − φ_a²)) xᵀ, with this cycle's ω_a.
@@ -842,6 +850,7 @@ impl Agent {
             if 0.5 * v_a * v_a < self.config.actor_tolerance {
                 break;
             }
+            self.counters.actor_cycles += 1;
             let n = self.grad.len();
             if learn {
                 // τ_a ← τ_a - l_a V ((ω_a ∂V/∂u) ⊙ ½(1 - φ_a²)) xᵀ   (learned input weights), with the
@@ -885,6 +894,7 @@ impl Agent {
             if 0.5 * e_c * e_c < self.config.critic_tolerance {
                 break;
             }
+            self.counters.critic_cycles += 1;
             if learn {
                 // τ_c ← τ_c - l_c e_c (ω_c ⊙ ½(1 - φ_c²)) zᵀ, z = [x; u(k)]   (learned input weights)
                 descend_critic_input(&mut self.critic, phi_c, xn, un, l_c * e_c, cols);
@@ -1292,6 +1302,7 @@ mod tests {
                         v.extend(w.critic_output.iter().map(|x| x.to_bits()));
                         let c = a.counters();
                         v.extend([c.events, c.updates, c.lr_violations]);
+                        v.extend([c.critic_cycles, c.actor_cycles]);
                         v.extend([c.weight_variation.to_bits(), i.threshold.to_bits()]);
                         v.push(i.value.map_or(1, f64::to_bits));
                         v
@@ -1305,6 +1316,46 @@ mod tests {
                 assert!(
                     events > 1 && updates > 0 && events < 60,
                     "{shape:?}, case {case:04b}: {events} events"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn cycles_are_counted_as_they_run() {
+        // An update runs up to N_c critic and N_a actor cycles and stops early once the error
+        // falls below its tolerance: with tolerances of 0 every cycle runs (½e² < 0 never
+        // holds), with huge ones none does; for one control and for two (the general actor).
+        for n in [1, 2] {
+            for (tolerance, per_update) in [(0.0, (3, 5)), (1e300, (0, 0))] {
+                let config = AgentConfig {
+                    critic_cycles: 3,
+                    actor_cycles: 5,
+                    critic_tolerance: tolerance,
+                    actor_tolerance: tolerance,
+                    learn_input_weights: true,
+                    ..AgentConfig::default()
+                };
+                let dims = Dims {
+                    m: 2,
+                    n,
+                    critic_hidden: 6,
+                    actor_hidden: 6,
+                    critic_bias: false,
+                };
+                let mut rng = Xoshiro256PlusPlus::seed_from_u64(3);
+                let w = Weights::random(&mut rng, dims, 0.4);
+                let cost = Cost::diagonal(&[1.0, 1.0], &vec![0.1; n]);
+                let mut a = Agent::new(&config, &cost, &w, 2, n).unwrap();
+                for k in 0..10 {
+                    a.step(&[0.3 * (k as f64).sin(), -0.2]);
+                }
+                let c = a.counters();
+                assert_eq!(c.updates, 9, "n = {n}");
+                assert_eq!(
+                    (c.critic_cycles, c.actor_cycles),
+                    (9 * per_update.0, 9 * per_update.1),
+                    "n = {n}, tolerance {tolerance:e}"
                 );
             }
         }
