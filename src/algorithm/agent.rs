@@ -1080,12 +1080,14 @@ impl Agent {
     }
 
     /// `‖ω_c‖²` and `‖ω_a‖_F²` as they are now.
+    #[inline]
     pub fn output_norms_sq(&self) -> (f64, f64) {
         (self.critic_norm_sq, self.actor_norm_sq)
     }
 
     /// The largest squared norm of a learned weight array: `‖ω_c‖²`, `‖ω_a‖_F²`, and with
     /// learned input weights `‖τ_c‖_F²`, `‖τ_a‖_F²` (NaN if one is NaN).
+    #[inline]
     pub fn learned_norm_sq(&self) -> f64 {
         let (c, a) = self.output_norms_sq();
         let mut largest = if c.is_nan() || a.is_nan() {
