@@ -342,6 +342,8 @@ pub struct Agent {
     critic_base: Vec<f64>,
     /// `1 / input_scale` (all 1 without a scale): the networks see `[x; u] ⊙ inv_scale`.
     inv_scale: Vec<f64>,
+    /// Whether `inv_scale` is all 1 (the networks see `[x; u]` as it is).
+    unscaled: bool,
     /// The scaled `x(k)` and `u(k)` of the last event.
     xn: Vec<f64>,
     un: Vec<f64>,
@@ -461,6 +463,7 @@ impl Agent {
             actor_before: vec![0.0; nha * n],
             critic_base: vec![0.0; nhc],
             back: vec![0.0; nhc.max(nha)],
+            unscaled: inv_scale.iter().all(|v| *v == 1.0),
             inv_scale,
             xn: vec![0.0; m],
             un: vec![0.0; n],
@@ -564,10 +567,20 @@ impl Agent {
         // u(k) = ω_a(k)ᵀ φ_a(x(k)), with the weights before this step's update; the
         // networks see [x; u] divided by the input scale.
         let (inv_x, inv_u) = self.inv_scale[..m + n].split_at(m);
-        scale_into(x, inv_x, &mut self.xn[..m]);
+        if self.unscaled {
+            // A division by 1 is the number itself: a copy, one multiplication less on the
+            // path from x(k) to V(k).
+            copy_short(&mut self.xn[..m], x);
+        } else {
+            scale_into(x, inv_x, &mut self.xn[..m]);
+        }
         self.actor.hidden(&self.xn[..m], &mut self.phi_a[..nha]);
         act(&self.actor, bipolar, &self.phi_a[..nha], &mut self.u[..n]);
-        scale_into(&self.u[..n], inv_u, &mut self.un[..n]);
+        if self.unscaled {
+            copy_short(&mut self.un[..n], &self.u[..n]);
+        } else {
+            scale_into(&self.u[..n], inv_u, &mut self.un[..n]);
+        }
         self.critic
             .hidden_in(&self.xn[..m], &self.un[..n], &mut self.phi_c[..nhc], cols);
         let v = self.critic.value_of(&self.phi_c[..nhc]);
