@@ -23,6 +23,11 @@ impl Critic {
 
     /// The hidden layer `φ_c = φ(τ_c z)` for `z = [x; u]` (or `[x; u; 1]` with a bias input),
     /// written to `hidden`.
+    ///
+    /// # Panics
+    ///
+    /// If `hidden` is longer than `N_hc`, or `x` and `u` together are longer than `τ_c`'s
+    /// columns (and, in debug builds, if `hidden` is not `N_hc` long).
     #[inline]
     pub fn hidden(&self, x: &[f64], u: &[f64], hidden: &mut [f64]) {
         self.hidden_in(x, u, hidden, self.input.cols());
@@ -51,6 +56,10 @@ impl Critic {
     /// The state's share `τ_c[:, ..m] x` of every hidden unit's input, written to `base`:
     /// [`Critic::hidden_from`] then needs only `u` (the actor's internal cycles change `u` at a
     /// fixed `x`).
+    ///
+    /// # Panics
+    ///
+    /// If `base` is longer than `N_hc` or `x` than `τ_c`'s columns.
     #[inline]
     pub fn state_part(&self, x: &[f64], base: &mut [f64]) {
         self.state_part_in(x, base, self.input.cols());
@@ -69,6 +78,11 @@ impl Critic {
 
     /// The hidden layer for `[x; u]` from [`Critic::state_part`] of an `x` of dimension `m`;
     /// the same bits as [`Critic::hidden`].
+    ///
+    /// # Panics
+    ///
+    /// If `hidden` is longer than `N_hc`, or `m` and `u` together are longer than `τ_c`'s
+    /// columns (and, in debug builds, if `hidden` is not `N_hc` long).
     #[inline]
     pub fn hidden_from(&self, base: &[f64], m: usize, u: &[f64], hidden: &mut [f64]) {
         let n = u.len();
@@ -88,6 +102,10 @@ impl Critic {
     }
 
     /// The value `V̂ = ω_cᵀ φ_c` of a hidden layer.
+    ///
+    /// # Panics
+    ///
+    /// If `hidden` is longer than `N_hc` (a shorter one sums its units only).
     #[inline(always)]
     pub fn value_of(&self, hidden: &[f64]) -> f64 {
         dot(&self.output[..hidden.len()], hidden)
@@ -95,6 +113,11 @@ impl Critic {
 
     /// `∂V̂/∂u = ω_cᵀ C` with `C_{l,i} = ½ (1 - φ_c,l²) τ_c[l, m+i]` (eq. 18), written to `grad`
     /// (length `n`); `m` is the state dimension.
+    ///
+    /// # Panics
+    ///
+    /// If `hidden` is longer than `N_hc`, or `m` and `grad` together are longer than `τ_c`'s
+    /// columns.
     #[inline]
     pub fn value_gradient_u(&self, hidden: &[f64], m: usize, grad: &mut [f64]) {
         let n = grad.len();
@@ -126,6 +149,11 @@ impl Actor {
     }
 
     /// The hidden layer `φ_a = φ(τ_a x)`, written to `hidden`.
+    ///
+    /// # Panics
+    ///
+    /// If `hidden` and `x` ask for more of `τ_a` than it has (`hidden.len() · x.len()` above its
+    /// size), and, in debug builds, if `hidden` is not `N_ha` long.
     #[inline(always)]
     pub fn hidden(&self, x: &[f64], hidden: &mut [f64]) {
         let rows = self.input.as_slice()[..hidden.len() * x.len()].chunks_exact(x.len());
@@ -137,6 +165,11 @@ impl Actor {
     }
 
     /// The control `û = ω_aᵀ φ_a` of a hidden layer, written to `u`.
+    ///
+    /// # Panics
+    ///
+    /// If `hidden` and `u` ask for more of `ω_a` than it has (`hidden.len() · u.len()` above its
+    /// size).
     #[inline(always)]
     pub fn control_of(&self, hidden: &[f64], u: &mut [f64]) {
         u.fill(0.0);
