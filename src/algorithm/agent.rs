@@ -567,20 +567,10 @@ impl Agent {
         // u(k) = ω_a(k)ᵀ φ_a(x(k)), with the weights before this step's update; the
         // networks see [x; u] divided by the input scale.
         let (inv_x, inv_u) = self.inv_scale[..m + n].split_at(m);
-        if self.unscaled {
-            // A division by 1 is the number itself: a copy, one multiplication less on the
-            // path from x(k) to V(k).
-            copy_short(&mut self.xn[..m], x);
-        } else {
-            scale_into(x, inv_x, &mut self.xn[..m]);
-        }
+        scale_or_copy(x, inv_x, &mut self.xn[..m], self.unscaled);
         self.actor.hidden(&self.xn[..m], &mut self.phi_a[..nha]);
         act(&self.actor, bipolar, &self.phi_a[..nha], &mut self.u[..n]);
-        if self.unscaled {
-            copy_short(&mut self.un[..n], &self.u[..n]);
-        } else {
-            scale_into(&self.u[..n], inv_u, &mut self.un[..n]);
-        }
+        scale_or_copy(&self.u[..n], inv_u, &mut self.un[..n], self.unscaled);
         self.critic
             .hidden_in(&self.xn[..m], &self.un[..n], &mut self.phi_c[..nhc], cols);
         let v = self.critic.value_of(&self.phi_c[..nhc]);
@@ -1202,6 +1192,18 @@ fn rescale(w: &mut [f64], limit: f64) {
 fn scale_into(src: &[f64], inv: &[f64], dst: &mut [f64]) {
     for ((d, s), i) in dst.iter_mut().zip(src).zip(inv) {
         *d = s * i;
+    }
+}
+
+/// [`scale_into`], or a copy when every `inv` is 1 (`unscaled`, known to the caller): a
+/// division by 1 is the number itself, and the copy is one multiplication less on an event's
+/// path from `x(k)` to `V(k)`.
+#[inline(always)]
+fn scale_or_copy(src: &[f64], inv: &[f64], dst: &mut [f64], unscaled: bool) {
+    if unscaled {
+        copy_short(dst, src);
+    } else {
+        scale_into(src, inv, dst);
     }
 }
 

@@ -310,8 +310,7 @@ impl<'c> Episode<'c> {
                         diverged_moving = true;
                         break 'trials;
                     }
-                    copy_short(x_next, plant.state());
-                    failed = plant.failed();
+                    failed = read_back(plant, x_next);
                 }
                 // A state component below TINY in magnitude is set to 0 (docs/algorithm.md):
                 // a converging run would otherwise reach subnormal numbers, whose arithmetic
@@ -323,8 +322,7 @@ impl<'c> Episode<'c> {
                         }
                     }
                     plant.reset(x_next).map_err(RunError::Plant)?;
-                    copy_short(x_next, plant.state());
-                    failed = plant.failed();
+                    failed = read_back(plant, x_next);
                 }
                 let size = match check_state(x_next, k - 1, limit) {
                     Ok(size) => size,
@@ -439,6 +437,13 @@ fn check_weights(
     }
     *eta = e;
     None
+}
+
+/// After a reset inside a step: the plant's state as it now is into `x`, and whether it is a
+/// failure ([`Plant::advance`] answered for the state before the reset).
+fn read_back(plant: &dyn Plant, x: &mut [f64]) -> bool {
+    copy_short(x, plant.state());
+    plant.failed()
 }
 
 /// The plant's new state `x(k+1)` must be finite and within `limit`; returns its norm. One pass
