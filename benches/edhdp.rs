@@ -7,11 +7,11 @@
 //! `cargo bench` measures; `cargo bench -- --test` runs every bench once, unmeasured.
 
 use criterion::{criterion_group, BatchSize, BenchmarkId, Criterion, Throughput};
-use edhdp::agent::{Agent, AgentConfig, StepInfo};
-use edhdp::config::Config;
-use edhdp::metrics::{Aggregate, RunMetrics};
+use edhdp::algorithm::agent::{Agent, AgentConfig, StepInfo};
+use edhdp::experiment::config::Config;
+use edhdp::experiment::metrics::{Aggregate, RunMetrics};
+use edhdp::experiment::runner::{initial_weights, run, Episode, Observer, Silent};
 use edhdp::plants::{by_name, Plant};
-use edhdp::runner::{initial_weights, run, Episode, Observer, Silent};
 use rand::rngs::Xoshiro256PlusPlus;
 use rand::{RngExt, SeedableRng};
 use std::hint::black_box;
@@ -77,7 +77,7 @@ fn agent(plant: &dyn Plant, beta: f64) -> Agent {
     agent_with(
         plant,
         AgentConfig {
-            trigger: edhdp::trigger::TriggerSpec::paper(beta),
+            trigger: edhdp::algorithm::trigger::TriggerSpec::paper(beta),
             ..AgentConfig::default()
         },
     )
@@ -129,7 +129,7 @@ fn agent_step(c: &mut Criterion) {
 fn episode(name: &str, beta: f64) -> Config {
     let p = by_name(name).unwrap();
     let mut c = Config::for_plant(p.as_ref());
-    c.agent.trigger = edhdp::trigger::TriggerSpec::paper(beta);
+    c.agent.trigger = edhdp::algorithm::trigger::TriggerSpec::paper(beta);
     c.steps = 2000;
     c.max_trials = 10;
     c
@@ -439,7 +439,7 @@ fn trigger_rules(c: &mut Criterion) {
     let mut g = c.benchmark_group("trigger_non_event");
     let p = by_name("linear").unwrap();
     let xs = states("linear", 1024);
-    for rule in edhdp::trigger::RULES {
+    for rule in edhdp::algorithm::trigger::RULES {
         let parameter = if rule.name == "periodic" { 1e9 } else { 1e12 };
         let trigger = format!("{}:{parameter}", rule.name).parse().unwrap();
         let mut a = agent_with(
@@ -525,7 +525,7 @@ fn sigmoid(c: &mut Criterion) {
             b.iter(|| {
                 v.copy_from_slice(black_box(&s));
                 for x in v.iter_mut() {
-                    *x = edhdp::math::bipolar_sigmoid(*x);
+                    *x = edhdp::algorithm::sigmoid::bipolar_sigmoid(*x);
                 }
                 black_box(&v);
             })
@@ -533,7 +533,7 @@ fn sigmoid(c: &mut Criterion) {
         g.bench_function(BenchmarkId::new("lanes", n), |b| {
             b.iter(|| {
                 v.copy_from_slice(black_box(&s));
-                edhdp::math::bipolar_sigmoid_in_place(&mut v);
+                edhdp::algorithm::sigmoid::bipolar_sigmoid_in_place(&mut v);
                 black_box(&v);
             })
         });

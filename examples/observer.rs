@@ -3,11 +3,11 @@
 //!
 //! `cargo run --release --example observer`
 
-use edhdp::agent::{Agent, StepInfo};
-use edhdp::config::Config;
+use edhdp::algorithm::agent::{Agent, StepInfo};
+use edhdp::algorithm::trigger::TriggerSpec;
+use edhdp::experiment::config::Config;
+use edhdp::experiment::runner::{run, Observer};
 use edhdp::plants::by_name;
-use edhdp::runner::{run, Observer};
-use edhdp::trigger::TriggerSpec;
 
 /// Keeps the step of every event and the threshold that step was tested against.
 #[derive(Default)]

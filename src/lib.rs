@@ -8,10 +8,10 @@
 //! the event condition of eq. 25 at β = 0.01:
 //!
 //! ```
-//! use edhdp::config::Config;
+//! use edhdp::algorithm::trigger::TriggerSpec;
+//! use edhdp::experiment::config::Config;
+//! use edhdp::experiment::runner::{run, Silent};
 //! use edhdp::plants::by_name;
-//! use edhdp::runner::{run, Silent};
-//! use edhdp::trigger::TriggerSpec;
 //!
 //! let mut plant = by_name("linear").unwrap();
 //! let mut config = Config::for_plant(plant.as_ref());
@@ -33,25 +33,20 @@ pub mod cli;
 pub mod experiment;
 pub mod figures;
 pub mod results;
+pub mod stats;
 
-// Every module at the crate's root too, so that `edhdp::agent`, `edhdp::config`, … name them
-// whatever folder holds them.
-pub use algorithm::{agent, math, networks, trigger};
 pub use cli::error;
-pub use experiment::{config, metrics, noise, protocol, runner, sweep, trace};
-pub use figures::plot;
-pub use results::{compare, export, merge, meta, output, stats};
 
 pub use edhdp_plants as plants;
 
 /// The names most programs need, in one `use edhdp::prelude::*;`.
 pub mod prelude {
-    pub use crate::agent::{Agent, AgentConfig, StepInfo};
-    pub use crate::config::Config;
-    pub use crate::networks::Weights;
-    pub use crate::plants::{by_name, Cost, Plant, PlantRow, REGISTRY};
-    pub use crate::protocol::Protocol;
+    pub use crate::algorithm::agent::{Agent, AgentConfig, StepInfo};
+    pub use crate::algorithm::networks::Weights;
+    pub use crate::algorithm::trigger::TriggerSpec;
+    pub use crate::experiment::config::Config;
+    pub use crate::experiment::protocol::Protocol;
+    pub use crate::experiment::runner::{run, Observer, RunError, RunOutcome, Silent};
     pub use crate::results::ResultsFile;
-    pub use crate::runner::{run, Observer, RunError, RunOutcome, Silent};
-    pub use crate::trigger::TriggerSpec;
+    pub use edhdp_plants::{by_name, Cost, Plant, PlantRow, REGISTRY};
 }

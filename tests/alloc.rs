@@ -4,9 +4,9 @@
 //! allocates (its multibody solver builds small vectors every step), which this project does
 //! not control; their analytic counterparts are in.
 
-use edhdp::config::Config;
+use edhdp::experiment::config::Config;
+use edhdp::experiment::runner::{run, Silent};
 use edhdp::plants::by_name;
-use edhdp::runner::{run, Silent};
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 use std::sync::atomic::{AtomicUsize, Ordering};

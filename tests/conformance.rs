@@ -3,8 +3,8 @@
 //! input weights, §8.1), copied from the project's shared vectors, reproduced step by step on the
 //! paper's linear plant.
 
-use edhdp::agent::{Agent, AgentConfig};
-use edhdp::networks::Weights;
+use edhdp::algorithm::agent::{Agent, AgentConfig};
+use edhdp::algorithm::networks::Weights;
 use edhdp::plants::{Linear, Plant};
 use serde::Deserialize;
 
@@ -57,7 +57,7 @@ fn replay(beta: f64, rows: &[Row], weights: &Weights) {
 
 fn replay_with(beta: f64, learn_input_weights: bool, rows: &[Row], weights: &Weights) {
     let config = AgentConfig {
-        trigger: edhdp::trigger::TriggerSpec::paper(beta),
+        trigger: edhdp::algorithm::trigger::TriggerSpec::paper(beta),
         learn_input_weights,
         ..AgentConfig::default()
     };

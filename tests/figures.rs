@@ -177,7 +177,7 @@ fn small_multiples_give_each_beta_a_panel() {
             })
             .collect(),
     };
-    let svg = edhdp::plot::small_multiples(&fig, "t", "η", None, true).unwrap();
+    let svg = edhdp::figures::svg::small_multiples(&fig, "t", "η", None, true).unwrap();
     for caption in ["β = 0", "β = 0.1 (dashed: β = 0)", "β = 1 (dashed: β = 0)"] {
         assert!(svg.contains(caption), "{caption}");
     }

@@ -1,11 +1,11 @@
 //! The updates of eqs. 14 and 17 against finite differences of the errors they descend, and the
 //! Lipschitz constant of eq. 25 against a direct computation.
 
-use edhdp::agent::{Agent, AgentConfig};
-use edhdp::math::Mat;
-use edhdp::networks::{Actor, Critic, Weights};
+use edhdp::algorithm::agent::{Agent, AgentConfig};
+use edhdp::algorithm::math::Mat;
+use edhdp::algorithm::networks::{Actor, Critic, Weights};
+use edhdp::algorithm::trigger::actor_lipschitz;
 use edhdp::plants::Cost;
-use edhdp::trigger::actor_lipschitz;
 use rand::rngs::Xoshiro256PlusPlus;
 use rand::{RngExt, SeedableRng};
 
@@ -15,7 +15,7 @@ const N: usize = 2;
 fn weights(seed: u64) -> Weights {
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
     let bias = seed % 2 == 1;
-    let dims = edhdp::networks::Dims {
+    let dims = edhdp::algorithm::networks::Dims {
         m: M,
         n: N,
         critic_hidden: 5,
@@ -155,7 +155,8 @@ fn critic_update_descends_the_td_error() {
         let u1 = control(&actor, &x1);
         let v0 = value(&critic, &x0, &u0);
         let c = cost();
-        let r0 = edhdp::math::quad_form(&c.q, &x0) + edhdp::math::quad_form(&c.r, &u0);
+        let r0 = edhdp::algorithm::math::quad_form(&c.q, &x0)
+            + edhdp::algorithm::math::quad_form(&c.r, &u0);
         let e_c = |wc: &[f64]| {
             let cr = Critic {
                 input: critic.input.clone(),
@@ -212,7 +213,7 @@ fn actor_lipschitz_constant_is_half_the_spectral_norm() {
         let mut lambda = 0.0;
         for _ in 0..2000 {
             let tv: Vec<f64> = (0..tau.rows())
-                .map(|l| edhdp::math::dot(tau.row(l), &v))
+                .map(|l| edhdp::algorithm::math::dot(tau.row(l), &v))
                 .collect();
             let mut w = vec![0.0; M];
             for (l, t) in tv.iter().enumerate() {
@@ -220,7 +221,7 @@ fn actor_lipschitz_constant_is_half_the_spectral_norm() {
                     *wj += tau.get(l, j) * t;
                 }
             }
-            lambda = edhdp::math::norm_sq(&w).sqrt();
+            lambda = edhdp::algorithm::math::norm_sq(&w).sqrt();
             v = w.iter().map(|x| x / lambda).collect();
         }
         let la = actor_lipschitz(tau);
@@ -230,8 +231,8 @@ fn actor_lipschitz_constant_is_half_the_spectral_norm() {
             let (mut ha, mut hb) = (vec![0.0; 4], vec![0.0; 4]);
             actor.hidden(&a, &mut ha);
             actor.hidden(&b, &mut hb);
-            let stretch =
-                edhdp::math::dist_sq(&ha, &hb).sqrt() / edhdp::math::dist_sq(&a, &b).sqrt();
+            let stretch = edhdp::algorithm::math::dist_sq(&ha, &hb).sqrt()
+                / edhdp::algorithm::math::dist_sq(&a, &b).sqrt();
             assert!(stretch <= la * (1.0 + 1e-12));
         }
     }
@@ -266,7 +267,8 @@ fn learned_critic_input_weights_descend_the_td_error() {
         let u1 = control(&actor, &x1);
         let v0 = value(&critic, &x0, &u0);
         let c = cost();
-        let r0 = edhdp::math::quad_form(&c.q, &x0) + edhdp::math::quad_form(&c.r, &u0);
+        let r0 = edhdp::algorithm::math::quad_form(&c.q, &x0)
+            + edhdp::algorithm::math::quad_form(&c.r, &u0);
         let e_c = |tau: &[f64]| {
             let cr = Critic {
                 input: with_entries(&critic.input, tau),
@@ -347,7 +349,8 @@ fn allocation_free_spectral_norm_matches_the_svd() {
             let m = Mat::from_rows(&data).unwrap();
             let mut gram = vec![0.0; cols * cols];
             let ones = vec![1.0; cols];
-            let fast = edhdp::math::spectral_norm_in(m.as_slice(), cols, &ones, &mut gram);
+            let fast =
+                edhdp::algorithm::math::spectral_norm_in(m.as_slice(), cols, &ones, &mut gram);
             let svd = m.spectral_norm();
             assert!(
                 (fast - svd).abs() <= 1e-13 * svd,
@@ -423,7 +426,7 @@ fn lipschitz_constant_is_taken_in_the_plants_units() {
         .collect();
     let direct = Mat::from_rows(&divided).unwrap().spectral_norm();
     let mut gram = vec![0.0; M * M];
-    let fast = edhdp::math::spectral_norm_in(actor.input.as_slice(), M, &inv, &mut gram);
+    let fast = edhdp::algorithm::math::spectral_norm_in(actor.input.as_slice(), M, &inv, &mut gram);
     assert!(
         (fast - direct).abs() <= 1e-13 * direct,
         "{fast} vs {direct}"
@@ -431,13 +434,13 @@ fn lipschitz_constant_is_taken_in_the_plants_units() {
     let config = AgentConfig {
         critic_hidden: 5,
         actor_hidden: 4,
-        trigger: edhdp::trigger::TriggerSpec::paper(0.5),
+        trigger: edhdp::algorithm::trigger::TriggerSpec::paper(0.5),
         input_scale: Some(vec![2.0, 0.5, 4.0, 1.0, 1.0]),
         ..AgentConfig::default()
     };
     let threshold = |a: &Agent| {
         a.trigger()
-            .test(&edhdp::trigger::Situation::new(
+            .test(&edhdp::algorithm::trigger::Situation::new(
                 1,
                 &[1.0, 0.0, 0.0],
                 &[0.0; 3],
@@ -469,7 +472,7 @@ fn lipschitz_constant_is_taken_in_the_plants_units() {
 fn bipolar_control(actor: &Actor, x: &[f64]) -> Vec<f64> {
     control(actor, x)
         .into_iter()
-        .map(edhdp::math::bipolar_sigmoid)
+        .map(edhdp::algorithm::sigmoid::bipolar_sigmoid)
         .collect()
 }
 
@@ -540,7 +543,8 @@ fn critic_first_trains_the_actor_against_the_trained_critic() {
         let (u0, u1) = (bipolar_control(&actor, &x0), bipolar_control(&actor, &x1));
         let v0 = value(&critic, &x0, &u0);
         let c = cost();
-        let r0 = edhdp::math::quad_form(&c.q, &x0) + edhdp::math::quad_form(&c.r, &u0);
+        let r0 = edhdp::algorithm::math::quad_form(&c.q, &x0)
+            + edhdp::algorithm::math::quad_form(&c.r, &u0);
         let e_c = |wc: &[f64]| {
             let cr = Critic {
                 input: critic.input.clone(),
@@ -594,7 +598,7 @@ fn redrawn_weights_are_the_draw_of_weights_random() {
         let mut rng = Xoshiro256PlusPlus::seed_from_u64(100 + seed);
         agent.redraw_weights(&mut rng, 0.9);
         let mut rng = Xoshiro256PlusPlus::seed_from_u64(100 + seed);
-        let dims = edhdp::networks::Dims {
+        let dims = edhdp::algorithm::networks::Dims {
             m: M,
             n: N,
             critic_hidden: 5,

@@ -537,7 +537,7 @@ fn stale_temporary_files_are_removed() {
     let mut a = vec!["sweep", "--out", s(&out)];
     a.extend_from_slice(&args);
     assert!(edhdp(&a).status.success());
-    let stale = edhdp::output::temp_path(&out, 999_999, 3).unwrap();
+    let stale = edhdp::results::files::temp_path(&out, 999_999, 3).unwrap();
     std::fs::write(&stale, "{ half a file").unwrap();
     // As earlier versions named them.
     let legacy = dir.join(".sweep.json.4242.tmp");

@@ -2,13 +2,14 @@
 //! non-decreasing, finite metrics, `compare` of a file with itself silent, and the results
 //! reader total on damaged files.
 
-use edhdp::agent::{Agent, AgentConfig};
-use edhdp::config::Config;
-use edhdp::meta::Meta;
-use edhdp::networks::{Dims, Weights};
+use edhdp::algorithm::agent::{Agent, AgentConfig};
+use edhdp::algorithm::networks::{Dims, Weights};
+use edhdp::experiment::config::Config;
+use edhdp::experiment::record::{RunRecord, Timing};
+use edhdp::experiment::runner::{run, Silent};
 use edhdp::plants::{by_name, Cost};
-use edhdp::results::{Cell, PlantRecord, ResultsFile, RunRecord, Timing};
-use edhdp::runner::{run, Silent};
+use edhdp::results::meta::Meta;
+use edhdp::results::{Cell, PlantRecord, ResultsFile};
 use proptest::prelude::*;
 use rand::rngs::Xoshiro256PlusPlus;
 use rand::SeedableRng;
@@ -42,7 +43,7 @@ proptest! {
         states in proptest::collection::vec(proptest::collection::vec(-1e3f64..1e3, 3), 1..60),
     ) {
         let w = weights(seed, range, 3);
-        let config = AgentConfig { trigger: edhdp::trigger::TriggerSpec::paper(beta), critic_bias: seed.is_multiple_of(2), ..AgentConfig::default() };
+        let config = AgentConfig { trigger: edhdp::algorithm::trigger::TriggerSpec::paper(beta), critic_bias: seed.is_multiple_of(2), ..AgentConfig::default() };
         let cost = Cost::diagonal(&[1.0, 0.5, 2.0], &[0.1]);
         let mut agent = Agent::new(&config, &cost, &w, 3, 1).unwrap();
         let mut eta = 0.0;
@@ -69,7 +70,7 @@ proptest! {
     ) {
         let mut p = by_name(plant).unwrap();
         let mut c = Config::for_plant(p.as_ref());
-        c.agent.trigger = edhdp::trigger::TriggerSpec::paper(beta);
+        c.agent.trigger = edhdp::algorithm::trigger::TriggerSpec::paper(beta);
         c.agent.l_c = rate;
         c.agent.l_a = rate;
         c.steps = 200;
@@ -92,7 +93,7 @@ proptest! {
     fn compare_of_a_file_with_itself_reports_no_change(seed in 0u64..500, beta in 0.0f64..0.1) {
         let mut p = by_name("linear").unwrap();
         let mut c = Config::for_plant(p.as_ref());
-        c.agent.trigger = edhdp::trigger::TriggerSpec::paper(beta);
+        c.agent.trigger = edhdp::algorithm::trigger::TriggerSpec::paper(beta);
         c.steps = 100;
         c.seeds = 2;
         c.seed = seed;
@@ -101,7 +102,7 @@ proptest! {
             .collect();
         let cell = Cell::new(PlantRecord::of(p.as_ref()), c, runs, Timing::new(0.1, 200));
         let file = ResultsFile::new("bench", Meta::now(1), None, vec![cell]);
-        let cmp = edhdp::compare::compare(&file, &file, 0.0);
+        let cmp = edhdp::results::compare::compare(&file, &file, 0.0);
         prop_assert!(!cmp.regressed() && cmp.changes.is_empty() && cmp.common == 1);
     }
 
@@ -137,7 +138,7 @@ fn events_fall_with_beta_on_the_linear_plant_for_these_seeds() {
         for beta in betas {
             let mut p = by_name("linear").unwrap();
             let mut c = Config::for_plant(p.as_ref());
-            c.agent.trigger = edhdp::trigger::TriggerSpec::paper(beta);
+            c.agent.trigger = edhdp::algorithm::trigger::TriggerSpec::paper(beta);
             let o = run(&c, p.as_mut(), seed, None, &mut Silent).unwrap();
             if o.metrics.diverged {
                 continue;
@@ -160,7 +161,7 @@ fn counter_example_to_monotone_events() {
     let count = |beta: f64| {
         let mut p = by_name("pendulum").unwrap();
         let mut c = Config::for_plant(p.as_ref());
-        c.agent.trigger = edhdp::trigger::TriggerSpec::paper(beta);
+        c.agent.trigger = edhdp::algorithm::trigger::TriggerSpec::paper(beta);
         run(&c, p.as_mut(), 1, None, &mut Silent)
             .unwrap()
             .metrics

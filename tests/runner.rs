@@ -1,13 +1,13 @@
 //! Closed-loop runs: event counting, determinism, seed independence, divergence as data.
 
-use edhdp::config::Config;
+use edhdp::experiment::config::Config;
+use edhdp::experiment::runner::{run, Silent};
 use edhdp::plants::{by_name, Plant};
-use edhdp::runner::{run, Silent};
 
 fn config(beta: f64, steps: usize) -> (Box<dyn Plant>, Config) {
     let plant = by_name("linear").unwrap();
     let mut c = Config::for_plant(plant.as_ref());
-    c.agent.trigger = edhdp::trigger::TriggerSpec::paper(beta);
+    c.agent.trigger = edhdp::algorithm::trigger::TriggerSpec::paper(beta);
     c.steps = steps;
     (plant, c)
 }
@@ -81,13 +81,13 @@ fn a_diverging_run_is_recorded_with_its_step() {
 #[test]
 fn eta_matches_eq_39_over_the_trace_of_weights() {
     // η(K) = Σ_j ‖ω(j+1) - ω(j)‖² / (N_hc + N_ha), summed here from the weights after each step.
-    use edhdp::agent::{Agent, AgentConfig};
-    use edhdp::runner::initial_weights;
+    use edhdp::algorithm::agent::{Agent, AgentConfig};
+    use edhdp::experiment::runner::initial_weights;
     let (mut plant, c) = config(0.001, 200);
     let w0 = initial_weights(&c, 2, 1, 5);
     let mut agent = Agent::new(
         &AgentConfig {
-            trigger: edhdp::trigger::TriggerSpec::paper(0.001),
+            trigger: edhdp::algorithm::trigger::TriggerSpec::paper(0.001),
             ..c.agent.clone()
         },
         &c.cost(),
@@ -109,7 +109,7 @@ fn eta_matches_eq_39_over_the_trace_of_weights() {
         let x = plant.state().to_vec();
         agent.step(&x);
         let now = flat(&agent);
-        sum += edhdp::math::dist_sq(&now, &prev);
+        sum += edhdp::algorithm::math::dist_sq(&now, &prev);
         prev = now;
         plant.step(agent.control());
     }
@@ -141,7 +141,7 @@ fn failed_trials_restart_and_are_counted() {
     // whole trial budget, and its steps are the sum of the trials' lengths.
     let mut plant = by_name("cartpole").unwrap();
     let mut c = Config::for_plant(plant.as_ref());
-    c.agent = edhdp::agent::AgentConfig::default();
+    c.agent = edhdp::algorithm::agent::AgentConfig::default();
     c.agent.input_scale = None;
     c.max_trials = 7;
     c.steps = 3000;
@@ -197,7 +197,7 @@ fn a_non_finite_state_is_recorded_as_divergence() {
 /// The si-wang protocol on the cart-pole, with trials of `steps` steps.
 fn si_wang(steps: usize) -> (Box<dyn Plant>, Config) {
     let p = by_name("cartpole").unwrap();
-    let mut c = Config::with_protocol(p.as_ref(), edhdp::protocol::Protocol::SiWang);
+    let mut c = Config::with_protocol(p.as_ref(), edhdp::experiment::protocol::Protocol::SiWang);
     c.steps = steps;
     (c.build_plant().unwrap(), c)
 }
@@ -207,13 +207,13 @@ fn si_wang_trials_start_at_the_origin_and_push_with_full_force() {
     // Si & Wang 2001: every trial starts at x = 0 and the cart gets exactly ±10 N (a
     // bang-bang force through an ideal actuator), so every step's force is ±10 N.
     struct Starts(Vec<Vec<f64>>, bool);
-    impl edhdp::runner::Observer for Starts {
+    impl edhdp::experiment::runner::Observer for Starts {
         fn observe(
             &mut self,
             _: usize,
             x: &[f64],
-            agent: &edhdp::agent::Agent,
-            info: &edhdp::agent::StepInfo,
+            agent: &edhdp::algorithm::agent::Agent,
+            info: &edhdp::algorithm::agent::StepInfo,
         ) {
             let mut f = [0.0];
             agent.command(&mut f);
@@ -245,7 +245,7 @@ fn quick_alike_failures_redraw_the_weights() {
     // second failure re-draws; with re-draws off, the same run has none.
     let (mut plant, mut c) = si_wang(2000);
     c.max_trials = 9;
-    c.redraw = Some(edhdp::config::Redraw {
+    c.redraw = Some(edhdp::experiment::config::Redraw {
         failures: 2,
         within: usize::MAX,
     });
@@ -283,13 +283,13 @@ fn action_noise_reaches_the_plant_through_the_bang_bang_sign() {
 /// Records, at each step, the state seen and whether it was an event.
 struct Events(Vec<(Vec<f64>, bool)>);
 
-impl edhdp::runner::Observer for Events {
+impl edhdp::experiment::runner::Observer for Events {
     fn observe(
         &mut self,
         _: usize,
         x: &[f64],
-        _: &edhdp::agent::Agent,
-        info: &edhdp::agent::StepInfo,
+        _: &edhdp::algorithm::agent::Agent,
+        info: &edhdp::algorithm::agent::StepInfo,
     ) {
         self.0.push((x.to_vec(), info.event));
     }
@@ -311,7 +311,7 @@ fn a_diverged_run_reports_the_last_state_within_the_limit() {
         assert_eq!(o.final_state, seen.0[d.step].0, "seed {seed}");
         assert_eq!(
             o.metrics.final_state_norm,
-            edhdp::math::norm(&o.final_state)
+            edhdp::algorithm::math::norm(&o.final_state)
         );
         assert!(o.metrics.final_state_norm <= 2.0);
     }
@@ -331,7 +331,7 @@ fn a_dead_band_keeps_eq_25_from_firing_on_moves_below_it() {
         let mut smallest = f64::INFINITY;
         for (x, event) in &seen.0[1..] {
             if *event {
-                smallest = smallest.min(edhdp::math::dist_sq(x, &last).sqrt());
+                smallest = smallest.min(edhdp::algorithm::math::dist_sq(x, &last).sqrt());
                 last = x.clone();
             }
         }

@@ -2,11 +2,11 @@
 //! paper's linear plant from the conformance trace's initial weights, and the event steps of a
 //! short run pinned so that a change of any rule shows.
 
-use edhdp::agent::{Agent, AgentConfig};
-use edhdp::math::{dist_sq, norm_sq};
-use edhdp::networks::Weights;
+use edhdp::algorithm::agent::{Agent, AgentConfig};
+use edhdp::algorithm::math::{dist_sq, norm_sq};
+use edhdp::algorithm::networks::Weights;
+use edhdp::algorithm::trigger::TriggerSpec;
 use edhdp::plants::{Linear, Plant};
-use edhdp::trigger::TriggerSpec;
 
 fn initial_weights() -> Weights {
     #[derive(serde::Deserialize)]
@@ -140,7 +140,7 @@ fn a_rule_that_says_it_is_time_driven_gives_every_step_the_event_verdict() {
     // (`Rule::time_driven`), and takes `Verdict::ALWAYS` instead: for every registered rule and
     // parameter, with and without a dead band, a rule that says so must give exactly that
     // verdict (its threshold included) at any step, state and weights.
-    use edhdp::trigger::{Setup, Situation, Verdict, RULES};
+    use edhdp::algorithm::trigger::{Setup, Situation, Verdict, RULES};
     let mut said = 0;
     for row in RULES {
         for parameter in [0.0, 0.3, 1.0, 2.0, 7.0] {

@@ -7,11 +7,11 @@
 
 #![warn(missing_docs)]
 
-use edhdp::config::Config;
+use edhdp::algorithm::math::quad_form;
 use edhdp::error::Error;
-use edhdp::math::quad_form;
+use edhdp::experiment::config::Config;
+use edhdp::experiment::runner::{stream_seed, Stream};
 use edhdp::plants::{self, Plant};
-use edhdp::runner::{stream_seed, Stream};
 use pyo3::exceptions::{PyOSError, PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use rand::rngs::Xoshiro256PlusPlus;

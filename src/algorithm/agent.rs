@@ -1,11 +1,11 @@
 //! The event-driven dHDP agent: one step of `docs/algorithm.md` (paper eqs. 2, 7, 14, 17, 18, 25, 26).
 
-use crate::math::{
-    bipolar_sigmoid, bipolar_sigmoid_in_place, copy_short, dist_sq, dot, norm_sq, quad_form,
-    spectral_norm_in, symmetric_eigen_range, Mat,
+use crate::algorithm::math::{
+    copy_short, dist_sq, dot, norm_sq, quad_form, spectral_norm_in, symmetric_eigen_range, Mat,
 };
-use crate::networks::{Actor, Critic, Weights};
-use crate::trigger::{actor_lipschitz, Rule, Setup, Situation, TriggerSpec, Verdict};
+use crate::algorithm::networks::{Actor, Critic, Weights};
+use crate::algorithm::sigmoid::{bipolar_sigmoid, bipolar_sigmoid_in_place};
+use crate::algorithm::trigger::{actor_lipschitz, Rule, Setup, Situation, TriggerSpec, Verdict};
 use edhdp_plants::Cost;
 use rand::RngExt;
 use serde::{Deserialize, Serialize};
@@ -1237,7 +1237,7 @@ fn output_slope(u: &[f64], slope: &mut [f64]) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::networks::Dims;
+    use crate::algorithm::networks::Dims;
     use rand::rngs::Xoshiro256PlusPlus;
     use rand::SeedableRng;
 
@@ -1269,7 +1269,7 @@ mod tests {
             for case in 0..16u32 {
                 let bit = |i: u32| case & (1 << i) != 0;
                 let config = AgentConfig {
-                    trigger: crate::trigger::TriggerSpec::paper(0.01),
+                    trigger: crate::algorithm::trigger::TriggerSpec::paper(0.01),
                     critic_hidden: nhc,
                     actor_hidden: nha,
                     learn_input_weights: bit(0),

@@ -169,8 +169,6 @@ pub fn spectral_norm_in(tau: &[f64], cols: usize, col_scale: &[f64], gram: &mut 
     symmetric_max_eigen_in_place(gram, cols).max(0.0).sqrt()
 }
 
-pub use crate::algorithm::sigmoid::{bipolar_sigmoid, bipolar_sigmoid_in_place};
-
 /// `dst ← src` for the short vectors of a step (states, controls): element by element up to
 /// 8 elements, where `copy_from_slice` calls `memcpy`, which costs more than the copy.
 #[inline(always)]
@@ -266,6 +264,7 @@ pub fn symmetric_eigen_range(m: &[f64], n: usize) -> Option<(f64, f64)> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::algorithm::sigmoid::bipolar_sigmoid;
 
     #[test]
     fn bipolar_sigmoid_is_tanh_of_half_the_input() {

@@ -1,7 +1,8 @@
 //! The critic and actor networks of paper eqs. 10-11: one bipolar-sigmoid hidden layer with fixed
 //! random input weights `τ` and learned linear output weights `ω` (`docs/algorithm.md`).
 
-use crate::math::{bipolar_sigmoid_in_place, dot, Mat};
+use crate::algorithm::math::{dot, Mat};
+use crate::algorithm::sigmoid::bipolar_sigmoid_in_place;
 use rand::{Rng, RngExt};
 use serde::{Deserialize, Serialize};
 

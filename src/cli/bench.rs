@@ -4,13 +4,13 @@ use super::execute::{execute, Plan};
 use super::options::RunArgs;
 use super::table::{num, Table};
 use super::{emit, plant};
+use crate::algorithm::trigger::TriggerSpec;
 use crate::error::Error;
-use crate::output;
+use crate::experiment::jobs::CellSpec;
+use crate::experiment::runner::run as run_one;
+use crate::experiment::trace::Trace;
+use crate::results::files;
 use crate::results::{write_atomic, Cell, ResultsFile};
-use crate::runner::run as run_one;
-use crate::sweep::CellSpec;
-use crate::trace::Trace;
-use crate::trigger::TriggerSpec;
 use clap::Args;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -20,7 +20,7 @@ use std::path::{Path, PathBuf};
 pub struct BenchArgs {
     /// The plant (see `edhdp plants`).
     #[arg(long, default_value = "linear",
-          value_parser = clap::builder::PossibleValuesParser::new(crate::plants::NAMES))]
+          value_parser = clap::builder::PossibleValuesParser::new(edhdp_plants::NAMES))]
     pub plant: String,
     /// β >= 0, the scale of the event threshold (eq. 25); 0 is time-driven dHDP. Shorthand for
     /// --trigger paper:BETA. [default: 0]
@@ -88,15 +88,15 @@ pub fn results(args: BenchArgs) -> Result<(ResultsFile, String), Error> {
     }
     // Every output is checked and locked before the work starts.
     let (out, _lock) = match &args.out {
-        Some(p) => (p.clone(), output::prepare(p, args.force)?),
-        None => output::fresh(
-            Path::new(output::RUNS_DIR),
+        Some(p) => (p.clone(), files::prepare(p, args.force)?),
+        None => files::fresh(
+            Path::new(files::RUNS_DIR),
             &default_stem(&config.plant, &config.agent.trigger),
             "json",
         )?,
     };
     let _trace_lock = match &args.trace {
-        Some(p) => Some(output::prepare(p, args.force)?),
+        Some(p) => Some(files::prepare(p, args.force)?),
         None => None,
     };
     if let Some(path) = &args.trace {
@@ -153,7 +153,7 @@ fn past_useful_range(cell: &Cell) -> Option<String> {
     if per_trial >= 2.0 {
         return None;
     }
-    let preset = crate::protocol::Protocol::preset(c.protocol, &c.plant);
+    let preset = crate::experiment::protocol::Protocol::preset(c.protocol, &c.plant);
     let useful: Vec<String> = preset
         .betas
         .iter()

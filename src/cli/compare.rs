@@ -2,9 +2,9 @@
 //! pull-request comment, with an exit status that CI can act on.
 
 use super::emit;
-use crate::compare::{compare, Change, Comparison};
 use crate::error::{Error, EXIT_OK, EXIT_REGRESSION};
 use crate::results;
+use crate::results::compare::{compare, Change, Comparison};
 use clap::{Args, ValueEnum};
 use std::fmt::Write as _;
 use std::path::PathBuf;
@@ -96,7 +96,9 @@ fn report(s: &mut String, c: &Comparison, md: bool, threshold: f64) {
         }
         let mut t = super::table::Table::new(&["cell", "what", "base", "head", "change"]);
         for ch in rows {
-            let pct = ch.percent.map_or(String::new(), crate::compare::percent);
+            let pct = ch
+                .percent
+                .map_or(String::new(), crate::results::compare::percent);
             if md {
                 let _ = writeln!(
                     s,

@@ -81,10 +81,10 @@ impl fmt::Display for Error {
 
 impl std::error::Error for Error {}
 
-impl From<crate::output::FileError> for Error {
+impl From<crate::results::files::FileError> for Error {
     /// A file error in the command line's words: an existing output names `--force`.
-    fn from(e: crate::output::FileError) -> Self {
-        use crate::output::FileError;
+    fn from(e: crate::results::files::FileError) -> Self {
+        use crate::results::files::FileError;
         match e {
             FileError::Input { path, msg } => Error::Input { path, msg },
             FileError::Io { path, source } => Error::Io { path, source },
@@ -96,12 +96,12 @@ impl From<crate::output::FileError> for Error {
     }
 }
 
-impl From<crate::runner::RunError> for Error {
+impl From<crate::experiment::runner::RunError> for Error {
     /// A run that could not start, in the command line's words: a refused configuration or
     /// initial state is bad input (exit 2) naming its flag; threads that cannot start are a
     /// failure of the machine (exit 1).
-    fn from(e: crate::runner::RunError) -> Self {
-        use crate::runner::RunError;
+    fn from(e: crate::experiment::runner::RunError) -> Self {
+        use crate::experiment::runner::RunError;
         match e {
             RunError::Agent(e) => Error::usage(e.to_string()),
             RunError::Plant(e) => Error::usage(format!("--x0: {e}")),

@@ -2,9 +2,11 @@
 //! progress bar, a checkpoint after every finished cell, and the final results file.
 
 use crate::error::Error;
-use crate::meta::Meta;
-use crate::results::{self, Cell, PlantRecord, ResultsFile, RunRecord, Shard, Timing};
-use crate::sweep::{jobs, run_jobs, CellSpec, Finished, Job};
+use crate::experiment::jobs::Shard;
+use crate::experiment::jobs::{jobs, run_jobs, CellSpec, Finished, Job};
+use crate::experiment::record::{RunRecord, Timing};
+use crate::results::meta::Meta;
+use crate::results::{self, Cell, PlantRecord, ResultsFile};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::io::IsTerminal;
 use std::path::PathBuf;
@@ -83,7 +85,7 @@ fn resume_mismatch(plan: &Plan, previous: &ResultsFile, want: &[Vec<u64>]) -> Op
         let spec = &plan.cells[i].config;
         if &cell.config != spec {
             let mut diffs = Vec::new();
-            crate::compare::config_diff(
+            crate::results::compare::config_diff(
                 &serde_json::to_value(&cell.config).unwrap_or_default(),
                 &serde_json::to_value(spec).unwrap_or_default(),
                 "config",
@@ -109,7 +111,7 @@ fn resume_mismatch(plan: &Plan, previous: &ResultsFile, want: &[Vec<u64>]) -> Op
 }
 
 /// Runs `plan` and writes its results file; returns it. The caller holds the lock of
-/// `plan.out` ([`crate::output::prepare`]).
+/// `plan.out` ([`crate::results::files::prepare`]).
 pub fn execute(plan: Plan) -> Result<ResultsFile, Error> {
     if plan.threads > MAX_THREADS {
         return Err(Error::usage(format!(
@@ -145,7 +147,8 @@ pub fn execute(plan: Plan) -> Result<ResultsFile, Error> {
     for job in &all_jobs {
         slots[job.cell].expected.push(job.seed_index);
     }
-    if plan.resume && crate::output::kind(&plan.out) == crate::output::Kind::Regular {
+    if plan.resume && crate::results::files::kind(&plan.out) == crate::results::files::Kind::Regular
+    {
         let previous = results::read(&plan.out)?;
         let want: Vec<Vec<u64>> = slots
             .iter()
@@ -249,7 +252,8 @@ pub fn execute(plan: Plan) -> Result<ResultsFile, Error> {
         (cells, complete)
     };
     // A device (`--out /dev/stdout`) gets the final file only, not one per finished cell.
-    let checkpoints = crate::output::kind(&plan.out) != crate::output::Kind::Special;
+    let checkpoints =
+        crate::results::files::kind(&plan.out) != crate::results::files::Kind::Special;
     let on_done = |f: &Finished| {
         bar.inc(1);
         let mut p = state.lock().unwrap_or_else(|e| e.into_inner());

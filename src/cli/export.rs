@@ -34,12 +34,12 @@ pub struct ExportArgs {
 pub fn run(args: ExportArgs) -> Result<(), Error> {
     let file = results::read(&args.file)?;
     let value = match args.format {
-        Format::Github => crate::export::github(&file),
-        Format::Bencher => crate::export::bencher(&file),
+        Format::Github => crate::results::export::github(&file),
+        Format::Bencher => crate::results::export::bencher(&file),
     };
     match &args.out {
         Some(path) => {
-            let _lock = crate::output::prepare(path, args.force)?;
+            let _lock = crate::results::files::prepare(path, args.force)?;
             Ok(results::write_json(path, &value)?)
         }
         None => {

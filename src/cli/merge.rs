@@ -2,8 +2,8 @@
 
 use super::emit;
 use crate::error::Error;
-use crate::meta::Meta;
 use crate::results;
+use crate::results::meta::Meta;
 use clap::Args;
 use std::path::PathBuf;
 
@@ -28,8 +28,8 @@ pub fn run(args: MergeArgs) -> Result<(), Error> {
         .map(|p| Ok((p.display().to_string(), results::read(p)?)))
         .collect::<Result<Vec<_>, Error>>()?;
     let threads = files.iter().map(|(_, f)| f.meta.threads).max().unwrap_or(1);
-    let merged = crate::merge::merge(&files, Meta::now(threads)).map_err(Error::usage)?;
-    let _lock = crate::output::prepare(&args.out, args.force)?;
+    let merged = crate::results::merge::merge(&files, Meta::now(threads)).map_err(Error::usage)?;
+    let _lock = crate::results::files::prepare(&args.out, args.force)?;
     results::write_json(&args.out, &merged)?;
     let mut text = super::sweep::table(&merged);
     if !merged.complete {

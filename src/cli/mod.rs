@@ -190,11 +190,11 @@ fn parse_list(flag: &str, s: &str) -> Result<Vec<f64>, Error> {
 }
 
 /// The plant named on the command line.
-fn plant(name: &str) -> Result<Box<dyn crate::plants::Plant>, Error> {
-    crate::plants::by_name(name).ok_or_else(|| {
+fn plant(name: &str) -> Result<Box<dyn edhdp_plants::Plant>, Error> {
+    edhdp_plants::by_name(name).ok_or_else(|| {
         Error::usage(format!(
             "--plant: unknown plant '{name}' (known: {})",
-            crate::plants::NAMES.join(", ")
+            edhdp_plants::NAMES.join(", ")
         ))
     })
 }

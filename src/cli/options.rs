@@ -1,12 +1,12 @@
 //! The options every run takes (`bench` and `sweep`): seeds, steps, learning, noise, costs.
 
 use super::parse_list;
-use crate::config::{matrix_from_values, Config};
+use crate::algorithm::networks::Weights;
+use crate::algorithm::trigger::TriggerSpec;
 use crate::error::Error;
-use crate::networks::Weights;
-use crate::noise::NoiseSpec;
-use crate::protocol::Protocol;
-use crate::trigger::TriggerSpec;
+use crate::experiment::config::{matrix_from_values, Config};
+use crate::experiment::noise::NoiseSpec;
+use crate::experiment::protocol::Protocol;
 use clap::Args;
 use edhdp_plants::Plant;
 use std::path::{Path, PathBuf};
@@ -339,7 +339,7 @@ fn parse_assignments(flag: &str, s: &str) -> Result<Vec<(String, f64)>, Error> {
 }
 
 /// `F,W` or `off` for `--redraw`.
-fn parse_redraw(s: &str) -> Result<Option<crate::config::Redraw>, Error> {
+fn parse_redraw(s: &str) -> Result<Option<crate::experiment::config::Redraw>, Error> {
     if s.trim() == "off" {
         return Ok(None);
     }
@@ -351,7 +351,7 @@ fn parse_redraw(s: &str) -> Result<Option<crate::config::Redraw>, Error> {
     let (f, w) = s.split_once(',').ok_or_else(bad)?;
     let failures = f.trim().parse().map_err(|_| bad())?;
     let within = w.trim().parse().map_err(|_| bad())?;
-    Ok(Some(crate::config::Redraw { failures, within }))
+    Ok(Some(crate::experiment::config::Redraw { failures, within }))
 }
 
 fn set<T>(field: &mut T, value: Option<T>) {

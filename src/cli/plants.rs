@@ -5,7 +5,7 @@ use std::fmt::Write as _;
 
 pub fn run() -> Result<(), Error> {
     let mut s = String::new();
-    for name in crate::plants::NAMES {
+    for name in edhdp_plants::NAMES {
         let p = super::plant(name)?;
         let _ = writeln!(s, "{name}: {}", p.description());
         let _ = writeln!(

@@ -5,8 +5,8 @@
 
 use super::emit;
 use crate::error::Error;
+use crate::figures::svg::RunPoint;
 use crate::figures::{events_point, frontier, EventsFigure};
-use crate::plot::RunPoint;
 use crate::results;
 use clap::Args;
 use std::path::PathBuf;
@@ -33,7 +33,7 @@ pub fn run(args: PlotArgs) -> Result<(), Error> {
             .unwrap_or_else(|| PathBuf::from(".")),
     };
     // The folder is made, checked and locked before any drawing.
-    let _lock = crate::output::prepare_dir(&dir)?;
+    let _lock = crate::results::files::prepare_dir(&dir)?;
     let stem = args
         .file
         .file_stem()
@@ -74,7 +74,7 @@ pub fn run(args: PlotArgs) -> Result<(), Error> {
                 "{plant}, β = {beta}: learning events per run ({stem}; {} of {} succeeded, {} diverged)",
                 a.successes, a.runs, a.diverged
             );
-            let svg = crate::plot::runs(&points, &title)
+            let svg = crate::figures::svg::runs(&points, &title)
                 .map_err(|e| Error::input(&path, format!("cannot draw: {e}")))?;
             crate::results::write_atomic(&path, svg.as_bytes())?;
             report.push_str(&format!("wrote {}\n", path.display()));
@@ -92,16 +92,18 @@ pub fn run(args: PlotArgs) -> Result<(), Error> {
                     })
                     .collect(),
             };
-            let svg =
-                crate::plot::events(&fig, &format!("{plant}: learning events versus β ({stem})"))
-                    .map_err(|e| Error::input(&path, format!("cannot draw: {e}")))?;
+            let svg = crate::figures::svg::events(
+                &fig,
+                &format!("{plant}: learning events versus β ({stem})"),
+            )
+            .map_err(|e| Error::input(&path, format!("cannot draw: {e}")))?;
             crate::results::write_atomic(&path, svg.as_bytes())?;
             report.push_str(&format!("wrote {}\n", path.display()));
         }
         if of_plant.len() > paper.len() {
             let fig = frontier(&plant, &format!("from {}", args.file.display()), &of_plant);
             let path = dir.join(format!("{stem}-{plant}-frontier.svg"));
-            let svg = crate::plot::frontier(
+            let svg = crate::figures::svg::frontier(
                 &fig,
                 &format!("{plant}: trigger rules at equal update budgets ({stem})"),
             )

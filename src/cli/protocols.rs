@@ -1,9 +1,9 @@
 //! `edhdp protocols`: every protocol with every value it resolves to on every plant, and
 //! where each value comes from.
 
-use crate::config::Config;
 use crate::error::Error;
-use crate::protocol::{Preset, Protocol, ALL};
+use crate::experiment::config::Config;
+use crate::experiment::protocol::{Preset, Protocol, ALL};
 use std::fmt::Write as _;
 
 pub fn run() -> Result<(), Error> {
@@ -15,7 +15,7 @@ pub fn run() -> Result<(), Error> {
             let _ = writeln!(s, "    {field:<40} {source}");
         }
         // The primary plants (the analytic twins share their rapier plant's values).
-        for name in crate::plants::primary()
+        for name in edhdp_plants::primary()
             .map(|r| r.name)
             .filter(|n| protocol.supports(n))
         {

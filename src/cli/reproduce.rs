@@ -2,15 +2,15 @@
 //! a Table II for event-driven dHDP on the cart-pole, as JSON and SVG under `results/paper/`.
 
 use super::emit;
-use crate::config::Config;
+use crate::algorithm::networks::Weights;
 use crate::error::Error;
+use crate::experiment::config::Config;
+use crate::experiment::noise::NoiseSpec;
+use crate::figures::svg;
 use crate::figures::{
     eta_curves, events_point, frontier_of, plain_runs, record_runs, state_curves, table_row,
     trigger_runs, CurveFigure, EventsFigure, Table,
 };
-use crate::networks::Weights;
-use crate::noise::NoiseSpec;
-use crate::plot;
 use crate::results::write_json;
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
@@ -112,11 +112,11 @@ const PHYSICS_GRID: &[f64] = &[0.0, 1e-4, 1e-3, 3e-3, 1e-2, 3e-2, 1e-1, 3e-1];
 const DRIFT_BETAS: &[f64] = &[0.0, 0.01, 0.1, 1.0, 10.0, 100.0];
 
 /// The registry row of `name`.
-fn row(name: &str) -> Result<&'static crate::plants::PlantRow, Error> {
-    crate::plants::row(name).ok_or_else(|| Error::usage(format!("unknown plant '{name}'")))
+fn row(name: &str) -> Result<&'static edhdp_plants::PlantRow, Error> {
+    edhdp_plants::row(name).ok_or_else(|| Error::usage(format!("unknown plant '{name}'")))
 }
 
-fn fail(e: crate::runner::RunError) -> Error {
+fn fail(e: crate::experiment::runner::RunError) -> Error {
     Error::from(e)
 }
 
@@ -207,14 +207,14 @@ pub fn run(args: ReproduceArgs) -> Result<(), Error> {
             "--seeds, --physics-seeds, --frontier-seeds and --si-wang-seeds must be at least 1",
         ));
     }
-    if args.si_wang_steps == 0 || args.si_wang_steps > crate::config::MAX_STEPS {
+    if args.si_wang_steps == 0 || args.si_wang_steps > crate::experiment::config::MAX_STEPS {
         return Err(Error::usage(format!(
             "--si-wang-steps must be between 1 and {}, got {}",
-            crate::config::MAX_STEPS,
+            crate::experiment::config::MAX_STEPS,
             args.si_wang_steps
         )));
     }
-    let primary: Vec<&str> = crate::plants::primary().map(|r| r.name).collect();
+    let primary: Vec<&str> = edhdp_plants::primary().map(|r| r.name).collect();
     let plants: Vec<&str> = if args.plants == "all" {
         primary.clone()
     } else {
@@ -228,7 +228,7 @@ pub fn run(args: ReproduceArgs) -> Result<(), Error> {
         // The linear plant has the paper's figures; a plant with learning defaults the
         // physics figures, and the cart-pole also both Tables II.
         let frontier = u64::from(parts.frontier);
-        let work = match crate::plants::row(name).filter(|r| r.is_primary()) {
+        let work = match edhdp_plants::row(name).filter(|r| r.is_primary()) {
             Some(r) if r.name == "linear" => 4 * u64::from(parts.figures) + frontier,
             Some(r) if r.learning.is_some() => {
                 let cartpole = r.name == "cartpole";
@@ -263,11 +263,11 @@ pub fn run(args: ReproduceArgs) -> Result<(), Error> {
         )));
     }
     // Every folder is made, checked and locked before the work starts.
-    let _lock = crate::output::prepare_dir(&args.out_dir)?;
+    let _lock = crate::results::files::prepare_dir(&args.out_dir)?;
     let mut dirs = Vec::new();
     for name in &plants {
         let dir = args.out_dir.join(name);
-        let _ = crate::output::prepare_dir(&dir)?;
+        let _ = crate::results::files::prepare_dir(&dir)?;
         dirs.push(dir);
     }
     let report = Report::new(stages);
@@ -301,7 +301,7 @@ const SI_WANG_ROWS: usize = 9;
 /// Gaussian sensor noise is read both as a variance in rad² and in deg².
 fn table2_si_wang(dir: &Path, seeds: usize, steps: usize, report: &Report) -> Result<(), Error> {
     let p = super::plant("cartpole")?;
-    let mut base = Config::with_protocol(p.as_ref(), crate::protocol::Protocol::SiWang);
+    let mut base = Config::with_protocol(p.as_ref(), crate::experiment::protocol::Protocol::SiWang);
     base.steps = steps;
     let deg = 1f64.to_radians();
     let gauss = |var: f64| format!("sensor.2:gauss:0,{}", var.sqrt());
@@ -406,7 +406,7 @@ fn linear(dir: &Path, seeds: usize, report: &Report) -> Result<(), Error> {
         "fig2",
         &fig,
         || {
-            plot::curves(
+            svg::curves(
                 &fig,
                 "Fig. 2, linear plant: state trajectories",
                 &["x1", "x2"],
@@ -437,7 +437,7 @@ fn linear(dir: &Path, seeds: usize, report: &Report) -> Result<(), Error> {
         dir,
         "fig3",
         &fig,
-        || plot::events(&fig, "Fig. 3, linear plant: learning events versus β"),
+        || svg::events(&fig, "Fig. 3, linear plant: learning events versus β"),
         report,
     )?;
 
@@ -478,7 +478,7 @@ fn linear(dir: &Path, seeds: usize, report: &Report) -> Result<(), Error> {
             dir,
             name,
             &fig,
-            || plot::curves(&fig, &title, &["η (eq. 39)"], None, true),
+            || svg::curves(&fig, &title, &["η (eq. 39)"], None, true),
             report,
         )?;
     }
@@ -518,7 +518,7 @@ fn physics(name: &str, dir: &Path, seeds: usize, report: &Report) -> Result<(), 
         dir,
         "fig3",
         &fig,
-        || plot::events(&fig, &format!("Fig. 3, {name}: learning events versus β")),
+        || svg::events(&fig, &format!("Fig. 3, {name}: learning events versus β")),
         report,
     )?;
 
@@ -564,7 +564,7 @@ fn physics(name: &str, dir: &Path, seeds: usize, report: &Report) -> Result<(), 
         "fig2",
         &fig,
         || {
-            plot::curves(
+            svg::curves(
                 &fig,
                 &format!("Fig. 2, {name}: response of the learned controller"),
                 &labels,
@@ -615,7 +615,7 @@ fn physics(name: &str, dir: &Path, seeds: usize, report: &Report) -> Result<(), 
         &fig,
         || {
             // Six β whose bands overlap on one log axis: one panel each.
-            plot::small_multiples(
+            svg::small_multiples(
                 &fig,
                 &format!("Fig. 4, {name}: weight variation η(k) under process noise"),
                 "η (eq. 39)",
@@ -717,7 +717,7 @@ fn frontier(name: &str, dir: &Path, seeds: usize, report: &Report) -> Result<(),
         "frontier",
         &fig,
         || {
-            plot::frontier(
+            svg::frontier(
                 &fig,
                 &format!("{name}: trigger rules at equal update budgets ({seeds} seeds)"),
             )

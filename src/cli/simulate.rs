@@ -10,7 +10,7 @@ use std::path::{Path, PathBuf};
 #[derive(Debug, Args)]
 pub struct SimulateArgs {
     /// The plant (see `edhdp plants`).
-    #[arg(long, value_parser = clap::builder::PossibleValuesParser::new(crate::plants::NAMES))]
+    #[arg(long, value_parser = clap::builder::PossibleValuesParser::new(edhdp_plants::NAMES))]
     pub plant: String,
     /// Initial state, comma-separated. [default: the plant's]
     #[arg(long, allow_hyphen_values = true)]

@@ -4,11 +4,12 @@ use super::execute::{execute, Plan};
 use super::options::RunArgs;
 use super::table::{num, Table};
 use super::{emit, parse_list, plant};
+use crate::algorithm::trigger::{parse_groups, TriggerSpec};
 use crate::error::Error;
-use crate::output;
-use crate::results::{Cell, ResultsFile, Shard};
-use crate::sweep::CellSpec;
-use crate::trigger::{parse_groups, TriggerSpec};
+use crate::experiment::jobs::CellSpec;
+use crate::experiment::jobs::Shard;
+use crate::results::files;
+use crate::results::{Cell, ResultsFile};
 use clap::Args;
 use std::path::{Path, PathBuf};
 
@@ -55,7 +56,7 @@ pub struct SweepArgs {
 pub fn plant_list(s: &str) -> Result<Vec<String>, Error> {
     if s == "all" {
         // Every primary plant of the registry (the analytic twins are for validation).
-        return Ok(crate::plants::primary()
+        return Ok(edhdp_plants::primary()
             .map(|r| r.name.to_string())
             .collect());
     }
@@ -126,15 +127,15 @@ pub fn results(args: SweepArgs) -> Result<(ResultsFile, String), Error> {
         }
     }
     // The output is checked and locked before the work starts.
-    let runs = Path::new(output::RUNS_DIR);
+    let runs = Path::new(files::RUNS_DIR);
     let (out, _lock) = match (&args.out, args.resume) {
-        (Some(p), _) => (p.clone(), output::prepare(p, args.force || args.resume)?),
+        (Some(p), _) => (p.clone(), files::prepare(p, args.force || args.resume)?),
         (None, true) => {
-            let p = output::newest(runs, "sweep", "json");
-            let lock = output::prepare(&p, true)?;
+            let p = files::newest(runs, "sweep", "json");
+            let lock = files::prepare(&p, true)?;
             (p, lock)
         }
-        (None, false) => output::fresh(runs, "sweep", "json")?,
+        (None, false) => files::fresh(runs, "sweep", "json")?,
     };
     let file = execute(Plan {
         kind: "sweep",

@@ -1,9 +1,9 @@
 //! The configuration of a benchmark: everything needed to rerun it, with documented defaults.
 
-use crate::agent::AgentConfig;
-use crate::math::symmetric_eigen_range;
-use crate::noise::NoiseSpec;
-use crate::protocol::Protocol;
+use crate::algorithm::agent::AgentConfig;
+use crate::algorithm::math::symmetric_eigen_range;
+use crate::experiment::noise::NoiseSpec;
+use crate::experiment::protocol::Protocol;
 use edhdp_plants::{Cost, Plant};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -124,7 +124,7 @@ impl Config {
     }
 
     /// The run-level values a preset sets beyond the agent and the trials.
-    fn with_preset_extras(mut self, preset: &crate::protocol::Preset) -> Self {
+    fn with_preset_extras(mut self, preset: &crate::experiment::protocol::Preset) -> Self {
         if let Some(cost) = &preset.cost {
             self.q = rows(&cost.q, self.q.len());
             self.r = rows(&cost.r, self.r.len());
@@ -141,11 +141,11 @@ impl Config {
     /// A fresh plant of this configuration: [`Config::plant`] by name, with
     /// [`Config::plant_parameters`] set; the error names the plant or the parameter.
     pub fn build_plant(&self) -> Result<Box<dyn Plant>, String> {
-        let mut plant = crate::plants::by_name(&self.plant).ok_or_else(|| {
+        let mut plant = edhdp_plants::by_name(&self.plant).ok_or_else(|| {
             format!(
                 "unknown plant '{}' (known: {})",
                 self.plant,
-                crate::plants::NAMES.join(", ")
+                edhdp_plants::NAMES.join(", ")
             )
         })?;
         for (name, value) in &self.plant_parameters {
@@ -241,7 +241,7 @@ impl Config {
             ));
         }
         // A start the run could only diverge from.
-        let norm = crate::math::norm(&self.x0);
+        let norm = crate::algorithm::math::norm(&self.x0);
         if norm > self.divergence_limit {
             return Err(format!(
                 "x0 has norm {norm:e}, beyond divergence_limit {:e}: the run would diverge at \
@@ -249,7 +249,7 @@ impl Config {
                 self.divergence_limit
             ));
         }
-        if !crate::math::quad_form(&cost.q, &self.x0).is_finite() {
+        if !crate::algorithm::math::quad_form(&cost.q, &self.x0).is_finite() {
             return Err(format!(
                 "x0 {:?} has a cost x0ᵀ Q x0 that is not a finite number (with q {:?})",
                 self.x0, self.q

@@ -2,9 +2,10 @@
 //! metrics, parallel sweeps and per-step traces.
 
 pub mod config;
+pub mod jobs;
 pub mod metrics;
 pub mod noise;
 pub mod protocol;
+pub mod record;
 pub mod runner;
-pub mod sweep;
 pub mod trace;

@@ -4,9 +4,9 @@
 //! the default β grid of a plant; command-line flags still override any single value, and a
 //! results file records the protocol's name beside every resolved value.
 
-use crate::agent::{AgentConfig, RateSchedule};
-use crate::config::Redraw;
-use crate::trigger::{parse_groups, TriggerSpec};
+use crate::algorithm::agent::{AgentConfig, RateSchedule};
+use crate::algorithm::trigger::{parse_groups, TriggerSpec};
+use crate::experiment::config::Redraw;
 use edhdp_plants::{Cost, LearningDefaults};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;

@@ -1,12 +1,12 @@
 //! One run: plant and agent in closed loop for `K` steps, with noise and divergence checks
 //! (`docs/algorithm.md`: one step, 4; noise; metrics). No I/O; an [`Observer`] sees every step.
 
-use crate::agent::{Agent, AgentError, StepInfo};
-use crate::config::Config;
-use crate::math::{copy_short, norm};
-use crate::metrics::{Divergence, RunMetrics};
-use crate::networks::{Dims, Weights};
-use crate::noise::{Noise, Site};
+use crate::algorithm::agent::{Agent, AgentError, StepInfo};
+use crate::algorithm::math::{copy_short, norm};
+use crate::algorithm::networks::{Dims, Weights};
+use crate::experiment::config::Config;
+use crate::experiment::metrics::{Divergence, RunMetrics};
+use crate::experiment::noise::{Noise, Site};
 use edhdp_plants::{Plant, PlantError};
 use rand::rngs::Xoshiro256PlusPlus;
 use rand::SeedableRng;
@@ -21,7 +21,7 @@ pub enum Stream {
     Noise = 2,
     /// Random initial states of trials.
     Resets = 3,
-    /// Weights drawn afresh ([`crate::config::Redraw`]).
+    /// Weights drawn afresh ([`crate::experiment::config::Redraw`]).
     Redraws = 4,
 }
 
@@ -248,7 +248,7 @@ impl<'c> Episode<'c> {
             if trials > 1 {
                 // The plant's own seeded start, or the configuration's spread.
                 match &spread {
-                    Some(h) => crate::plants::uniform_start(h, &mut resets, &mut x_start),
+                    Some(h) => edhdp_plants::uniform_start(h, &mut resets, &mut x_start),
                     None => plant.sample_initial_state(&mut resets, &mut x_start),
                 }
                 plant.reset(&x_start).map_err(RunError::Plant)?;

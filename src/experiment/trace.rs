@@ -1,7 +1,7 @@
 //! A per-step trace of one run, kept in memory during the run and written as CSV after it.
 
-use crate::agent::{Agent, StepInfo};
-use crate::runner::Observer;
+use crate::algorithm::agent::{Agent, StepInfo};
+use crate::experiment::runner::Observer;
 
 /// Records, at every step: `k`, the state the agent saw, `u(k)`, whether `k` was an event,
 /// `V(k)` (critic value at `(x(k), u(k))` with the weights before the step's update), the

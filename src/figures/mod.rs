@@ -1,16 +1,16 @@
 //! The data of the paper's figures (Fig. 2 trajectories, Fig. 3 events versus β, Fig. 4 weight
 //! drift under noise) and of a Table II for event-driven dHDP, over seeds and in parallel.
 
-pub mod plot;
+pub mod svg;
 
-use crate::agent::{Agent, StepInfo};
-use crate::config::Config;
-use crate::metrics::RunMetrics;
-use crate::networks::Weights;
-use crate::noise::NoiseSpec;
-use crate::runner::{run, Observer, RunError, RunOutcome, Silent};
+use crate::algorithm::agent::{Agent, StepInfo};
+use crate::algorithm::networks::Weights;
+use crate::algorithm::trigger::TriggerSpec;
+use crate::experiment::config::Config;
+use crate::experiment::metrics::RunMetrics;
+use crate::experiment::noise::NoiseSpec;
+use crate::experiment::runner::{run, Observer, RunError, RunOutcome, Silent};
 use crate::stats::wilson_interval;
-use crate::trigger::TriggerSpec;
 use serde::{Deserialize, Serialize};
 
 /// The median and interquartile range of one quantity over seeds, step by step. A step is
@@ -191,7 +191,7 @@ fn per_trigger<T: Send>(
     let jobs: Vec<(usize, usize)> = (0..triggers.len())
         .flat_map(|b| (0..seeds).map(move |s| (b, s)))
         .collect();
-    let done: Vec<T> = crate::sweep::parallel(&jobs, 0, &|&(b, s): &(usize, usize)| {
+    let done: Vec<T> = crate::experiment::jobs::parallel(&jobs, 0, &|&(b, s): &(usize, usize)| {
         let mut c = config.clone();
         c.agent.trigger = triggers[b];
         one(&c, config.seed + s as u64, b)

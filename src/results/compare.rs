@@ -1,6 +1,6 @@
 //! What changed between two results files: configurations, deterministic metrics, timings.
 
-use crate::metrics::Aggregate;
+use crate::experiment::metrics::Aggregate;
 use crate::results::{Cell, CellKey, ResultsFile};
 
 /// Reads one figure of a cell.

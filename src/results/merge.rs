@@ -1,7 +1,8 @@
 //! Combining shard files (or any results files over the same cells) into one.
 
-use crate::meta::Meta;
-use crate::results::{Cell, ResultsFile, Timing};
+use crate::experiment::record::Timing;
+use crate::results::meta::Meta;
+use crate::results::{Cell, ResultsFile};
 
 /// Merges `files` (each with its name, for errors): cells are matched by plant and β, their
 /// configurations must agree, runs are joined by seed (a seed present twice must have the same

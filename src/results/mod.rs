@@ -2,22 +2,21 @@
 
 pub mod compare;
 pub mod export;
+pub mod files;
 pub mod merge;
 pub mod meta;
-pub mod output;
-pub mod stats;
 
-use crate::config::Config;
-use crate::meta::Meta;
-use crate::metrics::{Aggregate, RunMetrics};
-use crate::networks::Weights;
-use crate::output::FileError;
-use crate::runner::RunOutcome;
+use crate::experiment::config::Config;
+use crate::experiment::jobs::Shard;
+use crate::experiment::metrics::Aggregate;
+use crate::experiment::record::{RunRecord, Timing};
+use crate::results::files::FileError;
+use crate::results::meta::Meta;
 use edhdp_plants::Plant;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
-pub use crate::output::write_atomic;
+pub use crate::results::files::write_atomic;
 
 /// The version of the results schema; it changes whenever a field changes meaning or goes away.
 pub const SCHEMA_VERSION: u32 = 2;
@@ -63,61 +62,6 @@ impl PlantRecord {
                 })
                 .collect(),
         }
-    }
-}
-
-/// One run: deterministic, given its cell's configuration and its seed.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct RunRecord {
-    /// The run's seed.
-    pub seed: u64,
-    /// The weights the run started from; `--init` reads this same object.
-    pub initial_weights: Weights,
-    /// The plant's state at the end.
-    pub final_state: Vec<f64>,
-    /// The metrics.
-    pub metrics: RunMetrics,
-}
-
-impl From<RunOutcome> for RunRecord {
-    fn from(o: RunOutcome) -> Self {
-        Self {
-            seed: o.seed,
-            initial_weights: o.initial_weights,
-            final_state: o.final_state,
-            metrics: o.metrics,
-        }
-    }
-}
-
-/// Wall-clock time of a cell's runs: machine-dependent, never a deterministic metric.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
-pub struct Timing {
-    /// Seconds spent in the runs (summed over runs, whatever the threads).
-    pub seconds: f64,
-    /// Plant steps of the runs.
-    pub steps: u64,
-    /// `seconds / steps`, in nanoseconds (0 without steps).
-    pub ns_per_step: f64,
-}
-
-impl Timing {
-    /// The timing of `steps` steps in `seconds`.
-    pub fn new(seconds: f64, steps: u64) -> Self {
-        Self {
-            seconds,
-            steps,
-            ns_per_step: if steps > 0 {
-                seconds * 1e9 / steps as f64
-            } else {
-                0.0
-            },
-        }
-    }
-
-    /// Two timings added up.
-    pub fn plus(&self, other: &Timing) -> Self {
-        Self::new(self.seconds + other.seconds, self.steps + other.steps)
     }
 }
 
@@ -169,36 +113,12 @@ pub struct CellKey {
     /// The plant's name.
     pub plant: String,
     /// The trigger rule and its parameter.
-    pub trigger: crate::trigger::TriggerSpec,
+    pub trigger: crate::algorithm::trigger::TriggerSpec,
 }
 
 impl std::fmt::Display for CellKey {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         write!(f, "{} {}", self.plant, self.trigger)
-    }
-}
-
-/// A slice of a sweep: shard `index` (1-based) of `count`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-pub struct Shard {
-    /// 1 to `count`.
-    pub index: usize,
-    /// How many shards the sweep is cut into.
-    pub count: usize,
-}
-
-impl std::str::FromStr for Shard {
-    type Err = String;
-
-    fn from_str(s: &str) -> Result<Self, String> {
-        let bad = || format!("shard '{s}' is not I/N with 1 <= I <= N (e.g. 2/4)");
-        let (i, n) = s.split_once('/').ok_or_else(bad)?;
-        let index: usize = i.trim().parse().map_err(|_| bad())?;
-        let count: usize = n.trim().parse().map_err(|_| bad())?;
-        if index == 0 || count == 0 || index > count {
-            return Err(bad());
-        }
-        Ok(Self { index, count })
     }
 }
 
@@ -296,7 +216,7 @@ fn upgrade_v1(v: &mut serde_json::Value) -> Result<(), String> {
                 .remove("beta")
                 .and_then(|b| b.as_f64())
                 .ok_or_else(|| format!("schema 1 cell {i} has no numeric config.beta"))?;
-            let spec = crate::trigger::TriggerSpec::paper(beta);
+            let spec = crate::algorithm::trigger::TriggerSpec::paper(beta);
             spec.check()
                 .map_err(|e| format!("schema 1 cell {i}: {e}"))?;
             config.insert("trigger".into(), Value::String(spec.to_string()));

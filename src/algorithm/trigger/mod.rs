@@ -51,7 +51,7 @@ pub struct Setup {
     pub lambda_max_r: f64,
     /// `L_a`, the actor's Lipschitz constant in the plant's units.
     pub lipschitz_a: f64,
-    /// The state rules' dead band ε ([`crate::agent::AgentConfig::dead_band`]): at a parameter
+    /// The state rules' dead band ε ([`crate::algorithm::agent::AgentConfig::dead_band`]): at a parameter
     /// `> 0` they fire only when also `‖e(k)‖ > ε`. 0 is none.
     pub dead_band: f64,
 }
@@ -98,8 +98,8 @@ impl<'a> Situation<'a> {
             k,
             x,
             x_event,
-            error_sq: crate::math::dist_sq(x_event, x),
-            state_norm_sq: crate::math::norm_sq(x),
+            error_sq: crate::algorithm::math::dist_sq(x_event, x),
+            state_norm_sq: crate::algorithm::math::norm_sq(x),
             actor_norm_sq,
             values,
         }

@@ -1,7 +1,7 @@
 //! `paper:β` — the learning-event condition of paper eqs. 2, 3 and 25.
 
 use super::{nonnegative, Rule, RuleRow, Setup, Situation, Verdict};
-use crate::math::norm_sq;
+use crate::algorithm::math::norm_sq;
 
 /// The registry row.
 pub const ROW: RuleRow = RuleRow {
@@ -109,7 +109,7 @@ impl Rule for Paper {
 
 /// `L_a = ½ σ_max(τ_a)`: the Lipschitz constant of `x ↦ φ(τ_a x)`, since the bipolar sigmoid
 /// has slope at most ½.
-pub fn actor_lipschitz(tau_a: &crate::math::Mat) -> f64 {
+pub fn actor_lipschitz(tau_a: &crate::algorithm::math::Mat) -> f64 {
     0.5 * tau_a.spectral_norm()
 }
 

@@ -1,12 +1,37 @@
 //! Many runs at once: the (cell, seed) jobs of a sweep, optionally one shard of them, run in
 //! parallel with results that do not depend on the number of threads.
 
-use crate::config::Config;
-use crate::networks::Weights;
-use crate::results::{RunRecord, Shard, Timing};
-use crate::runner::{run, RunError, Silent};
+use crate::algorithm::networks::Weights;
+use crate::experiment::config::Config;
+use crate::experiment::record::{RunRecord, Timing};
+use crate::experiment::runner::{run, RunError, Silent};
 use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
 use std::time::Instant;
+
+/// A slice of a sweep: shard `index` (1-based) of `count`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Shard {
+    /// 1 to `count`.
+    pub index: usize,
+    /// How many shards the sweep is cut into.
+    pub count: usize,
+}
+
+impl std::str::FromStr for Shard {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, String> {
+        let bad = || format!("shard '{s}' is not I/N with 1 <= I <= N (e.g. 2/4)");
+        let (i, n) = s.split_once('/').ok_or_else(bad)?;
+        let index: usize = i.trim().parse().map_err(|_| bad())?;
+        let count: usize = n.trim().parse().map_err(|_| bad())?;
+        if index == 0 || count == 0 || index > count {
+            return Err(bad());
+        }
+        Ok(Self { index, count })
+    }
+}
 
 /// What a cell runs: a configuration and, optionally, initial weights for every seed.
 #[derive(Clone, Debug)]
@@ -105,7 +130,7 @@ pub fn run_jobs(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::plants::by_name;
+    use edhdp_plants::by_name;
 
     fn cells(seeds: &[usize]) -> Vec<CellSpec> {
         seeds

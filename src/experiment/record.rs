@@ -1,0 +1,62 @@
+//! What one finished run leaves: its record (seed, initial weights, final state, metrics) and
+//! its wall-clock timing.
+
+use crate::algorithm::networks::Weights;
+use crate::experiment::metrics::RunMetrics;
+use crate::experiment::runner::RunOutcome;
+use serde::{Deserialize, Serialize};
+
+/// One run: deterministic, given its cell's configuration and its seed.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RunRecord {
+    /// The run's seed.
+    pub seed: u64,
+    /// The weights the run started from; `--init` reads this same object.
+    pub initial_weights: Weights,
+    /// The plant's state at the end.
+    pub final_state: Vec<f64>,
+    /// The metrics.
+    pub metrics: RunMetrics,
+}
+
+impl From<RunOutcome> for RunRecord {
+    fn from(o: RunOutcome) -> Self {
+        Self {
+            seed: o.seed,
+            initial_weights: o.initial_weights,
+            final_state: o.final_state,
+            metrics: o.metrics,
+        }
+    }
+}
+
+/// Wall-clock time of a cell's runs: machine-dependent, never a deterministic metric.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Timing {
+    /// Seconds spent in the runs (summed over runs, whatever the threads).
+    pub seconds: f64,
+    /// Plant steps of the runs.
+    pub steps: u64,
+    /// `seconds / steps`, in nanoseconds (0 without steps).
+    pub ns_per_step: f64,
+}
+
+impl Timing {
+    /// The timing of `steps` steps in `seconds`.
+    pub fn new(seconds: f64, steps: u64) -> Self {
+        Self {
+            seconds,
+            steps,
+            ns_per_step: if steps > 0 {
+                seconds * 1e9 / steps as f64
+            } else {
+                0.0
+            },
+        }
+    }
+
+    /// Two timings added up.
+    pub fn plus(&self, other: &Timing) -> Self {
+        Self::new(self.seconds + other.seconds, self.steps + other.steps)
+    }
+}
