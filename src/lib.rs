@@ -1,8 +1,14 @@
 //! Event-driven direct heuristic dynamic programming (dHDP) after Zhao, Si and Sun, with the
 //! harness that measures it on the paper's linear plant and on rapier physics plants.
 //!
-//! Data flows plant → [`runner`] (noise, divergence checks, trials) → [`agent`] (trigger,
-//! networks, updates) → [`metrics`] → [`results`]. The algorithm modules do no I/O.
+//! The library is built in layers, each a module whose path every import names, importing
+//! only from the layers below it (docs/ARCHITECTURE.md): [`error`] and [`stats`] at the
+//! bottom; [`algorithm`] (networks, trigger rules, the agent; no I/O); [`experiment`]
+//! (protocols, configurations, one closed-loop run, its metrics, parallel jobs); [`results`]
+//! (the results files); [`figures`]; and [`study`], the run API that the `edhdp` program and
+//! the Python package call. Data flows plant → [`experiment::runner`] (noise, divergence
+//! checks, trials) → [`algorithm::agent`] (trigger, networks, updates) →
+//! [`experiment::metrics`] → [`results`].
 //!
 //! One run of event-driven dHDP on the paper's linear plant, with the paper's protocol and
 //! the event condition of eq. 25 at β = 0.01:
@@ -26,16 +32,12 @@
 #![warn(missing_docs)]
 
 pub mod algorithm;
-// The command-line program and its errors with exit codes: not the library's API (public for
-// the binary and the Python bindings only).
-#[doc(hidden)]
-pub mod cli;
+pub mod error;
 pub mod experiment;
 pub mod figures;
 pub mod results;
 pub mod stats;
-
-pub use cli::error;
+pub mod study;
 
 pub use edhdp_plants as plants;
 

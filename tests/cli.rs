@@ -470,7 +470,7 @@ fn every_bad_input_gets_one_line_and_its_exit_code() {
     for (parts, needle) in [
         (
             "si-wang",
-            "--parts si-wang makes nothing for --plants linear",
+            "--parts: si-wang makes nothing for the plants linear",
         ),
         (
             "figs",
@@ -665,30 +665,66 @@ fn bench_says_when_beta_is_past_the_plants_useful_range() {
     assert!(!String::from_utf8_lossy(&o.stdout).contains("note: "));
 }
 
-/// `cli::results` (what the Python bindings call) returns the file it writes, prints nothing,
-/// and turns any other command or a malformed argument into a one-line usage error.
+/// The library's run API (what the program and the Python bindings call) writes the file
+/// it returns, and that file's runs are the program's, bit for bit; its errors name the
+/// parameter as the library spells it.
 #[test]
-fn results_returns_the_file_it_writes() {
-    let out = tmp("results-api.json");
-    let path = out.to_str().unwrap();
-    let args = [
-        "bench", "--plant", "linear", "--seeds", "2", "--steps", "50", "--out", path,
-    ];
-    let file = edhdp::cli::results(args).unwrap();
+fn the_library_bench_is_the_programs() {
+    use edhdp::algorithm::trigger::TriggerSpec;
+    use edhdp::error::ErrorKind;
+    use edhdp::experiment::settings::Settings;
+    use edhdp::results::files::Output;
+    use edhdp::study::{bench, Bench, Quiet};
+
+    let out = tmp("library-bench.json");
+    let settings = Settings {
+        seeds: Some(2),
+        steps: Some(50),
+        ..Settings::default()
+    };
+    let plant = edhdp::plants::by_name("linear").unwrap();
+    let (config, init) = settings
+        .config(plant.as_ref(), TriggerSpec::paper(0.01))
+        .unwrap();
+    let file = bench(
+        Bench {
+            config,
+            init,
+            threads: 1,
+            out: Output::prepare(&out, false).unwrap(),
+            trace: None,
+        },
+        &Quiet,
+    )
+    .unwrap();
     assert_eq!(file.cells.len(), 1);
     assert_eq!(serde_json::to_value(&file).unwrap(), json(&out));
-    for (args, needle) in [
-        (vec!["plants"], "only bench and sweep"),
-        (
-            vec!["bench", "--colour", "red"],
-            "unexpected argument '--colour'",
-        ),
-        (
-            vec!["bench", "--plant", "nope"],
-            "[possible values: linear,",
-        ),
-    ] {
-        let e = edhdp::cli::results(args).unwrap_err().to_string();
-        assert!(e.contains(needle) && !e.contains('\n'), "{e}");
-    }
+    let program = tmp("program-bench.json");
+    let o = edhdp(&[
+        "bench",
+        "--plant",
+        "linear",
+        "--beta",
+        "0.01",
+        "--seeds",
+        "2",
+        "--steps",
+        "50",
+        "--out",
+        program.to_str().unwrap(),
+    ]);
+    assert!(o.status.success());
+    assert_eq!(cell(&out)["runs"], cell(&program)["runs"]);
+
+    let bad = Settings {
+        l_c: Some(-1.0),
+        ..Settings::default()
+    };
+    let e = bad
+        .config(plant.as_ref(), TriggerSpec::paper(0.0))
+        .unwrap_err();
+    assert_eq!(e.kind(), ErrorKind::Invalid);
+    assert!(e.to_string().starts_with("l_c"), "{e}");
+    let e = Output::prepare(&out, false).unwrap_err();
+    assert_eq!(e.kind(), ErrorKind::Exists);
 }

@@ -68,6 +68,8 @@ pub enum PlantError {
     NonFinite,
     /// A parameter the plant does not have, or a value out of its range.
     Parameter(String),
+    /// A plant name that is not in the registry.
+    Unknown(String),
 }
 
 impl fmt::Display for PlantError {
@@ -78,6 +80,9 @@ impl fmt::Display for PlantError {
             }
             PlantError::NonFinite => write!(f, "state is not finite"),
             PlantError::Parameter(msg) => f.write_str(msg),
+            PlantError::Unknown(name) => {
+                write!(f, "unknown plant '{name}' (known: {})", NAMES.join(", "))
+            }
         }
     }
 }
@@ -209,13 +214,13 @@ pub trait Plant: Send {
 /// A fresh plant by its command-line name with some of its physical parameters (named as in
 /// [`Plant::parameters`]) set to other values ([`Plant::set_parameter`]); the others keep their
 /// defaults. An error names an unknown plant, an unknown parameter, or a value out of its range.
-pub fn with_parameters(name: &str, overrides: &[(&str, f64)]) -> Result<Box<dyn Plant>, String> {
-    let mut plant = by_name(name)
-        .ok_or_else(|| format!("unknown plant '{name}' (known: {})", NAMES.join(", ")))?;
+pub fn with_parameters(
+    name: &str,
+    overrides: &[(&str, f64)],
+) -> Result<Box<dyn Plant>, PlantError> {
+    let mut plant = by_name(name).ok_or_else(|| PlantError::Unknown(name.to_string()))?;
     for (key, value) in overrides {
-        plant
-            .set_parameter(key, *value)
-            .map_err(|e| e.to_string())?;
+        plant.set_parameter(key, *value)?;
     }
     Ok(plant)
 }

@@ -61,7 +61,10 @@ fn with_parameters_sets_checks_and_names_what_is_wrong() {
         ("pendulum", vec![("dt", f64::NAN)], "finite number"),
         ("linear", vec![("a11", 1.0)], "no settable parameter"),
     ] {
-        let e = with_parameters(name, &over).err().unwrap_or_default();
+        let e = with_parameters(name, &over)
+            .err()
+            .map(|e| e.to_string())
+            .unwrap_or_default();
         assert!(e.contains(needle), "{name} {over:?}: {e}");
     }
 }

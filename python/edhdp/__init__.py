@@ -10,8 +10,8 @@
 
 Every plant of the Rust registry (``plant_names()``) is registered with Gymnasium at import,
 under the id :func:`env_id` gives; see :mod:`edhdp.envs` for the spaces, the reward and the
-resets. :func:`bench` and :func:`sweep` run ``edhdp bench`` and ``edhdp sweep`` in this
-process and return their results file as Python dicts (the schema of the files, docs/results.md).
+resets. :func:`bench` and :func:`sweep` call the library's runs (what ``edhdp bench`` and
+``edhdp sweep`` call) in this process and return their results file as Python dicts (the schema of the files, docs/results-format.md).
 """
 
 from __future__ import annotations
@@ -23,7 +23,7 @@ from typing import Any
 
 import gymnasium
 
-from ._edhdp import NativePlant, plant_names, run_results
+from ._edhdp import NativePlant, plant_names, run_bench, run_sweep
 from ._edhdp import __version__
 from .envs import PlantEnv, env_id
 
@@ -69,59 +69,27 @@ def make(name: str, **params: Any) -> gymnasium.Env:
     return gymnasium.make(name, **params)
 
 
-# Options that are switches on the command line: present or absent.
-_SWITCHES = {"force", "resume"}
-
-
-def _value(v: Any) -> str:
-    if isinstance(v, bool):
-        return "true" if v else "false"
-    if isinstance(v, float):
-        return repr(v)  # round-trips exactly
-    if isinstance(v, os.PathLike):
-        return os.fspath(v)
-    return str(v)
-
-
-def _arguments(options: dict[str, Any]) -> list[str]:
-    """Command-line arguments for keyword options: ``l_c=0.3`` is ``--l-c=0.3``, a list is
-    comma-separated (``x0=[0, 1]``), a list of ``noise`` repeats the flag."""
-    args = []
-    for key, value in options.items():
-        if value is None:
-            continue
-        flag = "--" + key.replace("_", "-")
-        if key in _SWITCHES:
-            if value:
-                args.append(flag)
-        elif key == "noise" and not isinstance(value, str):
-            args.extend(f"{flag}={_value(v)}" for v in value)
-        elif isinstance(value, (list, tuple)):
-            args.append(f"{flag}={','.join(_value(v) for v in value)}")
-        else:
-            args.append(f"{flag}={_value(value)}")
-    return args
-
-
-def _run(command: str, options: dict[str, Any]) -> dict[str, Any]:
+def _run(native: Any, options: dict[str, Any]) -> dict[str, Any]:
     if options.get("out") is not None:
-        return json.loads(run_results([command, *_arguments(options)]))
+        return json.loads(native(options))
     with tempfile.TemporaryDirectory(prefix="edhdp-") as tmp:
-        options["out"] = os.path.join(tmp, f"{command}.json")
-        return json.loads(run_results([command, *_arguments(options)]))
+        options["out"] = os.path.join(tmp, "results.json")
+        return json.loads(native(options))
 
 
 def bench(plant: str = "linear", **options: Any) -> dict[str, Any]:
     """``edhdp bench``: one configuration over several seeds; returns the results file as a dict.
 
     Options are the command's flags with ``_`` for ``-`` (``edhdp bench --help``): e.g.
-    ``beta=0.01, seeds=5, steps=2000, protocol="physics", noise=["sensor:gauss:0,0.01"]``.
-    The file is written to ``out`` if given, otherwise to a temporary file that is removed.
-    Bad options raise ``ValueError`` with the command line's one-line message. The runs use
+    ``beta=0.01, seeds=5, steps=2000, protocol="physics", noise=["sensor:gauss:0,0.01"]``;
+    lists of numbers as sequences (``x0=[0.1, 0]``), ``plant_param`` as a dict, ``redraw`` as
+    ``(failures, within)`` or ``"off"``. The file is written to ``out`` if given, otherwise to a
+    temporary file that is removed. A bad or unknown option raises ``ValueError`` with a
+    one-line message that names it; an output that cannot be written ``OSError``. The runs use
     ``threads`` worker threads (0, the default, is one per core) with the GIL released; an
     interrupt (Ctrl-C) is seen once they have finished.
     """
-    return _run("bench", {"plant": plant, **options})
+    return _run(run_bench, {"plant": plant, **options})
 
 
 def sweep(plant: str | list[str] = "all", **options: Any) -> dict[str, Any]:
@@ -132,4 +100,4 @@ def sweep(plant: str | list[str] = "all", **options: Any) -> dict[str, Any]:
     ``_`` for ``-`` (``edhdp sweep --help``): e.g. ``betas=[0, 0.01], seeds=3,
     triggers="periodic:2,4"``. Otherwise as :func:`bench`.
     """
-    return _run("sweep", {"plant": plant, **options})
+    return _run(run_sweep, {"plant": plant, **options})

@@ -1,5 +1,6 @@
 //! The native module `edhdp._edhdp`: a plant of the suite behind a Python class, and the
-//! suite's `bench` and `sweep` as functions returning their results file as JSON text.
+//! library's `bench` and `sweep` (`edhdp::study`) as functions of keyword arguments that
+//! return their results file as JSON text.
 //! The Gymnasium environments are written in Python on top of it (`python/edhdp/`).
 //!
 //! No Rust error or panic reaches Python as such: bad arguments raise `ValueError`, an
@@ -8,14 +9,25 @@
 #![warn(missing_docs)]
 
 use edhdp::algorithm::math::quad_form;
-use edhdp::error::Error;
+use edhdp::algorithm::trigger::{parse_groups, TriggerSpec};
+use edhdp::error::{Error, ErrorKind};
 use edhdp::experiment::config::Config;
+use edhdp::experiment::config::Redraw;
+use edhdp::experiment::jobs::Shard;
+use edhdp::experiment::noise::NoiseSpec;
+use edhdp::experiment::protocol::Protocol;
 use edhdp::experiment::runner::{stream_seed, Stream};
+use edhdp::experiment::settings::{InitialWeights, Settings};
 use edhdp::plants::{self, Plant};
+use edhdp::results::files::Output;
+use edhdp::results::{read_weights, ResultsFile};
+use edhdp::study::{bench, execute, sweep_cells, Bench, Plan, Quiet};
 use pyo3::exceptions::{PyOSError, PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
+use pyo3::types::PyDict;
 use rand::rngs::Xoshiro256PlusPlus;
 use rand::SeedableRng;
+use std::path::PathBuf;
 use std::sync::{Mutex, MutexGuard};
 
 /// A plant and what an environment needs beside it.
@@ -67,7 +79,8 @@ impl NativePlant {
     #[pyo3(signature = (name, params = Vec::new()))]
     fn new(name: &str, params: Vec<(String, f64)>) -> PyResult<Self> {
         let overrides: Vec<(&str, f64)> = params.iter().map(|(k, v)| (k.as_str(), *v)).collect();
-        let plant = plants::with_parameters(name, &overrides).map_err(PyValueError::new_err)?;
+        let plant = plants::with_parameters(name, &overrides)
+            .map_err(|e| PyValueError::new_err(e.to_string()))?;
         let cost = plant.default_cost();
         let spread = plant.initial_spread();
         Ok(Self {
@@ -239,20 +252,390 @@ fn plant_names() -> Vec<&'static str> {
     plants::NAMES.to_vec()
 }
 
-/// Runs `edhdp ARGS…` for `bench` or `sweep`, as the command line does but without printing,
-/// with the GIL released; returns the results file it wrote, as JSON text.
-#[pyfunction]
-fn run_results(py: Python<'_>, args: Vec<String>) -> PyResult<String> {
-    let file = py
-        .detach(|| edhdp::cli::results(args))
-        .map_err(|e| match e {
-            Error::Io { .. } => PyOSError::new_err(e.to_string()),
-            Error::Runtime(_) => PyRuntimeError::new_err(e.to_string()),
-            _ => PyValueError::new_err(e.to_string()),
-        })?;
-    serde_json::to_value(&file)
+/// A library error as the Python exception its kind calls for: an output that cannot be
+/// written is an `OSError`, a failure of the machine a `RuntimeError`, anything else (a bad
+/// argument, an unusable input file, an output that exists) a `ValueError`.
+fn py_error(e: Error) -> PyErr {
+    match e.kind() {
+        ErrorKind::Io => PyOSError::new_err(e.to_string()),
+        ErrorKind::Runtime => PyRuntimeError::new_err(e.to_string()),
+        ErrorKind::Exists => PyValueError::new_err(format!("{e}: pass force=True to overwrite it")),
+        ErrorKind::Invalid | ErrorKind::Input => PyValueError::new_err(e.to_string()),
+    }
+}
+
+/// The keyword arguments of `bench` or `sweep`, taken one by one; whatever is left at the end
+/// is an unknown keyword.
+struct Keywords<'py> {
+    dict: Bound<'py, PyDict>,
+}
+
+impl<'py> Keywords<'py> {
+    /// The value of `key`, removed; `None` when absent or `None`.
+    fn take(&self, key: &str) -> PyResult<Option<Bound<'py, PyAny>>> {
+        let v = self.dict.get_item(key)?;
+        self.dict.del_item(key).ok();
+        Ok(v.filter(|v| !v.is_none()))
+    }
+
+    /// `key` as a `T`, with a `ValueError` naming it and what it takes.
+    fn get<T: for<'a> FromPyObject<'a, 'py>>(&self, key: &str, what: &str) -> PyResult<Option<T>> {
+        self.take(key)?
+            .map(|v| {
+                v.extract::<T>().map_err(|_| {
+                    PyValueError::new_err(format!("{key}: expected {what}, got {}", repr(&v)))
+                })
+            })
+            .transpose()
+    }
+
+    fn f64(&self, key: &str) -> PyResult<Option<f64>> {
+        self.get(key, "a number")
+    }
+
+    fn usize(&self, key: &str) -> PyResult<Option<usize>> {
+        self.get(key, "a non-negative integer")
+    }
+
+    fn bool(&self, key: &str) -> PyResult<Option<bool>> {
+        self.get(key, "True or False")
+    }
+
+    /// A list of numbers, given as a sequence or as comma-separated text.
+    fn list(&self, key: &str) -> PyResult<Option<Vec<f64>>> {
+        let Some(v) = self.take(key)? else {
+            return Ok(None);
+        };
+        let bad = || {
+            PyValueError::new_err(format!(
+                "{key}: expected a list of numbers, got {}",
+                repr(&v)
+            ))
+        };
+        if let Ok(text) = v.extract::<String>() {
+            return text
+                .split(',')
+                .map(|p| p.trim().parse::<f64>().ok().filter(|x| x.is_finite()))
+                .collect::<Option<Vec<f64>>>()
+                .map(Some)
+                .ok_or_else(bad);
+        }
+        v.extract::<Vec<f64>>().map(Some).map_err(|_| bad())
+    }
+
+    /// Text items: one string or a sequence of strings.
+    fn texts(&self, key: &str) -> PyResult<Vec<String>> {
+        let Some(v) = self.take(key)? else {
+            return Ok(Vec::new());
+        };
+        if let Ok(text) = v.extract::<String>() {
+            return Ok(vec![text]);
+        }
+        v.extract::<Vec<String>>().map_err(|_| {
+            PyValueError::new_err(format!(
+                "{key}: expected a string or a list of strings, got {}",
+                repr(&v)
+            ))
+        })
+    }
+
+    /// A path.
+    fn path(&self, key: &str) -> PyResult<Option<PathBuf>> {
+        self.get(key, "a path")
+    }
+
+    /// `text` parsed by `parse`, its error led by `key`.
+    fn parsed<T>(
+        &self,
+        key: &str,
+        parse: impl Fn(&str) -> Result<T, Error>,
+    ) -> PyResult<Option<T>> {
+        self.get::<String>(key, "a string")?
+            .map(|s| parse(&s).map_err(|e| PyValueError::new_err(format!("{key}: {e}"))))
+            .transpose()
+    }
+
+    /// A `ValueError` naming every keyword not taken.
+    fn finish(&self) -> PyResult<()> {
+        let left: Vec<String> = self.dict.keys().iter().map(|k| k.to_string()).collect();
+        if left.is_empty() {
+            Ok(())
+        } else {
+            Err(PyValueError::new_err(format!(
+                "unexpected keyword argument{} {}",
+                if left.len() > 1 { "s" } else { "" },
+                left.iter()
+                    .map(|k| format!("'{k}'"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            )))
+        }
+    }
+}
+
+fn repr(v: &Bound<'_, PyAny>) -> String {
+    v.repr()
+        .map(|r| r.to_string())
+        .unwrap_or_else(|_| "?".into())
+}
+
+/// The run settings among `kw` (the options every run takes), each taken out of it.
+fn settings(kw: &Keywords<'_>) -> PyResult<Settings> {
+    let init = match kw.path("init")? {
+        None => None,
+        Some(path) => Some(InitialWeights {
+            weights: read_weights(&path).map_err(py_error)?,
+            source: path,
+        }),
+    };
+    let plant_parameters = match kw.take("plant_param")? {
+        None => Vec::new(),
+        Some(v) => {
+            if let Ok(map) = v.extract::<Vec<(String, f64)>>() {
+                map
+            } else if let Ok(map) = v.cast::<PyDict>() {
+                map.iter()
+                    .map(|(k, x)| Ok((k.extract::<String>()?, x.extract::<f64>()?)))
+                    .collect::<PyResult<_>>()
+                    .map_err(|_| PyValueError::new_err("plant_param: expected {name: number}"))?
+            } else {
+                let text = v.extract::<String>().map_err(|_| {
+                    PyValueError::new_err(format!(
+                        "plant_param: expected {{name: number}} or 'NAME=VALUE,…', got {}",
+                        repr(&v)
+                    ))
+                })?;
+                text.split(',')
+                    .map(|item| {
+                        item.split_once('=')
+                            .and_then(|(n, x)| {
+                                Some((n.trim().to_string(), x.trim().parse::<f64>().ok()?))
+                            })
+                            .ok_or_else(|| {
+                                PyValueError::new_err(format!(
+                                    "plant_param: '{}' is not NAME=VALUE",
+                                    item.trim()
+                                ))
+                            })
+                    })
+                    .collect::<PyResult<_>>()?
+            }
+        }
+    };
+    let redraw = match kw.take("redraw")? {
+        None => None,
+        Some(v) => {
+            if v.extract::<String>().is_ok_and(|s| s.trim() == "off") {
+                Some(None)
+            } else if let Ok((failures, within)) = v.extract::<(usize, usize)>() {
+                Some(Some(Redraw { failures, within }))
+            } else if let Some((f, w)) = v.extract::<String>().ok().and_then(|s| {
+                let (f, w) = s.split_once(',')?;
+                Some((f.trim().parse().ok()?, w.trim().parse().ok()?))
+            }) {
+                Some(Some(Redraw {
+                    failures: f,
+                    within: w,
+                }))
+            } else {
+                return Err(PyValueError::new_err(format!(
+                    "redraw: expected (failures, within), 'F,W' or 'off', got {}",
+                    repr(&v)
+                )));
+            }
+        }
+    };
+    Ok(Settings {
+        protocol: kw.parsed("protocol", |s| s.parse::<Protocol>())?,
+        seeds: kw.usize("seeds")?,
+        seed: kw.get("seed", "a non-negative integer")?.unwrap_or(0),
+        steps: kw.usize("steps")?,
+        max_trials: kw.usize("max_trials")?,
+        failure_cost: kw.f64("failure_cost")?,
+        init,
+        noise: kw
+            .texts("noise")?
+            .iter()
+            .map(|s| {
+                s.parse::<NoiseSpec>()
+                    .map_err(|e| PyValueError::new_err(format!("noise: {e}")))
+            })
+            .collect::<PyResult<_>>()?,
+        x0: kw.list("x0")?,
+        q: kw.list("q")?,
+        r: kw.list("r")?,
+        l_c: kw.f64("l_c")?,
+        l_a: kw.f64("l_a")?,
+        rate_decrement: kw.f64("rate_decrement")?,
+        rate_every: kw.usize("rate_every")?,
+        rate_floor: kw.f64("rate_floor")?,
+        alpha: kw.f64("alpha")?,
+        critic_hidden: kw.usize("critic_hidden")?,
+        actor_hidden: kw.usize("actor_hidden")?,
+        critic_bias: kw.bool("critic_bias")?,
+        input_scale: kw.list("input_scale")?,
+        init_range: kw.f64("init_range")?,
+        critic_cycles: kw.usize("critic_cycles")?,
+        actor_cycles: kw.usize("actor_cycles")?,
+        critic_tolerance: kw.f64("critic_tolerance")?,
+        actor_tolerance: kw.f64("actor_tolerance")?,
+        learn_input_weights: kw.bool("learn_input_weights")?,
+        critic_rescale: kw.f64("critic_rescale")?,
+        bipolar_output: kw.bool("bipolar_output")?,
+        critic_first: kw.bool("critic_first")?,
+        bang_bang: kw.f64("bang_bang")?,
+        dead_band: kw.f64("dead_band")?,
+        plant_parameters,
+        trial_spread: kw.list("trial_spread")?,
+        redraw,
+        divergence_limit: kw.f64("divergence_limit")?,
+    })
+}
+
+/// The results file as JSON text.
+fn json(file: &ResultsFile) -> PyResult<String> {
+    serde_json::to_value(file)
         .and_then(|v| serde_json::to_string(&v))
         .map_err(|e| PyRuntimeError::new_err(e.to_string()))
+}
+
+/// `edhdp.bench`: one configuration over several seeds (the library's `study::bench`), with
+/// the GIL released; writes `out` and returns the results file as JSON text. `options` are
+/// the keyword arguments (`plant`, `beta` or `trigger`, `out`, `trace`, `force`, `threads`,
+/// and every run setting).
+#[pyfunction]
+fn run_bench(py: Python<'_>, options: Bound<'_, PyDict>) -> PyResult<String> {
+    let kw = Keywords {
+        dict: options.copy()?,
+    };
+    let name: String = kw
+        .get("plant", "a plant name")?
+        .unwrap_or_else(|| "linear".into());
+    let plant = plants::by_name(&name).ok_or_else(|| {
+        PyValueError::new_err(format!(
+            "plant: unknown plant '{name}' (known: {})",
+            plants::NAMES.join(", ")
+        ))
+    })?;
+    let beta = kw.f64("beta")?;
+    let trigger = kw.parsed("trigger", |s| s.parse::<TriggerSpec>())?;
+    let trigger = match (beta, trigger) {
+        (Some(_), Some(_)) => {
+            return Err(PyValueError::new_err("beta and trigger: give one of them"))
+        }
+        (_, Some(t)) => t,
+        (b, None) => {
+            let t = TriggerSpec::paper(b.unwrap_or(0.0) + 0.0);
+            t.check()
+                .map_err(|e| PyValueError::new_err(format!("beta: {e}")))?;
+            t
+        }
+    };
+    let out = kw
+        .path("out")?
+        .ok_or_else(|| PyValueError::new_err("out: a results file is required"))?;
+    let trace = kw.path("trace")?;
+    let force = kw.bool("force")?.unwrap_or(false);
+    let threads = kw.usize("threads")?.unwrap_or(0);
+    let settings = settings(&kw)?;
+    kw.finish()?;
+    let (config, init) = settings.config(plant.as_ref(), trigger).map_err(py_error)?;
+    let file = py.detach(|| -> Result<ResultsFile, Error> {
+        let out = Output::prepare(&out, force)?;
+        let trace = trace.map(|t| Output::prepare(&t, force)).transpose()?;
+        bench(
+            Bench {
+                config,
+                init,
+                threads,
+                out,
+                trace,
+            },
+            &Quiet,
+        )
+    });
+    json(&file.map_err(py_error)?)
+}
+
+/// `edhdp.sweep`: every (plant, trigger) cell over the same seeds (the library's
+/// `study::execute` of `study::sweep_cells`), with the GIL released; writes `out` and returns
+/// the results file as JSON text. `options` are the keyword arguments (`plant`, `betas` or
+/// `triggers`, `out`, `shard`, `resume`, `force`, `threads`, and every run setting).
+#[pyfunction]
+fn run_sweep(py: Python<'_>, options: Bound<'_, PyDict>) -> PyResult<String> {
+    let kw = Keywords {
+        dict: options.copy()?,
+    };
+    let names: Vec<String> = kw
+        .texts("plant")?
+        .iter()
+        .flat_map(|s| s.split(',').map(str::to_string).collect::<Vec<_>>())
+        .collect();
+    let names = if names.is_empty() {
+        vec!["all".to_string()]
+    } else {
+        names
+    };
+    let plants = edhdp::study::plant_names(&names).map_err(py_error)?;
+    let betas = kw.list("betas")?;
+    let triggers = kw.texts("triggers")?;
+    let given = match (betas, triggers.is_empty()) {
+        (Some(_), false) => {
+            return Err(PyValueError::new_err(
+                "betas and triggers: give one of them",
+            ))
+        }
+        (Some(betas), true) => {
+            let mut out: Vec<TriggerSpec> = Vec::new();
+            for b in betas {
+                let t = TriggerSpec::paper(b + 0.0);
+                t.check()
+                    .map_err(|e| PyValueError::new_err(format!("betas: {e}")))?;
+                if out.contains(&t) {
+                    return Err(PyValueError::new_err(format!(
+                        "betas: {b} is given twice (a sweep runs each cell once)"
+                    )));
+                }
+                out.push(t);
+            }
+            Some(out)
+        }
+        (None, false) => {
+            let t = parse_groups(&triggers.join(" "))
+                .map_err(|e| PyValueError::new_err(format!("triggers: {e}")))?;
+            if t.is_empty() {
+                return Err(PyValueError::new_err("triggers: no rule given"));
+            }
+            Some(t)
+        }
+        (None, true) => None,
+    };
+    let out = kw
+        .path("out")?
+        .ok_or_else(|| PyValueError::new_err("out: a results file is required"))?;
+    let shard = kw.parsed("shard", |s| s.parse::<Shard>())?;
+    let resume = kw.bool("resume")?.unwrap_or(false);
+    let force = kw.bool("force")?.unwrap_or(false);
+    let threads = kw.usize("threads")?.unwrap_or(0);
+    let settings = settings(&kw)?;
+    kw.finish()?;
+    let file = py.detach(|| -> Result<ResultsFile, Error> {
+        let cells = sweep_cells(&plants, given.as_deref(), &settings)?;
+        let out = Output::prepare(&out, force || resume)?;
+        execute(
+            &Plan {
+                kind: "sweep",
+                cells,
+                shard,
+                threads,
+                out,
+                resume,
+                force,
+            },
+            &Quiet,
+        )
+    });
+    json(&file.map_err(py_error)?)
 }
 
 /// The native part of the `edhdp` package.
@@ -260,7 +643,8 @@ fn run_results(py: Python<'_>, args: Vec<String>) -> PyResult<String> {
 fn _edhdp(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<NativePlant>()?;
     m.add_function(wrap_pyfunction!(plant_names, m)?)?;
-    m.add_function(wrap_pyfunction!(run_results, m)?)?;
+    m.add_function(wrap_pyfunction!(run_bench, m)?)?;
+    m.add_function(wrap_pyfunction!(run_sweep, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

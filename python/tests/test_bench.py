@@ -59,10 +59,10 @@ def test_sweep_returns_one_cell_per_plant_and_trigger():
 @pytest.mark.parametrize(
     "call, message",
     [
-        (lambda: edhdp.bench("nope"), "invalid value 'nope' for '--plant"),
+        (lambda: edhdp.bench("nope"), "plant: unknown plant 'nope'"),
         (lambda: edhdp.bench("linear", beta=-1.0), "beta"),
-        (lambda: edhdp.bench("linear", colour="red"), "unexpected argument '--colour'"),
-        (lambda: edhdp.bench("linear", l_c=math_inf()), "l-c"),
+        (lambda: edhdp.bench("linear", colour="red"), "unexpected keyword argument 'colour'"),
+        (lambda: edhdp.bench("linear", l_c=math_inf()), "l_c"),
         (lambda: edhdp.sweep("linear,linear"), "given twice"),
     ],
 )

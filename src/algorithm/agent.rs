@@ -169,7 +169,7 @@ impl AgentConfig {
                 Ok(())
             }
         };
-        self.trigger.check()?;
+        self.trigger.check().map_err(|e| e.to_string())?;
         nonneg("init_range", self.init_range)?;
         nonneg("l_c", self.l_c)?;
         nonneg("l_a", self.l_a)?;
@@ -366,7 +366,9 @@ impl Agent {
         n: usize,
     ) -> Result<Self, AgentError> {
         config.check().map_err(AgentError::Config)?;
-        let dims = weights.check(m, n).map_err(AgentError::Weights)?;
+        let dims = weights
+            .check(m, n)
+            .map_err(|e| AgentError::Weights(e.to_string()))?;
         let (nhc, nha) = (dims.critic_hidden, dims.actor_hidden);
         if nhc != config.critic_hidden
             || nha != config.actor_hidden
@@ -999,7 +1001,7 @@ impl Agent {
     pub fn set_weights(&mut self, weights: &Weights) -> Result<(), AgentError> {
         let dims = weights
             .check(self.m, self.u.len())
-            .map_err(AgentError::Weights)?;
+            .map_err(|e| AgentError::Weights(e.to_string()))?;
         if dims.critic_hidden != self.critic.hidden_units()
             || dims.actor_hidden != self.actor.hidden_units()
             || dims.critic_bias != self.config.critic_bias

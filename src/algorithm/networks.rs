@@ -3,6 +3,7 @@
 
 use crate::algorithm::math::{dot, Mat};
 use crate::algorithm::sigmoid::bipolar_sigmoid_in_place;
+use crate::error::Error;
 use rand::{Rng, RngExt};
 use serde::{Deserialize, Serialize};
 
@@ -252,7 +253,12 @@ impl Weights {
     /// Checks the shapes against a plant with state dimension `m` and control dimension `n`
     /// and that every weight is finite; returns the dimensions (the critic has a bias input
     /// when its rows have `m + n + 1` entries) or what is wrong.
-    pub fn check(&self, m: usize, n: usize) -> Result<Dims, String> {
+    pub fn check(&self, m: usize, n: usize) -> Result<Dims, Error> {
+        self.check_text(m, n).map_err(Error::Invalid)
+    }
+
+    /// [`Weights::check`], its error in words.
+    fn check_text(&self, m: usize, n: usize) -> Result<Dims, String> {
         let nhc = self.critic_output.len();
         let nha = self.actor_input.len();
         if nhc == 0 {

@@ -1,17 +1,16 @@
 //! `edhdp bench`: one configuration over several seeds, a summary table and a JSON results file.
 
-use super::execute::{execute, Plan};
 use super::options::RunArgs;
+use super::progress::Bar;
+use super::runs::{fresh, RUNS_DIR};
 use super::table::{num, Table};
 use super::{emit, plant};
-use crate::algorithm::trigger::TriggerSpec;
-use crate::error::Error;
-use crate::experiment::jobs::CellSpec;
-use crate::experiment::runner::run as run_one;
-use crate::experiment::trace::Trace;
-use crate::results::files;
-use crate::results::{write_atomic, Cell, ResultsFile};
 use clap::Args;
+use edhdp::algorithm::trigger::TriggerSpec;
+use edhdp::error::Error;
+use edhdp::results::files::Output;
+use edhdp::results::Cell;
+use edhdp::study::{bench, Bench};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
@@ -26,9 +25,10 @@ pub struct BenchArgs {
     /// --trigger paper:BETA. [default: 0]
     #[arg(long, allow_negative_numbers = true, conflicts_with = "trigger")]
     pub beta: Option<f64>,
-    /// The trigger rule RULE:PARAMETER: paper:β (eq. 25), periodic:h, relative:σ,
-    /// absolute:ε, value:ρ (docs/algorithm.md). [default: paper:0]
-    #[arg(long, value_parser = clap::value_parser!(TriggerSpec))]
+    /// The trigger rule RULE:PARAMETER (the rules of the registry; docs/algorithm.md).
+    #[arg(long, value_parser = clap::value_parser!(TriggerSpec),
+          help = format!("The trigger rule RULE:PARAMETER: {} (docs/algorithm.md). [default: paper:0]",
+                         super::rules_with_parameters()))]
     pub trigger: Option<TriggerSpec>,
     /// The results file. [default: a new runs/bench-PLANT-betaBETA[-N].json, or
     /// runs/bench-PLANT-RULEPARAMETER[-N].json for another rule]
@@ -57,87 +57,60 @@ fn default_stem(plant: &str, trigger: &TriggerSpec) -> String {
 }
 
 pub fn run(args: BenchArgs) -> Result<(), Error> {
-    let (_, done) = results(args)?;
-    emit(&done)
-}
-
-/// Runs the bench and writes its results file; returns the file and the summary to print.
-pub fn results(args: BenchArgs) -> Result<(ResultsFile, String), Error> {
-    let mut plant = plant(&args.plant)?;
+    let plant = plant(&args.plant)?;
     let trigger = match args.trigger {
         Some(t) => t,
         None => {
             // -0 is 0: one β, one spelling.
             let t = TriggerSpec::paper(args.beta.unwrap_or(0.0) + 0.0);
             t.check()
-                .map_err(|e| Error::usage(format!("--beta: {e}")))?;
+                .map_err(|e| Error::invalid(format!("--beta: {e}")))?;
             t
         }
     };
-    let (config, init) = args.run.config(plant.as_ref(), trigger)?;
-    // The plant with the configuration's parameters (checked by `config`).
-    plant = config.build_plant().map_err(Error::usage)?;
+    let (config, init) = args.run.settings()?.config(plant.as_ref(), trigger)?;
     let same = |a: &Path, b: &Path| match (std::path::absolute(a), std::path::absolute(b)) {
         (Ok(a), Ok(b)) => a == b,
         _ => a == b,
     };
     if let (Some(t), Some(o)) = (&args.trace, &args.out) {
         if same(t, o) {
-            return Err(Error::usage("--trace: the same file as --out"));
+            return Err(Error::invalid("--trace: the same file as --out"));
         }
     }
     // Every output is checked and locked before the work starts.
-    let (out, _lock) = match &args.out {
-        Some(p) => (p.clone(), files::prepare(p, args.force)?),
-        None => files::fresh(
-            Path::new(files::RUNS_DIR),
+    let out = match &args.out {
+        Some(p) => Output::prepare(p, args.force)?,
+        None => fresh(
+            Path::new(RUNS_DIR),
             &default_stem(&config.plant, &config.agent.trigger),
             "json",
         )?,
     };
-    let _trace_lock = match &args.trace {
-        Some(p) => Some(files::prepare(p, args.force)?),
+    let trace = match &args.trace {
+        Some(p) => Some(Output::prepare(p, args.force)?),
         None => None,
     };
-    if let Some(path) = &args.trace {
-        // The first run again, observed step by step: runs are deterministic, so it is the
-        // run the results file records.
-        let mut trace = Trace::new(plant.state_dim(), plant.control_dim(), config.steps);
-        run_one(
-            &config,
-            plant.as_mut(),
-            config.seed,
-            init.as_ref(),
-            &mut trace,
-        )?;
-        write_atomic(path, trace.to_csv(plant.state_names()).as_bytes())?;
-    }
-    let file = execute(Plan {
-        kind: "bench",
-        cells: vec![CellSpec {
-            config: config.clone(),
+    let (seed, out_path) = (config.seed, out.path().to_path_buf());
+    let file = bench(
+        Bench {
+            config,
             init,
-        }],
-        shard: None,
-        threads: args.threads,
-        out: out.clone(),
-        resume: false,
-        force: false,
-    })?;
+            threads: args.threads,
+            out,
+            trace,
+        },
+        &Bar::runs(),
+    )?;
     let mut done = summary(&file.cells[0]);
     if let Some(note) = past_useful_range(&file.cells[0]) {
         done.push_str(&note);
     }
-    let _ = writeln!(done, "wrote {}", out.display());
+    let _ = writeln!(done, "wrote {}", out_path.display());
     if let Some(t) = &args.trace {
-        let _ = writeln!(
-            done,
-            "wrote {} (trace of seed {})",
-            t.display(),
-            config.seed
-        );
+        let _ = writeln!(done, "wrote {} (trace of seed {seed})", t.display());
     }
-    Ok((file, done))
+    emit(&done)
 }
 
 /// One plain line when the events of a cell are essentially only the trial starts (fewer than 2
@@ -153,7 +126,7 @@ fn past_useful_range(cell: &Cell) -> Option<String> {
     if per_trial >= 2.0 {
         return None;
     }
-    let preset = crate::experiment::protocol::Protocol::preset(c.protocol, &c.plant);
+    let preset = edhdp::experiment::protocol::Protocol::preset(c.protocol, &c.plant);
     let useful: Vec<String> = preset
         .betas
         .iter()

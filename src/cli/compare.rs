@@ -2,10 +2,11 @@
 //! pull-request comment, with an exit status that CI can act on.
 
 use super::emit;
-use crate::error::{Error, EXIT_OK, EXIT_REGRESSION};
-use crate::results;
-use crate::results::compare::{compare, Change, Comparison};
+use super::exit::{EXIT_OK, EXIT_REGRESSION};
 use clap::{Args, ValueEnum};
+use edhdp::error::Error;
+use edhdp::results;
+use edhdp::results::compare::{compare, Change, Comparison};
 use std::fmt::Write as _;
 use std::path::PathBuf;
 
@@ -37,7 +38,7 @@ pub struct CompareArgs {
 /// Runs the comparison; returns the exit status (0, or [`EXIT_REGRESSION`]).
 pub fn run(args: CompareArgs) -> Result<u8, Error> {
     if args.time_threshold.is_nan() || args.time_threshold < 0.0 {
-        return Err(Error::usage(format!(
+        return Err(Error::invalid(format!(
             "--time-threshold: must be a number of percent >= 0, got {}",
             args.time_threshold
         )));
@@ -98,7 +99,7 @@ fn report(s: &mut String, c: &Comparison, md: bool, threshold: f64) {
         for ch in rows {
             let pct = ch
                 .percent
-                .map_or(String::new(), crate::results::compare::percent);
+                .map_or(String::new(), edhdp::results::compare::percent);
             if md {
                 let _ = writeln!(
                     s,

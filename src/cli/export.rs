@@ -1,9 +1,9 @@
 //! `edhdp export`: a results file in github-action-benchmark's or Bencher's format.
 
 use super::emit;
-use crate::error::Error;
-use crate::results;
 use clap::{Args, ValueEnum};
+use edhdp::error::Error;
+use edhdp::results;
 use std::path::PathBuf;
 
 /// The formats `export` writes.
@@ -34,12 +34,12 @@ pub struct ExportArgs {
 pub fn run(args: ExportArgs) -> Result<(), Error> {
     let file = results::read(&args.file)?;
     let value = match args.format {
-        Format::Github => crate::results::export::github(&file),
-        Format::Bencher => crate::results::export::bencher(&file),
+        Format::Github => edhdp::results::export::github(&file),
+        Format::Bencher => edhdp::results::export::bencher(&file),
     };
     match &args.out {
         Some(path) => {
-            let _lock = crate::results::files::prepare(path, args.force)?;
+            let _lock = edhdp::results::files::prepare(path, args.force)?;
             Ok(results::write_json(path, &value)?)
         }
         None => {

@@ -1,10 +1,10 @@
 //! `edhdp merge`: shard files (or any results over the same cells) into one file.
 
 use super::emit;
-use crate::error::Error;
-use crate::results;
-use crate::results::meta::Meta;
 use clap::Args;
+use edhdp::error::Error;
+use edhdp::results;
+use edhdp::results::meta::Meta;
 use std::path::PathBuf;
 
 /// Arguments of `merge`.
@@ -28,8 +28,8 @@ pub fn run(args: MergeArgs) -> Result<(), Error> {
         .map(|p| Ok((p.display().to_string(), results::read(p)?)))
         .collect::<Result<Vec<_>, Error>>()?;
     let threads = files.iter().map(|(_, f)| f.meta.threads).max().unwrap_or(1);
-    let merged = crate::results::merge::merge(&files, Meta::now(threads)).map_err(Error::usage)?;
-    let _lock = crate::results::files::prepare(&args.out, args.force)?;
+    let merged = edhdp::results::merge::merge(&files, Meta::now(threads))?;
+    let _lock = edhdp::results::files::prepare(&args.out, args.force)?;
     results::write_json(&args.out, &merged)?;
     let mut text = super::sweep::table(&merged);
     if !merged.complete {

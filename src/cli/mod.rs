@@ -1,23 +1,24 @@
 //! The command-line program: argument parsing, dispatch to one module per command, exit codes.
 
-pub mod error;
-
 mod bench;
 mod compare;
-mod execute;
+mod exit;
 mod export;
 mod merge;
 mod options;
 mod plants;
 mod plot;
+mod progress;
 mod protocols;
 mod reproduce;
+mod runs;
 mod simulate;
 mod sweep;
 mod table;
 
-use crate::error::{Error, EXIT_OK, EXIT_USAGE};
 use clap::{Parser, Subcommand};
+use edhdp::error::Error;
+use exit::{EXIT_FAILURE, EXIT_OK, EXIT_USAGE};
 use std::process::ExitCode;
 
 /// Event-driven dHDP benchmarks on the paper's linear plant and on physics plants.
@@ -73,7 +74,7 @@ where
                     }
                     Err(err) => {
                         eprintln!("error: {}", Error::io(std::path::Path::new(STDOUT), err));
-                        ExitCode::from(crate::error::EXIT_FAILURE)
+                        ExitCode::from(EXIT_FAILURE)
                     }
                 };
             }
@@ -100,41 +101,9 @@ where
     match run(cli) {
         Ok(code) => ExitCode::from(code),
         Err(e) => {
-            eprintln!("error: {e}");
-            ExitCode::from(e.exit_code())
+            eprintln!("error: {}", exit::message(&e));
+            ExitCode::from(exit::code(&e))
         }
-    }
-}
-
-/// Runs `edhdp bench …` or `edhdp sweep …` (`args` without the program name) as the command
-/// line would, without printing, and returns the results file it wrote (for the Python
-/// bindings). Any other command is a usage error; so is a malformed argument, with clap's
-/// one-line message.
-pub fn results<I, T>(args: I) -> Result<crate::results::ResultsFile, Error>
-where
-    I: IntoIterator<Item = T>,
-    T: Into<std::ffi::OsString> + Clone,
-{
-    let args =
-        std::iter::once(std::ffi::OsString::from("edhdp")).chain(args.into_iter().map(Into::into));
-    let cli = Cli::try_parse_from(args).map_err(|e| {
-        let text = e.render().to_string();
-        let mut lines = text.lines().map(str::trim).filter(|l| !l.is_empty());
-        let mut msg = lines
-            .next()
-            .unwrap_or("invalid arguments")
-            .trim_start_matches("error: ")
-            .to_string();
-        if let Some(values) = lines.find(|l| l.starts_with("[possible values:")) {
-            msg.push(' ');
-            msg.push_str(values);
-        }
-        Error::usage(msg)
-    })?;
-    match cli.command {
-        Command::Bench(args) => bench::results(*args).map(|(file, _)| file),
-        Command::Sweep(args) => sweep::results(*args).map(|(file, _)| file),
-        _ => Err(Error::usage("only bench and sweep return results")),
     }
 }
 
@@ -152,6 +121,24 @@ fn run(cli: Cli) -> Result<u8, Error> {
         Command::Plants => ok(plants::run()),
         Command::Protocols => ok(protocols::run()),
     }
+}
+
+/// The registered trigger rules with their parameters, for help texts: `paper:β, periodic:h, …`.
+fn rules_with_parameters() -> String {
+    edhdp::algorithm::trigger::RULES
+        .iter()
+        .map(|r| format!("{}:{}", r.name, r.parameter))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// The registered trigger rules' names, for help texts: `paper, periodic, …`.
+fn rule_names() -> String {
+    edhdp::algorithm::trigger::RULES
+        .iter()
+        .map(|r| r.name)
+        .collect::<Vec<_>>()
+        .join(", ")
 }
 
 /// How errors name the standard output.
@@ -180,7 +167,7 @@ fn parse_list(flag: &str, s: &str) -> Result<Vec<f64>, Error> {
                 .ok()
                 .filter(|v| v.is_finite())
                 .ok_or_else(|| {
-                    Error::usage(format!(
+                    Error::invalid(format!(
                         "{flag}: '{}' is not a finite number (expected a comma-separated list)",
                         p.trim()
                     ))
@@ -192,7 +179,7 @@ fn parse_list(flag: &str, s: &str) -> Result<Vec<f64>, Error> {
 /// The plant named on the command line.
 fn plant(name: &str) -> Result<Box<dyn edhdp_plants::Plant>, Error> {
     edhdp_plants::by_name(name).ok_or_else(|| {
-        Error::usage(format!(
+        Error::invalid(format!(
             "--plant: unknown plant '{name}' (known: {})",
             edhdp_plants::NAMES.join(", ")
         ))

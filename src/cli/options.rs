@@ -1,18 +1,16 @@
 //! The options every run takes (`bench` and `sweep`): seeds, steps, learning, noise, costs.
 
 use super::parse_list;
-use crate::algorithm::networks::Weights;
-use crate::algorithm::trigger::TriggerSpec;
-use crate::error::Error;
-use crate::experiment::config::{matrix_from_values, Config};
-use crate::experiment::noise::NoiseSpec;
-use crate::experiment::protocol::Protocol;
 use clap::Args;
-use edhdp_plants::Plant;
-use std::path::{Path, PathBuf};
+use edhdp::error::Error;
+use edhdp::experiment::noise::NoiseSpec;
+use edhdp::experiment::protocol::Protocol;
+use edhdp::experiment::settings::{InitialWeights, Settings};
+use edhdp::results::read_weights;
+use std::path::PathBuf;
 
-/// Options shared by `bench` and `sweep`. Unset options take the defaults of the protocol
-/// ([`Config::with_protocol`]): `edhdp protocols` prints every value for every plant.
+/// Options shared by `bench` and `sweep`: the library's [`Settings`]. Unset options take the
+/// defaults of the protocol: `edhdp protocols` prints every value for every plant.
 #[derive(Debug, Args)]
 pub struct RunArgs {
     /// Start from this protocol's defaults (paper, physics, si-wang); flags below override single
@@ -130,189 +128,65 @@ pub struct RunArgs {
 }
 
 impl RunArgs {
-    /// The configuration these arguments describe for `plant` and `trigger`, checked, and the
-    /// initial weights read from `--init`.
-    pub fn config(
-        &self,
-        plant: &dyn Plant,
-        trigger: TriggerSpec,
-    ) -> Result<(Config, Option<Weights>), Error> {
-        let (m, n) = (plant.state_dim(), plant.control_dim());
-        let mut c = Config::with_protocol(plant, self.protocol_for(plant.name()));
-        c.agent.trigger = trigger;
-        c.seed = self.seed;
-        set(&mut c.seeds, self.seeds);
-        set(&mut c.steps, self.steps);
-        set(&mut c.max_trials, self.max_trials);
-        set(&mut c.failure_cost, self.failure_cost);
-        set(&mut c.agent.l_c, self.l_c);
-        set(&mut c.agent.l_a, self.l_a);
-        set(&mut c.agent.rate_schedule.decrement, self.rate_decrement);
-        set(&mut c.agent.rate_schedule.every, self.rate_every);
-        set(&mut c.agent.rate_schedule.floor, self.rate_floor);
-        set(&mut c.agent.alpha, self.alpha);
-        set(&mut c.agent.critic_hidden, self.critic_hidden);
-        set(&mut c.agent.actor_hidden, self.actor_hidden);
-        set(&mut c.agent.init_range, self.init_range);
-        set(&mut c.agent.critic_bias, self.critic_bias);
-        set(&mut c.agent.critic_cycles, self.critic_cycles);
-        set(&mut c.agent.actor_cycles, self.actor_cycles);
-        set(&mut c.agent.critic_tolerance, self.critic_tolerance);
-        set(&mut c.agent.actor_tolerance, self.actor_tolerance);
-        set(&mut c.agent.learn_input_weights, self.learn_input_weights);
-        set(&mut c.agent.critic_rescale, self.critic_rescale);
-        set(&mut c.agent.bipolar_output, self.bipolar_output);
-        set(&mut c.agent.critic_first, self.critic_first);
-        set(&mut c.agent.bang_bang, self.bang_bang);
-        set(&mut c.agent.dead_band, self.dead_band);
-        if let Some(s) = &self.plant_param {
-            for (name, value) in parse_assignments("--plant-param", s)? {
-                c.plant_parameters.insert(name, value);
-            }
-        }
-        if let Some(s) = &self.trial_spread {
-            c.trial_spread = Some(parse_list("--trial-spread", s)?);
-        }
-        if let Some(s) = &self.redraw {
-            c.redraw = parse_redraw(s)?;
-        }
-        set(&mut c.divergence_limit, self.divergence_limit);
-        if let Some(s) = &self.input_scale {
-            c.agent.input_scale = Some(parse_list("--input-scale", s)?);
-        }
-        if let Some(s) = &self.x0 {
-            c.x0 = parse_list("--x0", s)?;
-        }
-        if let Some(s) = &self.q {
-            c.q = matrix_from_values(&parse_list("--q", s)?, m).ok_or_else(|| {
-                Error::usage(format!(
-                    "--q: give {m} values (diagonal) or {} (row by row)",
-                    m * m
-                ))
-            })?;
-        }
-        if let Some(s) = &self.r {
-            c.r = matrix_from_values(&parse_list("--r", s)?, n).ok_or_else(|| {
-                Error::usage(format!(
-                    "--r: give {n} values (diagonal) or {} (row by row)",
-                    n * n
-                ))
-            })?;
-        }
-        c.noise = self
-            .noise
-            .iter()
-            .map(|s| {
-                s.parse::<NoiseSpec>()
-                    .map_err(|e| Error::usage(format!("--noise: {e}")))
-            })
-            .collect::<Result<_, _>>()?;
-
-        let init = match &self.init {
-            None => None,
-            Some(path) => {
-                let w = read_weights(path, m, n)?;
-                let dims = w.check(m, n).map_err(|e| Error::input(path, e))?;
-                let (nhc, nha) = (dims.critic_hidden, dims.actor_hidden);
-                if let Some(asked) = self.critic_bias.filter(|b| *b != dims.critic_bias) {
-                    return Err(Error::input(
-                        path,
-                        format!(
-                            "--critic-bias {asked}, but the critic of these weights has {} bias \
-                             column",
-                            if dims.critic_bias { "a" } else { "no" }
-                        ),
-                    ));
-                }
-                c.agent.critic_bias = dims.critic_bias;
-                for (flag, given, have) in [
-                    ("--critic-hidden", self.critic_hidden, nhc),
-                    ("--actor-hidden", self.actor_hidden, nha),
-                ] {
-                    if given.is_some_and(|g| g != have) {
-                        return Err(Error::input(
-                            path,
-                            format!(
-                                "has {have} hidden units where {flag} asks for {}",
-                                given.unwrap_or(0)
-                            ),
-                        ));
-                    }
-                }
-                c.agent.critic_hidden = nhc;
-                c.agent.actor_hidden = nha;
-                if let Err(e) = c.agent.check() {
-                    if e.starts_with("critic_hidden") || e.starts_with("actor_hidden") {
-                        return Err(Error::input(path, format!("its weights: {e}")));
-                    }
-                }
-                c.init_file = Some(path.display().to_string());
-                Some(w)
-            }
+    /// The library's settings these arguments give: every list parsed, the `--init` file read.
+    pub fn settings(&self) -> Result<Settings, Error> {
+        let list = |flag: &str, s: &Option<String>| -> Result<Option<Vec<f64>>, Error> {
+            s.as_deref().map(|s| parse_list(flag, s)).transpose()
         };
-        c.check(plant).map_err(|e| Error::usage(with_flag(&e)))?;
-        Ok((c, init))
-    }
-}
-
-/// The flag that sets each configuration field [`Config::check`] names.
-const FLAGS: &[(&str, &str)] = &[
-    ("beta", "--beta"),
-    ("trigger", "--trigger"),
-    ("critic_rescale", "--critic-rescale"),
-    ("init_range", "--init-range"),
-    ("l_c", "--l-c"),
-    ("l_a", "--l-a"),
-    ("alpha", "--alpha"),
-    ("critic_tolerance", "--critic-tolerance"),
-    ("actor_tolerance", "--actor-tolerance"),
-    ("rate_schedule.decrement", "--rate-decrement"),
-    ("rate_schedule.floor", "--rate-floor"),
-    ("rate_schedule.every", "--rate-every"),
-    ("critic_hidden", "--critic-hidden"),
-    ("actor_hidden", "--actor-hidden"),
-    ("critic_cycles", "--critic-cycles"),
-    ("actor_cycles", "--actor-cycles"),
-    ("steps", "--steps"),
-    ("max_trials", "--max-trials"),
-    ("failure_cost", "--failure-cost"),
-    ("seeds", "--seeds"),
-    ("seed", "--seed"),
-    ("q", "--q"),
-    ("r", "--r"),
-    ("x0", "--x0"),
-    ("input_scale", "--input-scale"),
-    ("bang_bang", "--bang-bang"),
-    ("dead_band", "--dead-band"),
-    ("plant_parameters", "--plant-param"),
-    ("trial_spread", "--trial-spread"),
-    ("redraw.failures", "--redraw"),
-    ("noise", "--noise"),
-    ("divergence_limit", "--divergence-limit"),
-];
-
-/// A message of [`Config::check`], which starts with a field's name, led by the flag that
-/// sets the field: `--l-c: l_c must be …`.
-fn with_flag(msg: &str) -> String {
-    for (field, flag) in FLAGS {
-        if let Some(rest) = msg.strip_prefix(field) {
-            if rest.starts_with(' ') {
-                return format!("{flag}: {msg}");
-            }
-            // `field: what` names the field only to say where: the flag says it better.
-            if rest.starts_with(':') {
-                return format!("{flag}{rest}");
-            }
-        }
-    }
-    msg.to_string()
-}
-
-impl RunArgs {
-    /// The protocol of a run on `plant`: `--protocol`, or the plant's default.
-    pub fn protocol_for(&self, plant: &str) -> Protocol {
-        self.protocol
-            .unwrap_or_else(|| Protocol::default_for(plant))
+        Ok(Settings {
+            protocol: self.protocol,
+            seeds: self.seeds,
+            seed: self.seed,
+            steps: self.steps,
+            max_trials: self.max_trials,
+            failure_cost: self.failure_cost,
+            init: match &self.init {
+                None => None,
+                Some(path) => Some(InitialWeights {
+                    weights: read_weights(path)?,
+                    source: path.clone(),
+                }),
+            },
+            noise: self
+                .noise
+                .iter()
+                .map(|s| {
+                    s.parse::<NoiseSpec>()
+                        .map_err(|e| Error::invalid(format!("--noise: {e}")))
+                })
+                .collect::<Result<_, _>>()?,
+            x0: list("--x0", &self.x0)?,
+            q: list("--q", &self.q)?,
+            r: list("--r", &self.r)?,
+            l_c: self.l_c,
+            l_a: self.l_a,
+            rate_decrement: self.rate_decrement,
+            rate_every: self.rate_every,
+            rate_floor: self.rate_floor,
+            alpha: self.alpha,
+            critic_hidden: self.critic_hidden,
+            actor_hidden: self.actor_hidden,
+            critic_bias: self.critic_bias,
+            input_scale: list("--input-scale", &self.input_scale)?,
+            init_range: self.init_range,
+            critic_cycles: self.critic_cycles,
+            actor_cycles: self.actor_cycles,
+            critic_tolerance: self.critic_tolerance,
+            actor_tolerance: self.actor_tolerance,
+            learn_input_weights: self.learn_input_weights,
+            critic_rescale: self.critic_rescale,
+            bipolar_output: self.bipolar_output,
+            critic_first: self.critic_first,
+            bang_bang: self.bang_bang,
+            dead_band: self.dead_band,
+            plant_parameters: match &self.plant_param {
+                Some(s) => parse_assignments("--plant-param", s)?,
+                None => Vec::new(),
+            },
+            trial_spread: list("--trial-spread", &self.trial_spread)?,
+            redraw: self.redraw.as_deref().map(parse_redraw).transpose()?,
+            divergence_limit: self.divergence_limit,
+        })
     }
 }
 
@@ -321,13 +195,13 @@ fn parse_assignments(flag: &str, s: &str) -> Result<Vec<(String, f64)>, Error> {
     s.split(',')
         .map(|item| {
             let (name, value) = item.split_once('=').ok_or_else(|| {
-                Error::usage(format!(
+                Error::invalid(format!(
                     "{flag}: '{}' is not NAME=VALUE (e.g. saturate=0)",
                     item.trim()
                 ))
             })?;
             let v: f64 = value.trim().parse().map_err(|_| {
-                Error::usage(format!(
+                Error::invalid(format!(
                     "{flag}: '{}' is not a number (in '{}')",
                     value.trim(),
                     item.trim()
@@ -339,37 +213,17 @@ fn parse_assignments(flag: &str, s: &str) -> Result<Vec<(String, f64)>, Error> {
 }
 
 /// `F,W` or `off` for `--redraw`.
-fn parse_redraw(s: &str) -> Result<Option<crate::experiment::config::Redraw>, Error> {
+fn parse_redraw(s: &str) -> Result<Option<edhdp::experiment::config::Redraw>, Error> {
     if s.trim() == "off" {
         return Ok(None);
     }
     let bad = || {
-        Error::usage(format!(
+        Error::invalid(format!(
             "--redraw: '{s}' is not F,W (failed trials, steps apart; e.g. 6,5) or off"
         ))
     };
     let (f, w) = s.split_once(',').ok_or_else(bad)?;
     let failures = f.trim().parse().map_err(|_| bad())?;
     let within = w.trim().parse().map_err(|_| bad())?;
-    Ok(Some(crate::experiment::config::Redraw { failures, within }))
-}
-
-fn set<T>(field: &mut T, value: Option<T>) {
-    if let Some(v) = value {
-        *field = v;
-    }
-}
-
-/// Reads an `--init` file: a weights object with the shapes of a plant with dimensions `m`, `n`.
-pub fn read_weights(path: &Path, m: usize, n: usize) -> Result<Weights, Error> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| Error::input(path, format!("cannot read: {e}")))?;
-    let w: Weights = serde_json::from_str(&text).map_err(|e| {
-        Error::input(
-            path,
-            format!("not a weights object {{critic_input, critic_output, actor_input, actor_output}}: {e}"),
-        )
-    })?;
-    w.check(m, n).map_err(|e| Error::input(path, e))?;
-    Ok(w)
+    Ok(Some(edhdp::experiment::config::Redraw { failures, within }))
 }

@@ -1,6 +1,6 @@
 //! `edhdp plants`: every plant with its state, control and physical parameters.
 
-use crate::error::Error;
+use edhdp::error::Error;
 use std::fmt::Write as _;
 
 pub fn run() -> Result<(), Error> {

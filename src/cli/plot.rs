@@ -4,11 +4,11 @@
 //! cost versus updates per step), one SVG each per plant.
 
 use super::emit;
-use crate::error::Error;
-use crate::figures::svg::RunPoint;
-use crate::figures::{events_point, frontier, EventsFigure};
-use crate::results;
 use clap::Args;
+use edhdp::error::Error;
+use edhdp::figures::svg::RunPoint;
+use edhdp::figures::{events_point, frontier, EventsFigure};
+use edhdp::results;
 use std::path::PathBuf;
 
 /// Arguments of `plot`.
@@ -33,7 +33,7 @@ pub fn run(args: PlotArgs) -> Result<(), Error> {
             .unwrap_or_else(|| PathBuf::from(".")),
     };
     // The folder is made, checked and locked before any drawing.
-    let _lock = crate::results::files::prepare_dir(&dir)?;
+    let _lock = edhdp::results::files::prepare_dir(&dir)?;
     let stem = args
         .file
         .file_stem()
@@ -74,9 +74,9 @@ pub fn run(args: PlotArgs) -> Result<(), Error> {
                 "{plant}, β = {beta}: learning events per run ({stem}; {} of {} succeeded, {} diverged)",
                 a.successes, a.runs, a.diverged
             );
-            let svg = crate::figures::svg::runs(&points, &title)
+            let svg = edhdp::figures::svg::runs(&points, &title)
                 .map_err(|e| Error::input(&path, format!("cannot draw: {e}")))?;
-            crate::results::write_atomic(&path, svg.as_bytes())?;
+            edhdp::results::write_atomic(&path, svg.as_bytes())?;
             report.push_str(&format!("wrote {}\n", path.display()));
         } else if !paper.is_empty() {
             let fig = EventsFigure {
@@ -92,23 +92,23 @@ pub fn run(args: PlotArgs) -> Result<(), Error> {
                     })
                     .collect(),
             };
-            let svg = crate::figures::svg::events(
+            let svg = edhdp::figures::svg::events(
                 &fig,
                 &format!("{plant}: learning events versus β ({stem})"),
             )
             .map_err(|e| Error::input(&path, format!("cannot draw: {e}")))?;
-            crate::results::write_atomic(&path, svg.as_bytes())?;
+            edhdp::results::write_atomic(&path, svg.as_bytes())?;
             report.push_str(&format!("wrote {}\n", path.display()));
         }
         if of_plant.len() > paper.len() {
             let fig = frontier(&plant, &format!("from {}", args.file.display()), &of_plant);
             let path = dir.join(format!("{stem}-{plant}-frontier.svg"));
-            let svg = crate::figures::svg::frontier(
+            let svg = edhdp::figures::svg::frontier(
                 &fig,
                 &format!("{plant}: trigger rules at equal update budgets ({stem})"),
             )
             .map_err(|e| Error::input(&path, format!("cannot draw: {e}")))?;
-            crate::results::write_atomic(&path, svg.as_bytes())?;
+            edhdp::results::write_atomic(&path, svg.as_bytes())?;
             report.push_str(&format!("wrote {}\n", path.display()));
         }
     }

@@ -1,9 +1,9 @@
 //! `edhdp protocols`: every protocol with every value it resolves to on every plant, and
 //! where each value comes from.
 
-use crate::error::Error;
-use crate::experiment::config::Config;
-use crate::experiment::protocol::{Preset, Protocol, ALL};
+use edhdp::error::Error;
+use edhdp::experiment::config::Config;
+use edhdp::experiment::protocol::{Preset, Protocol, ALL};
 use std::fmt::Write as _;
 
 pub fn run() -> Result<(), Error> {

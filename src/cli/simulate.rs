@@ -1,8 +1,8 @@
 //! `edhdp simulate`: an open-loop input sequence through a plant, streamed line by line as CSV.
 
 use super::{parse_list, plant, STDOUT};
-use crate::error::Error;
 use clap::Args;
+use edhdp::error::Error;
 use std::io::{BufRead, BufReader, BufWriter, Read, Write};
 use std::path::{Path, PathBuf};
 
@@ -83,7 +83,7 @@ pub fn run(args: SimulateArgs) -> Result<(), Error> {
         None => p.default_x0(),
     };
     p.reset(&x0)
-        .map_err(|e| Error::usage(format!("--x0: {e} (plant {})", p.name())))?;
+        .map_err(|e| Error::invalid(format!("--x0: {e} (plant {})", p.name())))?;
     let path = &args.inputs;
     let source: Box<dyn Read> = if path.as_os_str() == "-" {
         Box::new(std::io::stdin())

@@ -1,16 +1,17 @@
 //! `edhdp sweep`: every (plant, β) cell over the same seeds, in parallel, into one results file.
 
-use super::execute::{execute, Plan};
 use super::options::RunArgs;
+use super::progress::Bar;
+use super::runs::{fresh, newest, RUNS_DIR};
 use super::table::{num, Table};
-use super::{emit, parse_list, plant};
-use crate::algorithm::trigger::{parse_groups, TriggerSpec};
-use crate::error::Error;
-use crate::experiment::jobs::CellSpec;
-use crate::experiment::jobs::Shard;
-use crate::results::files;
-use crate::results::{Cell, ResultsFile};
+use super::{emit, parse_list};
 use clap::Args;
+use edhdp::algorithm::trigger::{parse_groups, TriggerSpec};
+use edhdp::error::Error;
+use edhdp::experiment::jobs::Shard;
+use edhdp::results::files::Output;
+use edhdp::results::{Cell, ResultsFile};
+use edhdp::study::{execute, plant_names, sweep_cells, Plan};
 use std::path::{Path, PathBuf};
 
 /// Arguments of `sweep`.
@@ -24,10 +25,12 @@ pub struct SweepArgs {
     /// [default: each plant's grid under its protocol, see `edhdp protocols`]
     #[arg(long, allow_hyphen_values = true, conflicts_with = "triggers")]
     pub betas: Option<String>,
-    /// Trigger rules with their parameter lists, space-separated RULE:P1,P2,… groups, e.g.
-    /// "paper:0,1e-4,1e-3 periodic:2,4,8 relative:0.05,0.1" (rules: paper, periodic, relative,
-    /// absolute, value). A cell is (plant, rule, parameter).
-    #[arg(long, allow_hyphen_values = true)]
+    /// Trigger rules with their parameter lists, space-separated RULE:P1,P2,… groups.
+    #[arg(long, allow_hyphen_values = true,
+          help = format!("Trigger rules with their parameter lists, space-separated RULE:P1,P2,… \
+                          groups, e.g. \"paper:0,1e-4,1e-3 periodic:2,4,8 relative:0.05,0.1\" \
+                          (rules: {}). A cell is (plant, rule, parameter).",
+                         super::rule_names()))]
     pub triggers: Option<String>,
     /// The results file. [default: a new runs/sweep[-N].json; with --resume, the newest]
     #[arg(long)]
@@ -52,26 +55,6 @@ pub struct SweepArgs {
     pub run: RunArgs,
 }
 
-/// The plant names of `--plant`, each once.
-pub fn plant_list(s: &str) -> Result<Vec<String>, Error> {
-    if s == "all" {
-        // Every primary plant of the registry (the analytic twins are for validation).
-        return Ok(edhdp_plants::primary()
-            .map(|r| r.name.to_string())
-            .collect());
-    }
-    let names: Vec<String> = s.split(',').map(|p| p.trim().to_string()).collect();
-    for (i, n) in names.iter().enumerate() {
-        plant(n)?;
-        if names[..i].contains(n) {
-            return Err(Error::usage(format!(
-                "--plant: {n} is given twice (a sweep runs each cell once)"
-            )));
-        }
-    }
-    Ok(names)
-}
-
 /// The β values of `--betas`, each once (`0` and `-0` are one β, written `0`).
 pub fn beta_list(s: &str) -> Result<Vec<f64>, Error> {
     let betas: Vec<f64> = parse_list("--betas", s)?
@@ -80,7 +63,7 @@ pub fn beta_list(s: &str) -> Result<Vec<f64>, Error> {
         .collect();
     for (i, b) in betas.iter().enumerate() {
         if betas[..i].contains(b) {
-            return Err(Error::usage(format!(
+            return Err(Error::invalid(format!(
                 "--betas: {b} is given twice (a sweep runs each cell once)"
             )));
         }
@@ -89,13 +72,8 @@ pub fn beta_list(s: &str) -> Result<Vec<f64>, Error> {
 }
 
 pub fn run(args: SweepArgs) -> Result<(), Error> {
-    let (_, text) = results(args)?;
-    emit(&text)
-}
-
-/// Runs the sweep and writes its results file; returns the file and the table to print.
-pub fn results(args: SweepArgs) -> Result<(ResultsFile, String), Error> {
-    let plants = plant_list(&args.plant)?;
+    let names: Vec<&str> = args.plant.split(',').collect();
+    let plants = plant_names(&names)?;
     let given = match (&args.betas, &args.triggers) {
         (Some(s), _) => Some(
             beta_list(s)?
@@ -104,58 +82,42 @@ pub fn results(args: SweepArgs) -> Result<(ResultsFile, String), Error> {
                     let t = TriggerSpec::paper(b);
                     t.check()
                         .map(|()| t)
-                        .map_err(|e| Error::usage(format!("--betas: {e}")))
+                        .map_err(|e| Error::invalid(format!("--betas: {e}")))
                 })
                 .collect::<Result<Vec<_>, _>>()?,
         ),
         (None, Some(s)) => Some(parse_triggers(s)?),
         (None, None) => None,
     };
-    let mut cells = Vec::new();
-    for name in &plants {
-        let p = plant(name)?;
-        let triggers = match &given {
-            Some(t) => t.clone(),
-            None => args.run.protocol_for(name).preset(name).grid(),
-        };
-        for trigger in triggers {
-            let (config, init) = args
-                .run
-                .config(p.as_ref(), trigger)
-                .map_err(|e| Error::usage(format!("{name}, {trigger}: {e}")))?;
-            cells.push(CellSpec { config, init });
-        }
-    }
+    let cells = sweep_cells(&plants, given.as_deref(), &args.run.settings()?)?;
     // The output is checked and locked before the work starts.
-    let runs = Path::new(files::RUNS_DIR);
-    let (out, _lock) = match (&args.out, args.resume) {
-        (Some(p), _) => (p.clone(), files::prepare(p, args.force || args.resume)?),
-        (None, true) => {
-            let p = files::newest(runs, "sweep", "json");
-            let lock = files::prepare(&p, true)?;
-            (p, lock)
-        }
-        (None, false) => files::fresh(runs, "sweep", "json")?,
+    let runs = Path::new(RUNS_DIR);
+    let out = match (&args.out, args.resume) {
+        (Some(p), _) => Output::prepare(p, args.force || args.resume)?,
+        (None, true) => Output::prepare(&newest(runs, "sweep", "json"), true)?,
+        (None, false) => fresh(runs, "sweep", "json")?,
     };
-    let file = execute(Plan {
+    let out_path = out.path().to_path_buf();
+    let plan = Plan {
         kind: "sweep",
         cells,
         shard: args.shard,
         threads: args.threads,
-        out: out.clone(),
+        out,
         resume: args.resume,
         force: args.force,
-    })?;
+    };
+    let file = execute(&plan, &Bar::runs())?;
     let mut text = table(&file);
-    text.push_str(&format!("wrote {}\n", out.display()));
-    Ok((file, text))
+    text.push_str(&format!("wrote {}\n", out_path.display()));
+    emit(&text)
 }
 
 /// The cells of `--triggers`: space-separated `RULE:P1,P2,…` groups.
-pub fn parse_triggers(s: &str) -> Result<Vec<TriggerSpec>, Error> {
-    let out = parse_groups(s).map_err(|e| Error::usage(format!("--triggers: {e}")))?;
+fn parse_triggers(s: &str) -> Result<Vec<TriggerSpec>, Error> {
+    let out = parse_groups(s).map_err(|e| Error::invalid(format!("--triggers: {e}")))?;
     if out.is_empty() {
-        return Err(Error::usage("--triggers: no rule given"));
+        return Err(Error::invalid("--triggers: no rule given"));
     }
     Ok(out)
 }

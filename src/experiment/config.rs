@@ -2,6 +2,7 @@
 
 use crate::algorithm::agent::AgentConfig;
 use crate::algorithm::math::symmetric_eigen_range;
+use crate::error::Error;
 use crate::experiment::noise::NoiseSpec;
 use crate::experiment::protocol::Protocol;
 use edhdp_plants::{Cost, Plant};
@@ -140,7 +141,12 @@ impl Config {
 
     /// A fresh plant of this configuration: [`Config::plant`] by name, with
     /// [`Config::plant_parameters`] set; the error names the plant or the parameter.
-    pub fn build_plant(&self) -> Result<Box<dyn Plant>, String> {
+    pub fn build_plant(&self) -> Result<Box<dyn Plant>, Error> {
+        self.build_plant_text().map_err(Error::Invalid)
+    }
+
+    /// [`Config::build_plant`], its error in words.
+    fn build_plant_text(&self) -> Result<Box<dyn Plant>, String> {
         let mut plant = edhdp_plants::by_name(&self.plant).ok_or_else(|| {
             format!(
                 "unknown plant '{}' (known: {})",
@@ -165,7 +171,12 @@ impl Config {
     }
 
     /// Checks the configuration against `plant`; the error names the field.
-    pub fn check(&self, plant: &dyn Plant) -> Result<(), String> {
+    pub fn check(&self, plant: &dyn Plant) -> Result<(), Error> {
+        self.check_text(plant).map_err(Error::Invalid)
+    }
+
+    /// [`Config::check`], its error in words.
+    fn check_text(&self, plant: &dyn Plant) -> Result<(), String> {
         let (m, n) = (plant.state_dim(), plant.control_dim());
         if !self.protocol.supports(plant.name()) {
             return Err(format!(
@@ -285,7 +296,7 @@ impl Config {
         // The parameters are checked by setting them on a fresh plant of the registry (a
         // plant outside it, such as a library user's own, takes none here).
         if !self.plant_parameters.is_empty() {
-            self.build_plant()?;
+            self.build_plant().map_err(|e| e.to_string())?;
         }
         Ok(())
     }

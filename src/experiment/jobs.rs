@@ -2,6 +2,7 @@
 //! parallel with results that do not depend on the number of threads.
 
 use crate::algorithm::networks::Weights;
+use crate::error::Error;
 use crate::experiment::config::Config;
 use crate::experiment::record::{RunRecord, Timing};
 use crate::experiment::runner::{run, RunError, Silent};
@@ -19,10 +20,14 @@ pub struct Shard {
 }
 
 impl std::str::FromStr for Shard {
-    type Err = String;
+    type Err = Error;
 
-    fn from_str(s: &str) -> Result<Self, String> {
-        let bad = || format!("shard '{s}' is not I/N with 1 <= I <= N (e.g. 2/4)");
+    fn from_str(s: &str) -> Result<Self, Error> {
+        let bad = || {
+            Error::invalid(format!(
+                "shard '{s}' is not I/N with 1 <= I <= N (e.g. 2/4)"
+            ))
+        };
         let (i, n) = s.split_once('/').ok_or_else(bad)?;
         let index: usize = i.trim().parse().map_err(|_| bad())?;
         let count: usize = n.trim().parse().map_err(|_| bad())?;

@@ -8,4 +8,5 @@ pub mod noise;
 pub mod protocol;
 pub mod record;
 pub mod runner;
+pub mod settings;
 pub mod trace;

@@ -1,5 +1,6 @@
 //! Seeded noise on the process, the sensor or the actuator, in a window of steps (`docs/algorithm.md`, noise).
 
+use crate::error::Error;
 use rand::rngs::Xoshiro256PlusPlus;
 use rand::RngExt;
 use rand::SeedableRng;
@@ -126,7 +127,12 @@ impl NoiseSpec {
 
     /// Checks the numbers and that the component exists for a plant with state dimension `m`
     /// and control dimension `n`.
-    pub fn check(&self, m: usize, n: usize) -> Result<(), String> {
+    pub fn check(&self, m: usize, n: usize) -> Result<(), Error> {
+        self.check_text(m, n).map_err(Error::Invalid)
+    }
+
+    /// [`NoiseSpec::check`], its error in words.
+    fn check_text(&self, m: usize, n: usize) -> Result<(), String> {
         match self.law {
             Law::Gaussian { mean, std } => {
                 if !mean.is_finite() || !std.is_finite() || std < 0.0 {
@@ -193,9 +199,16 @@ impl fmt::Display for NoiseSpec {
 }
 
 impl FromStr for NoiseSpec {
-    type Err = String;
+    type Err = Error;
 
-    fn from_str(s: &str) -> Result<Self, String> {
+    fn from_str(s: &str) -> Result<Self, Error> {
+        Self::parse_text(s).map_err(Error::Invalid)
+    }
+}
+
+impl NoiseSpec {
+    /// [`NoiseSpec::from_str`], its error in words.
+    fn parse_text(s: &str) -> Result<Self, String> {
         let usage =
             "expected SITE[.INDEX]:KIND:A,B[@START..END], e.g. process:gauss:0.1,1@100..300";
         let (body, window) = match s.split_once('@') {

@@ -6,6 +6,7 @@
 
 use crate::algorithm::agent::{AgentConfig, RateSchedule};
 use crate::algorithm::trigger::{parse_groups, TriggerSpec};
+use crate::error::Error;
 use crate::experiment::config::Redraw;
 use edhdp_plants::{Cost, LearningDefaults};
 use serde::{Deserialize, Serialize};
@@ -352,12 +353,15 @@ impl fmt::Display for Protocol {
 }
 
 impl FromStr for Protocol {
-    type Err = String;
+    type Err = Error;
 
-    fn from_str(s: &str) -> Result<Self, String> {
+    fn from_str(s: &str) -> Result<Self, Error> {
         ALL.iter().copied().find(|p| p.name() == s).ok_or_else(|| {
             let names: Vec<&str> = ALL.iter().map(|p| p.name()).collect();
-            format!("unknown protocol '{s}' (known: {})", names.join(", "))
+            Error::invalid(format!(
+                "unknown protocol '{s}' (known: {})",
+                names.join(", ")
+            ))
         })
     }
 }
@@ -369,7 +373,7 @@ mod tests {
     #[test]
     fn every_protocol_round_trips_its_name() {
         for p in ALL {
-            assert_eq!(p.name().parse::<Protocol>(), Ok(*p));
+            assert_eq!(p.name().parse::<Protocol>().ok(), Some(*p));
         }
         assert!("si-wang-typo".parse::<Protocol>().is_err());
     }

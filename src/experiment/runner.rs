@@ -108,6 +108,21 @@ impl fmt::Display for RunError {
 
 impl std::error::Error for RunError {}
 
+impl From<RunError> for crate::error::Error {
+    /// A run that could not start: a refused configuration or initial state is a bad parameter
+    /// naming its field; threads that cannot start are a failure of the machine.
+    fn from(e: RunError) -> Self {
+        use crate::error::Error;
+        match e {
+            RunError::Agent(e) => Error::invalid(e.to_string()),
+            RunError::Plant(e) => Error::invalid(format!("x0: {e}")),
+            RunError::Threads(e) => {
+                Error::Runtime(format!("threads: cannot start the worker threads: {e}"))
+            }
+        }
+    }
+}
+
 /// Runs `config` on `plant` with the seed `seed`, from `init` or from weights drawn with the
 /// seed, trial after trial until one lasts `config.steps` steps, `config.max_trials` have
 /// failed, or the run diverges: [`Episode::new`] then [`Episode::run`].

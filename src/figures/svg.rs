@@ -2,6 +2,7 @@
 //! SVG `<text>`). Axis labels, units and a legend on every figure; 760 px wide, README width.
 //! Each function returns the SVG text, which the caller writes atomically.
 
+use crate::error::Error;
 use crate::figures::{CurveFigure, EventsFigure, FrontierFigure};
 use plotters::coord::ranged1d::ValueFormatter;
 use plotters::prelude::*;
@@ -86,9 +87,10 @@ pub fn curves(
     y_labels: &[&str],
     dt: Option<f64>,
     log_y: bool,
-) -> Result<String, String> {
+) -> Result<String, Error> {
     let mut svg = String::new();
-    draw_curves(&mut svg, fig, title, y_labels, dt, log_y)?;
+    draw_curves(&mut svg, fig, title, y_labels, dt, log_y)
+        .map_err(|e| Error::Runtime(format!("cannot draw: {e}")))?;
     Ok(svg)
 }
 
@@ -101,9 +103,10 @@ pub fn small_multiples(
     y_label: &str,
     dt: Option<f64>,
     log_y: bool,
-) -> Result<String, String> {
+) -> Result<String, Error> {
     let mut svg = String::new();
-    draw_small_multiples(&mut svg, fig, title, y_label, dt, log_y)?;
+    draw_small_multiples(&mut svg, fig, title, y_label, dt, log_y)
+        .map_err(|e| Error::Runtime(format!("cannot draw: {e}")))?;
     Ok(svg)
 }
 
@@ -437,9 +440,9 @@ where
 /// Learning events versus β (log axis; β = 0 drawn as a dashed line), median and
 /// interquartile range over seeds; a second panel with the success rate and its Wilson
 /// interval.
-pub fn events(fig: &EventsFigure, title: &str) -> Result<String, String> {
+pub fn events(fig: &EventsFigure, title: &str) -> Result<String, Error> {
     let mut svg = String::new();
-    draw_events(&mut svg, fig, title)?;
+    draw_events(&mut svg, fig, title).map_err(|e| Error::Runtime(format!("cannot draw: {e}")))?;
     Ok(svg)
 }
 
@@ -570,9 +573,9 @@ pub struct RunPoint {
 
 /// The learning events of every run of one cell (a bench file, a single β): one point per
 /// seed, coloured by outcome, with the median over the runs that did not diverge.
-pub fn runs(points: &[RunPoint], title: &str) -> Result<String, String> {
+pub fn runs(points: &[RunPoint], title: &str) -> Result<String, Error> {
     let mut svg = String::new();
-    draw_runs(&mut svg, points, title)?;
+    draw_runs(&mut svg, points, title).map_err(|e| Error::Runtime(format!("cannot draw: {e}")))?;
     Ok(svg)
 }
 
@@ -664,9 +667,9 @@ fn draw_runs(svg: &mut String, points: &[RunPoint], title: &str) -> PlotResult {
 
 /// The frontier of trigger rules: success rate with its Wilson interval (or median cost with
 /// its interquartile range) versus updates per step on a log axis, one curve per rule.
-pub fn frontier(fig: &FrontierFigure, title: &str) -> Result<String, String> {
+pub fn frontier(fig: &FrontierFigure, title: &str) -> Result<String, Error> {
     let mut svg = String::new();
-    draw_frontier(&mut svg, fig, title)?;
+    draw_frontier(&mut svg, fig, title).map_err(|e| Error::Runtime(format!("cannot draw: {e}")))?;
     Ok(svg)
 }
 

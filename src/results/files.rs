@@ -12,56 +12,7 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
 
-/// A file that could not be read, used or written; every message names the file.
-#[derive(Debug)]
-pub enum FileError {
-    /// A file that is missing, unreadable or whose content is unusable.
-    Input {
-        /// The file.
-        path: PathBuf,
-        /// What is wrong with it.
-        msg: String,
-    },
-    /// A file that could not be written.
-    Io {
-        /// The file.
-        path: PathBuf,
-        /// What the system said.
-        source: std::io::Error,
-    },
-    /// An output file that exists and may not be overwritten.
-    Exists(PathBuf),
-}
-
-impl FileError {
-    /// A file that is missing, unreadable or unusable.
-    pub fn input(path: &Path, msg: impl Into<String>) -> Self {
-        FileError::Input {
-            path: path.to_path_buf(),
-            msg: msg.into(),
-        }
-    }
-
-    /// A file that could not be written.
-    pub fn io(path: &Path, source: std::io::Error) -> Self {
-        FileError::Io {
-            path: path.to_path_buf(),
-            source,
-        }
-    }
-}
-
-impl std::fmt::Display for FileError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            FileError::Input { path, msg } => write!(f, "{}: {msg}", path.display()),
-            FileError::Io { path, source } => write!(f, "{}: {source}", path.display()),
-            FileError::Exists(path) => write!(f, "{} exists", path.display()),
-        }
-    }
-}
-
-impl std::error::Error for FileError {}
+use crate::error::Error;
 
 /// What a path names, following symbolic links.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -135,13 +86,13 @@ fn beside(path: &Path, name: String) -> PathBuf {
     }
 }
 
-fn file_name(path: &Path) -> Result<&OsStr, FileError> {
+fn file_name(path: &Path) -> Result<&OsStr, Error> {
     path.file_name()
-        .ok_or_else(|| FileError::input(path, "not a file name"))
+        .ok_or_else(|| Error::input(path, "not a file name"))
 }
 
 /// The lock file of the output `path`, in the same folder.
-pub fn lock_path(path: &Path) -> Result<PathBuf, FileError> {
+pub fn lock_path(path: &Path) -> Result<PathBuf, Error> {
     let path = resolved(path);
     let name = file_name(&path)?;
     Ok(beside(&path, format!("{}.lock", stem(name))))
@@ -149,7 +100,7 @@ pub fn lock_path(path: &Path) -> Result<PathBuf, FileError> {
 
 /// A temporary file for the output `path` in the same folder, for process `pid`, with a
 /// sequence number `n`: `.{name, cut to 40 bytes}.{tag}.{pid}-{n}.tmp`.
-pub fn temp_path(path: &Path, pid: u32, n: u64) -> Result<PathBuf, FileError> {
+pub fn temp_path(path: &Path, pid: u32, n: u64) -> Result<PathBuf, Error> {
     let name = file_name(path)?;
     Ok(beside(path, format!("{}.{pid}-{n}.tmp", stem(name))))
 }
@@ -207,10 +158,10 @@ impl OutputLock {
 
     /// Takes the exclusive lock of the output `out` (whose folder exists), or fails at once,
     /// naming the lock file, when another process holds it.
-    fn acquire(out: &Path) -> Result<Self, FileError> {
+    fn acquire(out: &Path) -> Result<Self, Error> {
         Self::try_acquire(out)?.ok_or_else(|| {
             let lock = lock_path(out).unwrap_or_default();
-            FileError::input(
+            Error::input(
                 out,
                 format!(
                     "another edhdp run is writing it (it holds the lock {}); wait for it to \
@@ -222,7 +173,7 @@ impl OutputLock {
     }
 
     /// The exclusive lock of the output `out`, or `None` when another process holds it.
-    fn try_acquire(out: &Path) -> Result<Option<Self>, FileError> {
+    fn try_acquire(out: &Path) -> Result<Option<Self>, Error> {
         let lock = lock_path(out)?;
         loop {
             let file = OpenOptions::new()
@@ -283,8 +234,8 @@ fn same_file(_: &File, path: &Path) -> bool {
 }
 
 /// An error for an output that cannot be written, with `what` as the system's message.
-fn unwritable(out: &Path, what: String) -> FileError {
-    FileError::io(out, std::io::Error::other(what))
+fn unwritable(out: &Path, what: String) -> Error {
+    Error::io(out, std::io::Error::other(what))
 }
 
 /// Gets the output `out` ready before any work: refuses an existing file unless `overwrite`
@@ -292,19 +243,19 @@ fn unwritable(out: &Path, what: String) -> FileError {
 /// device can be opened for writing; takes the output's lock (exit 2 if another run holds
 /// it); and removes temporary files a killed writer of `out` left. Hold the lock until the
 /// last write.
-pub fn prepare(out: &Path, overwrite: bool) -> Result<OutputLock, FileError> {
+pub fn prepare(out: &Path, overwrite: bool) -> Result<OutputLock, Error> {
     file_name(out)?;
     match kind(out) {
-        Kind::Folder => return Err(FileError::input(out, "is a folder, not a file")),
+        Kind::Folder => return Err(Error::input(out, "is a folder, not a file")),
         Kind::Special => {
             // A device (`/dev/null`) or a FIFO is written in place; nothing can be lost.
             OpenOptions::new()
                 .write(true)
                 .open(out)
-                .map_err(|e| FileError::io(out, e))?;
+                .map_err(|e| Error::io(out, e))?;
             return Ok(OutputLock::none());
         }
-        Kind::Regular if !overwrite => return Err(FileError::Exists(out.to_path_buf())),
+        Kind::Regular if !overwrite => return Err(Error::Exists(out.to_path_buf())),
         Kind::Regular | Kind::Absent => {}
     }
     prepare_folder(out, &folder_of(&resolved(out)))?;
@@ -315,7 +266,7 @@ pub fn prepare(out: &Path, overwrite: bool) -> Result<OutputLock, FileError> {
 
 /// Gets the folder `dir` ready for outputs written into it by one run (`reproduce`, `plot`):
 /// creates it, takes a lock beside it, and removes temporaries killed writers left in it.
-pub fn prepare_dir(dir: &Path) -> Result<OutputLock, FileError> {
+pub fn prepare_dir(dir: &Path) -> Result<OutputLock, Error> {
     if kind(dir) == Kind::Special || kind(dir) == Kind::Regular {
         return Err(unwritable(dir, "is not a folder".into()));
     }
@@ -326,7 +277,7 @@ pub fn prepare_dir(dir: &Path) -> Result<OutputLock, FileError> {
         Ok(_) => {
             let _ = std::fs::remove_file(&probe);
         }
-        Err(e) => return Err(FileError::io(dir, e)),
+        Err(e) => return Err(Error::io(dir, e)),
     }
     let lock = OutputLock::acquire(&dir.join(".edhdp-folder"))?;
     Ok(lock)
@@ -334,7 +285,7 @@ pub fn prepare_dir(dir: &Path) -> Result<OutputLock, FileError> {
 
 /// Creates `dir`, the folder of the output `out`, with a clear error when an ancestor is a
 /// file (the system's own message would be a misleading "File exists").
-fn prepare_folder(out: &Path, dir: &Path) -> Result<(), FileError> {
+fn prepare_folder(out: &Path, dir: &Path) -> Result<(), Error> {
     let mut ancestor = Some(dir);
     while let Some(a) = ancestor {
         if !a.as_os_str().is_empty() {
@@ -359,66 +310,55 @@ fn prepare_folder(out: &Path, dir: &Path) -> Result<(), FileError> {
     })
 }
 
-/// The folder where runs write when no output is named: ignored by git, so user runs never
-/// touch the committed baselines under `results/`.
-pub const RUNS_DIR: &str = "runs";
-
-/// Most numbered names [`fresh`] tries.
-const MAX_NUMBERED: usize = 100_000;
-
-/// The `i`-th numbered name for `stem.ext` in `dir`: `stem.ext`, then `stem-2.ext`, …
-fn numbered(dir: &Path, stem: &str, ext: &str, i: usize) -> PathBuf {
-    if i <= 1 {
-        dir.join(format!("{stem}.{ext}"))
-    } else {
-        dir.join(format!("{stem}-{i}.{ext}"))
-    }
+/// An output got ready before the work, held locked until it is dropped: what a run writes its
+/// results file to. Made by [`Output::prepare`] (a path the caller names) or [`Output::claim`]
+/// (a new file, for callers that pick numbered names).
+#[derive(Debug)]
+pub struct Output {
+    /// Where the output is written.
+    path: PathBuf,
+    /// Its lock, held while the output is in use.
+    _lock: OutputLock,
 }
 
-/// A new output `dir/stem.ext`, or `dir/stem-2.ext`, `-3`, … the first that does not exist and
-/// that no other run is writing, locked: the default output of a run, which never clashes
-/// with an earlier run's file and never fails because one exists.
-pub fn fresh(dir: &Path, stem: &str, ext: &str) -> Result<(PathBuf, OutputLock), FileError> {
-    prepare_folder(&dir.join(format!("{stem}.{ext}")), dir)?;
-    for i in 1..=MAX_NUMBERED {
-        let path = numbered(dir, stem, ext, i);
-        if kind(&path) != Kind::Absent {
-            continue;
+impl Output {
+    /// The output `path`, checked and locked by [`prepare`]: an existing file is refused unless
+    /// `overwrite`.
+    pub fn prepare(path: &Path, overwrite: bool) -> Result<Self, Error> {
+        let lock = prepare(path, overwrite)?;
+        Ok(Self {
+            path: path.to_path_buf(),
+            _lock: lock,
+        })
+    }
+
+    /// A new output at `path`, locked, when nothing is there and no other run holds it; `None`
+    /// when a file exists or another run is writing it. Creates the missing folders.
+    pub fn claim(path: &Path) -> Result<Option<Self>, Error> {
+        file_name(path)?;
+        prepare_folder(path, &folder_of(path))?;
+        if kind(path) != Kind::Absent {
+            return Ok(None);
         }
-        let Some(lock) = OutputLock::try_acquire(&path)? else {
-            continue;
+        let Some(lock) = OutputLock::try_acquire(path)? else {
+            return Ok(None);
         };
-        // Taken under the lock: a run that finished meanwhile wrote the file before unlocking.
-        if kind(&path) == Kind::Absent {
-            remove_stale_temporaries(&path);
-            return Ok((path, lock));
+        // Looked at again under the lock: a run that finished meanwhile wrote the file before
+        // unlocking.
+        if kind(path) != Kind::Absent {
+            return Ok(None);
         }
+        remove_stale_temporaries(path);
+        Ok(Some(Self {
+            path: path.to_path_buf(),
+            _lock: lock,
+        }))
     }
-    Err(FileError::input(
-        &numbered(dir, stem, ext, MAX_NUMBERED),
-        "too many numbered outputs: remove some, or pass --out",
-    ))
-}
 
-/// The newest of the numbered outputs `dir/stem.ext`, `dir/stem-2.ext`, … that exists (the
-/// highest number), or `dir/stem.ext` if none does: what `--resume` continues by default.
-pub fn newest(dir: &Path, stem: &str, ext: &str) -> PathBuf {
-    let mut found = numbered(dir, stem, ext, 1);
-    let mut misses = 0;
-    for i in 2..=MAX_NUMBERED {
-        let path = numbered(dir, stem, ext, i);
-        if kind(&path) == Kind::Absent {
-            // Numbers are taken in order; a few gaps are removed files.
-            misses += 1;
-            if misses > 100 {
-                break;
-            }
-        } else {
-            misses = 0;
-            found = path;
-        }
+    /// Where the output is written.
+    pub fn path(&self) -> &Path {
+        &self.path
     }
-    found
 }
 
 static SEQUENCE: AtomicU64 = AtomicU64::new(0);
@@ -431,18 +371,18 @@ fn next() -> u64 {
 /// temporary file in the same folder and a rename. A device or FIFO (`/dev/null`) is written
 /// in place instead (a rename would replace it with a regular file); a symbolic link keeps
 /// pointing at the file it names, which is replaced. Creates missing parent folders.
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), FileError> {
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), Error> {
     match kind(path) {
-        Kind::Folder => return Err(FileError::input(path, "is a folder, not a file")),
+        Kind::Folder => return Err(Error::input(path, "is a folder, not a file")),
         Kind::Special => {
             let mut f = OpenOptions::new()
                 .write(true)
                 .open(path)
-                .map_err(|e| FileError::io(path, e))?;
+                .map_err(|e| Error::io(path, e))?;
             return f
                 .write_all(bytes)
                 .and_then(|()| f.flush())
-                .map_err(|e| FileError::io(path, e));
+                .map_err(|e| Error::io(path, e));
         }
         Kind::Regular | Kind::Absent => {}
     }
@@ -458,7 +398,7 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), FileError> {
     })();
     if let Err(e) = result {
         let _ = std::fs::remove_file(&tmp);
-        return Err(FileError::io(path, e));
+        return Err(Error::io(path, e));
     }
     Ok(())
 }

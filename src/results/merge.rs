@@ -1,5 +1,6 @@
 //! Combining shard files (or any results files over the same cells) into one.
 
+use crate::error::Error;
 use crate::experiment::record::Timing;
 use crate::results::meta::Meta;
 use crate::results::{Cell, ResultsFile};
@@ -7,7 +8,12 @@ use crate::results::{Cell, ResultsFile};
 /// Merges `files` (each with its name, for errors): cells are matched by plant and β, their
 /// configurations must agree, runs are joined by seed (a seed present twice must have the same
 /// run), and aggregates are recomputed. Cells keep the order in which they first appear.
-pub fn merge(files: &[(String, ResultsFile)], meta: Meta) -> Result<ResultsFile, String> {
+pub fn merge(files: &[(String, ResultsFile)], meta: Meta) -> Result<ResultsFile, Error> {
+    merge_text(files, meta).map_err(Error::Invalid)
+}
+
+/// [`merge`], its error in words.
+fn merge_text(files: &[(String, ResultsFile)], meta: Meta) -> Result<ResultsFile, String> {
     let mut cells: Vec<Cell> = Vec::new();
     let mut origin: Vec<String> = Vec::new();
     for (name, file) in files {

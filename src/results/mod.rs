@@ -6,11 +6,11 @@ pub mod files;
 pub mod merge;
 pub mod meta;
 
+use crate::error::Error;
 use crate::experiment::config::Config;
 use crate::experiment::jobs::Shard;
 use crate::experiment::metrics::Aggregate;
 use crate::experiment::record::{RunRecord, Timing};
-use crate::results::files::FileError;
 use crate::results::meta::Meta;
 use edhdp_plants::Plant;
 use serde::{Deserialize, Serialize};
@@ -122,7 +122,7 @@ impl std::fmt::Display for CellKey {
     }
 }
 
-/// A results file (`docs/results.md` documents every field): a bench is one cell, a sweep
+/// A results file (`docs/results-format.md` documents every field): a bench is one cell, a sweep
 /// many.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ResultsFile {
@@ -186,19 +186,36 @@ fn find_null(v: &serde_json::Value, path: &mut String) -> bool {
 /// Writes `value` as pretty JSON to `path`, atomically ([`write_atomic`]). Refuses a value
 /// holding a NaN or an infinity (which JSON cannot carry), naming the field. Creates missing
 /// parent folders.
-pub fn write_json<T: Serialize>(path: &Path, value: &T) -> Result<(), FileError> {
-    let v = serde_json::to_value(value).map_err(|e| FileError::input(path, e.to_string()))?;
+pub fn write_json<T: Serialize>(path: &Path, value: &T) -> Result<(), Error> {
+    let v = serde_json::to_value(value).map_err(|e| Error::input(path, e.to_string()))?;
     let mut at = String::new();
     if find_null(&v, &mut at) {
-        return Err(FileError::input(
+        return Err(Error::input(
             path,
             format!("refusing to write a non-finite number at {at}"),
         ));
     }
     let mut text =
-        serde_json::to_string_pretty(&v).map_err(|e| FileError::input(path, e.to_string()))?;
+        serde_json::to_string_pretty(&v).map_err(|e| Error::input(path, e.to_string()))?;
     text.push('\n');
     write_atomic(path, text.as_bytes())
+}
+
+/// Reads a weights object (`{critic_input, critic_output, actor_input, actor_output}`, a
+/// results file's `initial_weights`) from `path`; its shapes are checked against a plant later
+/// ([`crate::experiment::settings::Settings::config`]).
+pub fn read_weights(path: &Path) -> Result<crate::algorithm::networks::Weights, Error> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| Error::input(path, format!("cannot read: {e}")))?;
+    serde_json::from_str(&text).map_err(|e| {
+        Error::input(
+            path,
+            format!(
+                "not a weights object {{critic_input, critic_output, actor_input, \
+                 actor_output}}: {e}"
+            ),
+        )
+    })
 }
 
 /// Schema 1 → 2: a cell's `beta` becomes its trigger `paper:β` (schema 1 had no other rule).
@@ -228,39 +245,33 @@ fn upgrade_v1(v: &mut serde_json::Value) -> Result<(), String> {
 
 /// Reads a results file, checking its schema version first (files of schema 1 are read as
 /// schema 2: β becomes the trigger `paper:β`); every error names the file.
-pub fn read(path: &Path) -> Result<ResultsFile, FileError> {
-    let bytes =
-        std::fs::read(path).map_err(|e| FileError::input(path, format!("cannot read: {e}")))?;
+pub fn read(path: &Path) -> Result<ResultsFile, Error> {
+    let bytes = std::fs::read(path).map_err(|e| Error::input(path, format!("cannot read: {e}")))?;
     parse(path, &bytes)
 }
 
 /// Parses the bytes of a results file read from `path` (named in errors): UTF-8 JSON of this
 /// schema version with every field present, and consistent ([`check`]).
-pub fn parse(path: &Path, bytes: &[u8]) -> Result<ResultsFile, FileError> {
+pub fn parse(path: &Path, bytes: &[u8]) -> Result<ResultsFile, Error> {
     let text = std::str::from_utf8(bytes)
-        .map_err(|e| FileError::input(path, format!("not UTF-8 text: {e}")))?;
+        .map_err(|e| Error::input(path, format!("not UTF-8 text: {e}")))?;
     let v: serde_json::Value =
-        serde_json::from_str(text).map_err(|e| FileError::input(path, format!("not JSON: {e}")))?;
+        serde_json::from_str(text).map_err(|e| Error::input(path, format!("not JSON: {e}")))?;
     let mut v = v;
     match v.get("schema_version").and_then(serde_json::Value::as_u64) {
         Some(n) if n == u64::from(SCHEMA_VERSION) => {}
-        Some(1) => upgrade_v1(&mut v).map_err(|e| FileError::input(path, e))?,
+        Some(1) => upgrade_v1(&mut v).map_err(|e| Error::input(path, e))?,
         Some(n) => {
-            return Err(FileError::input(
+            return Err(Error::input(
                 path,
                 format!("schema_version {n}, this program reads {SCHEMA_VERSION}"),
             ))
         }
-        None => {
-            return Err(FileError::input(
-                path,
-                "no schema_version: not a results file",
-            ))
-        }
+        None => return Err(Error::input(path, "no schema_version: not a results file")),
     }
     let file: ResultsFile = serde_json::from_value(v)
-        .map_err(|e| FileError::input(path, format!("not a results file: {e}")))?;
-    check(&file).map_err(|e| FileError::input(path, e))?;
+        .map_err(|e| Error::input(path, format!("not a results file: {e}")))?;
+    check(&file).map_err(|e| Error::input(path, e.to_string()))?;
     Ok(file)
 }
 
@@ -270,7 +281,12 @@ pub const KINDS: &[&str] = &["bench", "sweep"];
 /// Checks what the schema cannot say: a known `kind` (a bench holds one cell), a valid shard,
 /// one cell per (plant, β), runs in seed order within each cell's seeds, and `complete` and
 /// the aggregates agreeing with the runs.
-pub fn check(file: &ResultsFile) -> Result<(), String> {
+pub fn check(file: &ResultsFile) -> Result<(), Error> {
+    check_text(file).map_err(Error::Invalid)
+}
+
+/// [`check`], its error in words.
+fn check_text(file: &ResultsFile) -> Result<(), String> {
     if !KINDS.contains(&file.kind.as_str()) {
         return Err(format!(
             "kind {:?}: a results file is of kind \"bench\" or \"sweep\"",

@@ -8,6 +8,7 @@ pub const ROW: RuleRow = RuleRow {
     parameter: "ε",
     doc: "‖e(k)‖ > ε (in the plant's units), and > the dead band; ε = 0 is time-driven",
     check: nonnegative,
+    time_driven: |p| p == 0.0,
     build: |epsilon, setup| {
         Box::new(Absolute {
             epsilon,

@@ -14,6 +14,7 @@ mod value;
 
 pub use paper::{actor_lipschitz, Paper};
 
+use crate::error::Error;
 use serde::{Deserialize, Serialize};
 use std::fmt;
 use std::str::FromStr;
@@ -38,6 +39,9 @@ pub struct RuleRow {
     pub doc: &'static str,
     /// Checks a parameter value; the error says what is wrong.
     pub check: fn(f64) -> Result<(), String>,
+    /// Whether the rule at this parameter value makes every step an event (time-driven
+    /// learning, as β = 0 of eq. 25): what [`TriggerSpec::is_time_driven`] answers.
+    pub time_driven: fn(f64) -> bool,
     /// Builds the rule for a parameter value that passed `check`.
     pub build: fn(f64, &Setup) -> Box<dyn Rule>,
 }
@@ -164,7 +168,7 @@ impl Clone for Box<dyn Rule> {
 /// `paper:0.001`, `periodic:4`, … (`RULE:PARAMETER`).
 ///
 /// ```
-/// use edhdp::trigger::TriggerSpec;
+/// use edhdp::algorithm::trigger::TriggerSpec;
 ///
 /// let t: TriggerSpec = "periodic:4".parse().unwrap();
 /// assert_eq!((t.rule, t.parameter), ("periodic", 4.0));
@@ -197,9 +201,10 @@ impl TriggerSpec {
             .expect("a TriggerSpec names a registered rule")
     }
 
-    /// Checks the parameter against the rule.
-    pub fn check(&self) -> Result<(), String> {
-        (self.row().check)(self.parameter).map_err(|e| format!("trigger {self}: {e}"))
+    /// Checks the parameter against the rule; the error says `trigger RULE:P: why`.
+    pub fn check(&self) -> Result<(), Error> {
+        (self.row().check)(self.parameter)
+            .map_err(|e| Error::invalid(format!("trigger {self}: {e}")))
     }
 
     /// The rule, built.
@@ -214,7 +219,7 @@ impl TriggerSpec {
 
     /// Whether every step is an event (time-driven learning).
     pub fn is_time_driven(&self) -> bool {
-        self.parameter == 0.0 || (self.rule == "periodic" && self.parameter == 1.0)
+        (self.row().time_driven)(self.parameter)
     }
 }
 
@@ -231,9 +236,16 @@ impl fmt::Display for TriggerSpec {
 }
 
 impl FromStr for TriggerSpec {
-    type Err = String;
+    type Err = Error;
 
-    fn from_str(s: &str) -> Result<Self, String> {
+    fn from_str(s: &str) -> Result<Self, Error> {
+        Self::parse_text(s).map_err(Error::Invalid)
+    }
+}
+
+impl TriggerSpec {
+    /// [`TriggerSpec::from_str`], its error in words.
+    fn parse_text(s: &str) -> Result<Self, String> {
         let names = || RULES.iter().map(|r| r.name).collect::<Vec<_>>().join(", ");
         let (name, value) = s
             .split_once(':')
@@ -251,7 +263,7 @@ impl FromStr for TriggerSpec {
             rule: row.name,
             parameter: parameter + 0.0,
         };
-        spec.check()?;
+        spec.check().map_err(|e| e.to_string())?;
         Ok(spec)
     }
 }
@@ -261,20 +273,25 @@ impl FromStr for TriggerSpec {
 /// the cell at fault.
 ///
 /// ```
-/// use edhdp::trigger::{parse_groups, TriggerSpec};
+/// use edhdp::algorithm::trigger::{parse_groups, TriggerSpec};
 ///
 /// let cells = parse_groups("paper:0,0.1 value:0.5").unwrap();
 /// assert_eq!(cells, vec![TriggerSpec::paper(0.0), TriggerSpec::paper(0.1), "value:0.5".parse().unwrap()]);
 /// assert!(parse_groups("value:0.5 value:0.5").is_err()); // a cell twice
 /// ```
-pub fn parse_groups(s: &str) -> Result<Vec<TriggerSpec>, String> {
+pub fn parse_groups(s: &str) -> Result<Vec<TriggerSpec>, Error> {
+    parse_groups_text(s).map_err(Error::Invalid)
+}
+
+/// [`parse_groups`], its error in words.
+fn parse_groups_text(s: &str) -> Result<Vec<TriggerSpec>, String> {
     let mut out = Vec::new();
     for group in s.split_whitespace() {
         let (rule, values) = group
             .split_once(':')
             .ok_or_else(|| format!("'{group}' is not RULE:P1,P2,… (e.g. periodic:2,4,8)"))?;
         for v in values.split(',') {
-            let spec: TriggerSpec = format!("{rule}:{}", v.trim()).parse()?;
+            let spec = TriggerSpec::parse_text(&format!("{rule}:{}", v.trim()))?;
             if out.contains(&spec) {
                 return Err(format!(
                     "{spec} is given twice (a sweep runs each cell once)"
@@ -348,6 +365,48 @@ mod tests {
         ] {
             let spec: TriggerSpec = rule.parse().unwrap();
             assert!(spec.build(&setup(1e-2)).test(&at).event, "{rule}");
+        }
+    }
+
+    #[test]
+    fn a_rule_said_time_driven_fires_at_every_step() {
+        // Over the registry: at each parameter its row calls time-driven, the built rule
+        // fires whatever the state, with or without a dead band.
+        let setup = Setup {
+            lambda_min_q: 1.0,
+            lambda_max_r: 0.1,
+            lipschitz_a: 0.3,
+            dead_band: 1e-2,
+        };
+        let x_event = [1.0, -2.0];
+        for row in RULES {
+            for p in [0.0, 1.0, 2.0, 0.5] {
+                let spec = TriggerSpec {
+                    rule: row.name,
+                    parameter: p,
+                };
+                if spec.check().is_err() || !spec.is_time_driven() {
+                    continue;
+                }
+                let rule = spec.build(&setup);
+                for k in 1..7 {
+                    for x in [[1.0, -2.0], [0.0, 0.0], [1e-9, 3.0]] {
+                        let at = Situation::new(k, &x, &x_event, 0.5, (1.0, 1.0));
+                        assert!(rule.test(&at).event, "{spec} at k = {k}, x = {x:?}");
+                    }
+                }
+            }
+            assert!(
+                TriggerSpec {
+                    rule: row.name,
+                    parameter: 2.0
+                }
+                .check()
+                .is_err()
+                    || !(row.time_driven)(2.0),
+                "{}: 2 is not time-driven",
+                row.name
+            );
         }
     }
 

@@ -9,6 +9,7 @@ pub const ROW: RuleRow = RuleRow {
     parameter: "β",
     doc: "eq. 25: ‖e(k)‖² > β λ_min(Q) ‖x(k)‖² / (2 λ_max(R) ‖ω_a‖² L_a²), and > ε² with a dead band ε; β = 0 is time-driven",
     check: nonnegative,
+    time_driven: |p| p == 0.0,
     build: |beta, setup| Box::new(Paper::new(beta, setup)),
 };
 

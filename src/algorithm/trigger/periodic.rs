@@ -15,6 +15,7 @@ pub const ROW: RuleRow = RuleRow {
             Err(format!("h must be an integer between 1 and 1e9, got {h}"))
         }
     },
+    time_driven: |h| h == 1.0,
     build: |h, _| Box::new(Periodic { h: h as usize }),
 };
 

@@ -9,6 +9,7 @@ pub const ROW: RuleRow = RuleRow {
     parameter: "σ",
     doc: "‖e(k)‖² > σ² ‖x(k)‖², and > ε² with a dead band ε; no network or cost enters it; σ = 0 is time-driven",
     check: nonnegative,
+    time_driven: |p| p == 0.0,
     build: |sigma, setup| {
         Box::new(Relative {
             sigma,

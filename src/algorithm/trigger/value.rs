@@ -11,6 +11,7 @@ pub const ROW: RuleRow = RuleRow {
     doc:
         "|V̂(x(k), u(δ)) − V̂(x(δ), u(δ))| > ρ |V̂(x(δ), u(δ))|, current critic; ρ = 0 is time-driven",
     check: nonnegative,
+    time_driven: |p| p == 0.0,
     build: |rho, _| Box::new(Value { rho }),
 };
 

@@ -1,16 +1,34 @@
-//! Running the cells of a bench or a sweep: resume from a previous output, parallel jobs, a
-//! progress bar, a checkpoint after every finished cell, and the final results file.
+//! [`Plan`] and [`execute`]: the cells of a bench or a sweep run in parallel jobs, resumed from
+//! a previous output, with a checkpoint of the results file after every finished cell and the
+//! final file at the end; [`Progress`] hears of every finished run.
 
 use crate::error::Error;
 use crate::experiment::jobs::Shard;
 use crate::experiment::jobs::{jobs, run_jobs, CellSpec, Finished, Job};
 use crate::experiment::record::{RunRecord, Timing};
+use crate::results::files::{kind, Kind, Output};
 use crate::results::meta::Meta;
 use crate::results::{self, Cell, PlantRecord, ResultsFile};
-use indicatif::{ProgressBar, ProgressStyle};
-use std::io::IsTerminal;
-use std::path::PathBuf;
 use std::sync::Mutex;
+
+/// What a caller hears while a plan runs (a progress bar, a log); the runs call it from their
+/// worker threads. Every method does nothing by default.
+pub trait Progress: Sync {
+    /// The plan starts `runs` runs (those not reused from a previous output).
+    fn start(&self, runs: u64) {
+        let _ = runs;
+    }
+    /// One run finished.
+    fn run_done(&self) {}
+    /// Every run finished (also when the plan fails).
+    fn finish(&self) {}
+}
+
+/// A [`Progress`] that hears nothing.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Quiet;
+
+impl Progress for Quiet {}
 
 /// What to run and where to write it.
 pub struct Plan {
@@ -22,8 +40,8 @@ pub struct Plan {
     pub shard: Option<Shard>,
     /// Worker threads; 0 is one per core.
     pub threads: usize,
-    /// The results file; rewritten after every finished cell.
-    pub out: PathBuf,
+    /// The results file, checked and locked; rewritten after every finished cell.
+    pub out: Output,
     /// Reuse the finished cells of an existing `out`.
     pub resume: bool,
     /// With `resume`: discard the cells of `out` that were run with other arguments, instead
@@ -47,7 +65,7 @@ struct Slot {
     built: Option<Cell>,
 }
 
-struct Progress {
+struct Ledger {
     slots: Vec<Slot>,
     checkpoint_error: Option<Error>,
 }
@@ -110,12 +128,11 @@ fn resume_mismatch(plan: &Plan, previous: &ResultsFile, want: &[Vec<u64>]) -> Op
     None
 }
 
-/// Runs `plan` and writes its results file; returns it. The caller holds the lock of
-/// `plan.out` ([`crate::results::files::prepare`]).
-pub fn execute(plan: Plan) -> Result<ResultsFile, Error> {
+/// Runs `plan` and writes its results file; returns it. `progress` hears of every run.
+pub fn execute(plan: &Plan, progress: &dyn Progress) -> Result<ResultsFile, Error> {
     if plan.threads > MAX_THREADS {
-        return Err(Error::usage(format!(
-            "--threads: at most {MAX_THREADS}, got {}",
+        return Err(Error::invalid(format!(
+            "threads: at most {MAX_THREADS}, got {}",
             plan.threads
         )));
     }
@@ -128,7 +145,9 @@ pub fn execute(plan: Plan) -> Result<ResultsFile, Error> {
         .cells
         .iter()
         .map(|c| {
-            let p = super::plant(&c.config.plant)?;
+            let p = edhdp_plants::by_name(&c.config.plant).ok_or_else(|| {
+                Error::invalid(format!("plant: unknown plant '{}'", c.config.plant))
+            })?;
             Ok(PlantRecord::of(p.as_ref()))
         })
         .collect::<Result<_, Error>>()?;
@@ -147,9 +166,9 @@ pub fn execute(plan: Plan) -> Result<ResultsFile, Error> {
     for job in &all_jobs {
         slots[job.cell].expected.push(job.seed_index);
     }
-    if plan.resume && crate::results::files::kind(&plan.out) == crate::results::files::Kind::Regular
-    {
-        let previous = results::read(&plan.out)?;
+    let out = plan.out.path();
+    if plan.resume && kind(out) == Kind::Regular {
+        let previous = results::read(out)?;
         let want: Vec<Vec<u64>> = slots
             .iter()
             .zip(&plan.cells)
@@ -160,13 +179,13 @@ pub fn execute(plan: Plan) -> Result<ResultsFile, Error> {
                     .collect()
             })
             .collect();
-        if let Some(why) = resume_mismatch(&plan, &previous, &want) {
+        if let Some(why) = resume_mismatch(plan, &previous, &want) {
             if !plan.force {
                 return Err(Error::input(
-                    &plan.out,
+                    out,
                     format!(
-                        "--resume: the file was made with other arguments ({why}); rerun with \
-                         the same arguments, or add --force to discard its cells that differ"
+                        "resume: the file was made with other arguments ({why}); rerun with \
+                         the same arguments, or force it to discard its cells that differ"
                     ),
                 ));
             }
@@ -195,17 +214,9 @@ pub fn execute(plan: Plan) -> Result<ResultsFile, Error> {
         }
     }
 
-    let bar = if std::io::stderr().is_terminal() {
-        ProgressBar::new(todo.len() as u64)
-    } else {
-        ProgressBar::hidden()
-    };
-    bar.set_style(
-        ProgressStyle::with_template("{bar:40} {pos}/{len} runs, {elapsed} elapsed, ~{eta} left")
-            .unwrap_or_else(|_| ProgressStyle::default_bar()),
-    );
+    progress.start(todo.len() as u64);
     let meta = Meta::now(threads);
-    let state = Mutex::new(Progress {
+    let state = Mutex::new(Ledger {
         slots,
         checkpoint_error: None,
     });
@@ -240,7 +251,7 @@ pub fn execute(plan: Plan) -> Result<ResultsFile, Error> {
             slot.built = Some(build(i, slot));
         }
     }
-    let assemble = |p: &Progress| -> (Vec<Cell>, bool) {
+    let assemble = |p: &Ledger| -> (Vec<Cell>, bool) {
         let mut cells = Vec::new();
         let mut complete = true;
         for slot in &p.slots {
@@ -252,10 +263,9 @@ pub fn execute(plan: Plan) -> Result<ResultsFile, Error> {
         (cells, complete)
     };
     // A device (`--out /dev/stdout`) gets the final file only, not one per finished cell.
-    let checkpoints =
-        crate::results::files::kind(&plan.out) != crate::results::files::Kind::Special;
+    let checkpoints = kind(out) != Kind::Special;
     let on_done = |f: &Finished| {
-        bar.inc(1);
+        progress.run_done();
         let mut p = state.lock().unwrap_or_else(|e| e.into_inner());
         let slot = &mut p.slots[f.job.cell];
         let at = slot
@@ -278,13 +288,14 @@ pub fn execute(plan: Plan) -> Result<ResultsFile, Error> {
             let (cells, complete) = assemble(&p);
             let mut file = ResultsFile::new(plan.kind, meta.clone(), plan.shard, cells);
             file.complete = complete && plan.shard.is_none();
-            if let Err(e) = results::write_json(&plan.out, &file) {
-                p.checkpoint_error = Some(e.into());
+            if let Err(e) = results::write_json(out, &file) {
+                p.checkpoint_error = Some(e);
             }
         }
     };
-    run_jobs(&plan.cells, &todo, threads, &on_done)?;
-    bar.finish_and_clear();
+    let ran = run_jobs(&plan.cells, &todo, threads, &on_done);
+    progress.finish();
+    ran?;
     let p = state.into_inner().unwrap_or_else(|e| e.into_inner());
     if let Some(e) = p.checkpoint_error {
         return Err(e);
@@ -292,6 +303,6 @@ pub fn execute(plan: Plan) -> Result<ResultsFile, Error> {
     let (cells, complete) = assemble(&p);
     let mut file = ResultsFile::new(plan.kind, meta, plan.shard, cells);
     file.complete = complete && plan.shard.is_none();
-    results::write_json(&plan.out, &file)?;
+    results::write_json(out, &file)?;
     Ok(file)
 }

@@ -1,0 +1,74 @@
+//! [`bench`]: one configuration over several seeds into one results file, with the per-step
+//! trace of its first run when asked for.
+
+use crate::algorithm::networks::Weights;
+use crate::error::Error;
+use crate::experiment::config::Config;
+use crate::experiment::jobs::CellSpec;
+use crate::experiment::runner::run;
+use crate::experiment::trace::Trace;
+use crate::results::files::Output;
+use crate::results::{write_atomic, ResultsFile};
+use crate::study::plan::{execute, Plan, Progress};
+
+/// A bench: one configuration (one cell) over its seeds.
+#[derive(Debug)]
+pub struct Bench {
+    /// The configuration, checked ([`crate::experiment::settings::Settings::config`]).
+    pub config: Config,
+    /// Initial weights for every run, instead of weights drawn from each seed.
+    pub init: Option<Weights>,
+    /// Worker threads; 0 is one per core. Results do not depend on it.
+    pub threads: usize,
+    /// The results file.
+    pub out: Output,
+    /// Where to write the per-step CSV of the first run (k, state, u, event, V, threshold,
+    /// weight norms), if anywhere.
+    pub trace: Option<Output>,
+}
+
+/// Runs `bench` and writes its results file (and its trace); returns the file.
+pub fn bench(bench: Bench, progress: &dyn Progress) -> Result<ResultsFile, Error> {
+    let config = &bench.config;
+    if let Some(trace) = &bench.trace {
+        let same = |a: &std::path::Path, b: &std::path::Path| match (
+            std::path::absolute(a),
+            std::path::absolute(b),
+        ) {
+            (Ok(a), Ok(b)) => a == b,
+            _ => a == b,
+        };
+        if same(trace.path(), bench.out.path()) {
+            return Err(Error::invalid("trace: the same file as out"));
+        }
+        // The plant with the configuration's parameters (checked by `Settings::config`).
+        let mut plant = config.build_plant()?;
+        // The first run again, observed step by step: runs are deterministic, so it is the run
+        // the results file records.
+        let mut observer = Trace::new(plant.state_dim(), plant.control_dim(), config.steps);
+        run(
+            config,
+            plant.as_mut(),
+            config.seed,
+            bench.init.as_ref(),
+            &mut observer,
+        )?;
+        write_atomic(
+            trace.path(),
+            observer.to_csv(plant.state_names()).as_bytes(),
+        )?;
+    }
+    let plan = Plan {
+        kind: "bench",
+        cells: vec![CellSpec {
+            config: bench.config,
+            init: bench.init,
+        }],
+        shard: None,
+        threads: bench.threads,
+        out: bench.out,
+        resume: false,
+        force: false,
+    };
+    execute(&plan, progress)
+}

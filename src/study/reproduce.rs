@@ -1,0 +1,727 @@
+//! [`reproduce`]: the paper's Figs. 2-4 on its linear plant and on the physics plants, the
+//! frontier of trigger rules, and Tables II for event-driven dHDP on the cart-pole (under the
+//! physics protocol and Si & Wang's), as JSON, markdown and SVG in one folder per plant.
+
+use crate::algorithm::networks::Weights;
+use crate::algorithm::trigger::parse_groups;
+use crate::error::Error;
+use crate::experiment::config::Config;
+use crate::experiment::noise::NoiseSpec;
+use crate::figures::svg;
+use crate::figures::{
+    eta_curves, events_point, frontier_of, plain_runs, record_runs, state_curves, table_row,
+    trigger_runs, CurveFigure, EventsFigure, Table,
+};
+use crate::results::write_json;
+use std::path::{Path, PathBuf};
+
+/// What `reproduce` makes, and where.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Reproduce {
+    /// Where the figures go (one folder per plant).
+    pub out_dir: PathBuf,
+    /// Seeds per β on the linear plant (and per cell of its frontier).
+    pub seeds: usize,
+    /// Seeds per β on the physics plants (each run learns over up to 1000 trials).
+    pub physics_seeds: usize,
+    /// Seeds per trigger rule and parameter in the physics plants' frontier.
+    pub frontier_seeds: usize,
+    /// Seeds per row of Si & Wang's Table II reproduced with their protocol (cart-pole).
+    pub si_wang_seeds: usize,
+    /// Steps of a successful trial in that table (Si & Wang 2001: 600,000).
+    pub si_wang_steps: usize,
+    /// The plants, or `["all"]` (every primary plant of the registry).
+    pub plants: Vec<String>,
+    /// The parts to make.
+    pub parts: Parts,
+}
+
+/// What a caller hears while [`reproduce`] works: a stage starts, a stage ends, a file was
+/// written. Every method does nothing by default.
+pub trait Reporter {
+    /// The work has `stages` stages (one per figure, or per noise condition of a Table II).
+    fn start(&self, stages: u64) {
+        let _ = stages;
+    }
+    /// The stage `what` starts.
+    fn stage(&self, what: String) {
+        let _ = what;
+    }
+    /// The current stage ended.
+    fn step(&self) {}
+    /// A line for the user (`wrote …`); an error stops the work (an unwritable stdout).
+    fn say(&self, line: String) -> Result<(), Error> {
+        let _ = line;
+        Ok(())
+    }
+}
+
+/// Says `line`, and ends the stage.
+fn line(report: &dyn Reporter, line: String) -> Result<(), Error> {
+    report.step();
+    report.say(line)
+}
+
+/// Which parts of [`reproduce`] run.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Parts {
+    /// Figs. 2-4 (and the cart-pole's Table II under the physics protocol).
+    pub figures: bool,
+    /// The frontier of trigger rules.
+    pub frontier: bool,
+    /// Si & Wang's Table II under their own protocol (cart-pole).
+    pub si_wang: bool,
+}
+
+impl Parts {
+    /// The names `--parts` takes, in the order they run.
+    pub const NAMES: [&'static str; 3] = ["figures", "frontier", "si-wang"];
+
+    /// `all`, or a comma-separated list of [`Parts::NAMES`], each at most once.
+    pub fn parse(text: &str) -> Result<Self, Error> {
+        if text == "all" {
+            return Ok(Self {
+                figures: true,
+                frontier: true,
+                si_wang: true,
+            });
+        }
+        let mut parts = Self {
+            figures: false,
+            frontier: false,
+            si_wang: false,
+        };
+        for name in text.split(',').map(str::trim) {
+            let slot = match name {
+                "figures" => &mut parts.figures,
+                "frontier" => &mut parts.frontier,
+                "si-wang" => &mut parts.si_wang,
+                _ => {
+                    return Err(Error::invalid(format!(
+                        "parts: '{name}' is not one of all, {}",
+                        Self::NAMES.join(", ")
+                    )))
+                }
+            };
+            if *slot {
+                return Err(Error::invalid(format!("parts: {name} is given twice")));
+            }
+            *slot = true;
+        }
+        Ok(parts)
+    }
+
+    /// Every part.
+    pub const ALL: Parts = Parts {
+        figures: true,
+        frontier: true,
+        si_wang: true,
+    };
+
+    /// The names of the parts chosen, in [`Parts::NAMES`]' order.
+    pub fn names(&self) -> Vec<&'static str> {
+        [self.figures, self.frontier, self.si_wang]
+            .iter()
+            .zip(Self::NAMES)
+            .filter(|(on, _)| **on)
+            .map(|(_, name)| name)
+            .collect()
+    }
+}
+
+/// β values of the trajectory and drift figures.
+const CURVE_BETAS: &[f64] = &[0.0, 1e-4, 1e-3, 1e-2, 1e-1];
+/// β grid of Fig. 3 on the linear plant: half decades, so the events fall gradually.
+const LINEAR_GRID: &[f64] = &[
+    0.0, 1e-6, 3e-6, 1e-5, 3e-5, 1e-4, 3e-4, 1e-3, 3e-3, 1e-2, 3e-2, 1e-1,
+];
+/// β grid of Fig. 3 on the physics plants, merged with each plant's own sweep grid.
+const PHYSICS_GRID: &[f64] = &[0.0, 1e-4, 1e-3, 3e-3, 1e-2, 3e-2, 1e-1, 3e-1];
+/// β values of the physics plants' drift figure: with learned weights `‖ω_a‖ L_a` is large,
+/// so the threshold of eq. 25 is small and useful β values are larger than from scratch.
+const DRIFT_BETAS: &[f64] = &[0.0, 0.01, 0.1, 1.0, 10.0, 100.0];
+
+/// The registry row of `name`.
+fn row(name: &str) -> Result<&'static edhdp_plants::PlantRow, Error> {
+    edhdp_plants::row(name).ok_or_else(|| Error::invalid(format!("plants: unknown plant '{name}'")))
+}
+
+/// The plant `name`.
+fn plant(name: &str) -> Result<Box<dyn edhdp_plants::Plant>, Error> {
+    edhdp_plants::by_name(name)
+        .ok_or_else(|| Error::invalid(format!("plants: unknown plant '{name}'")))
+}
+
+fn fail(e: crate::experiment::runner::RunError) -> Error {
+    Error::from(e)
+}
+
+fn save<T: serde::Serialize>(dir: &Path, name: &str, value: &T) -> Result<PathBuf, Error> {
+    let path = dir.join(format!("{name}.json"));
+    write_json(&path, value)?;
+    Ok(path)
+}
+
+/// Writes `dir/name.json` and, with `draw`, `dir/name.svg`, and says so in `report`.
+fn figure<T: serde::Serialize>(
+    dir: &Path,
+    name: &str,
+    value: &T,
+    draw: impl FnOnce() -> Result<String, Error>,
+    report: &dyn Reporter,
+) -> Result<(), Error> {
+    let svg = dir.join(format!("{name}.svg"));
+    let text = draw().map_err(|e| Error::input(&svg, e.to_string()))?;
+    let json = save(dir, name, value)?;
+    crate::results::write_atomic(&svg, text.as_bytes())?;
+    line(
+        report,
+        format!("wrote {} and {}", json.display(), svg.display()),
+    )
+}
+
+fn noise(specs: &[&str]) -> Vec<NoiseSpec> {
+    specs
+        .iter()
+        .map(|s| s.parse().expect("the built-in noise specs parse"))
+        .collect()
+}
+
+/// Makes the parts `args.parts` asks for on `args.plants`, into `args.out_dir` (one folder per
+/// plant, each made and locked before the work starts); `report` hears of every stage and file.
+pub fn reproduce(args: &Reproduce, report: &dyn Reporter) -> Result<(), Error> {
+    for (name, n) in [
+        ("seeds", args.seeds),
+        ("physics_seeds", args.physics_seeds),
+        ("frontier_seeds", args.frontier_seeds),
+        ("si_wang_seeds", args.si_wang_seeds),
+    ] {
+        if n == 0 {
+            return Err(Error::invalid(format!("{name} must be at least 1")));
+        }
+    }
+    if args.si_wang_steps == 0 || args.si_wang_steps > crate::experiment::config::MAX_STEPS {
+        return Err(Error::invalid(format!(
+            "si_wang_steps must be between 1 and {}, got {}",
+            crate::experiment::config::MAX_STEPS,
+            args.si_wang_steps
+        )));
+    }
+    let primary: Vec<&str> = edhdp_plants::primary().map(|r| r.name).collect();
+    let plants: Vec<&str> = if args.plants.len() == 1 && args.plants[0] == "all" {
+        primary.clone()
+    } else {
+        args.plants.iter().map(|p| p.trim()).collect()
+    };
+    let parts = args.parts;
+    let mut stages = 0;
+    // The plants that have something to make among the parts asked for.
+    let mut busy: Vec<&str> = Vec::new();
+    for (i, name) in plants.iter().enumerate() {
+        // The linear plant has the paper's figures; a plant with learning defaults the
+        // physics figures, and the cart-pole also both Tables II.
+        let frontier = u64::from(parts.frontier);
+        let work = match edhdp_plants::row(name).filter(|r| r.is_primary()) {
+            Some(r) if r.name == "linear" => 4 * u64::from(parts.figures) + frontier,
+            Some(r) if r.learning.is_some() => {
+                let cartpole = r.name == "cartpole";
+                u64::from(parts.figures) * (3 + if cartpole { 7 } else { 0 })
+                    + frontier
+                    + if cartpole && parts.si_wang {
+                        SI_WANG_ROWS as u64
+                    } else {
+                        0
+                    }
+            }
+            _ => {
+                return Err(Error::invalid(format!(
+                    "plants: '{name}' is not one of all, {}",
+                    primary.join(", ")
+                )))
+            }
+        };
+        if plants[..i].contains(name) {
+            return Err(Error::invalid(format!("plants: {name} is given twice")));
+        }
+        if work > 0 {
+            stages += work;
+            busy.push(name);
+        }
+    }
+    let plants = busy;
+    if stages == 0 {
+        return Err(Error::invalid(format!(
+            "parts: {} makes nothing for the plants {} (si-wang is made for the cart-pole only)",
+            parts.names().join(","),
+            args.plants.join(",")
+        )));
+    }
+    // Every folder is made, checked and locked before the work starts.
+    let _lock = crate::results::files::prepare_dir(&args.out_dir)?;
+    let mut dirs = Vec::new();
+    for name in &plants {
+        let dir = args.out_dir.join(name);
+        let _ = crate::results::files::prepare_dir(&dir)?;
+        dirs.push(dir);
+    }
+    report.start(stages);
+    for (name, dir) in plants.iter().zip(&dirs) {
+        if parts.figures {
+            match *name {
+                "linear" => linear(dir, args.seeds, report)?,
+                _ => physics(name, dir, args.physics_seeds, report)?,
+            }
+        }
+        let seeds = if *name == "linear" {
+            args.seeds
+        } else {
+            args.frontier_seeds
+        };
+        if parts.frontier {
+            frontier(name, dir, seeds, report)?;
+        }
+        if *name == "cartpole" && parts.si_wang {
+            table2_si_wang(dir, args.si_wang_seeds, args.si_wang_steps, report)?;
+        }
+    }
+    Ok(())
+}
+
+/// Rows of Si & Wang's Table II reproduced.
+const SI_WANG_ROWS: usize = 9;
+
+/// Si & Wang 2001's Table II with their own protocol (`--protocol si-wang`): every noise
+/// condition beside the success rate and mean trials they report (100 runs each). Their
+/// Gaussian sensor noise is read both as a variance in rad² and in deg².
+fn table2_si_wang(
+    dir: &Path,
+    seeds: usize,
+    steps: usize,
+    report: &dyn Reporter,
+) -> Result<(), Error> {
+    let p = plant("cartpole")?;
+    let mut base = Config::with_protocol(p.as_ref(), crate::experiment::protocol::Protocol::SiWang);
+    base.steps = steps;
+    let deg = 1f64.to_radians();
+    let gauss = |var: f64| format!("sensor.2:gauss:0,{}", var.sqrt());
+    let conditions: [(&str, Vec<String>, &str); SI_WANG_ROWS] = [
+        ("none", vec![], "100 %, 6 trials"),
+        (
+            "actuator uniform ±5 % of F_max",
+            vec!["actuator:uniform:-0.5,0.5".into()],
+            "100 %, 8 trials",
+        ),
+        (
+            "actuator uniform ±10 % of F_max",
+            vec!["actuator:uniform:-1,1".into()],
+            "100 %, 14 trials",
+        ),
+        (
+            "sensor θ(1+ρ), ρ uniform ±5 %",
+            vec!["sensor.2:mul-uniform:-0.05,0.05".into()],
+            "100 %, 32 trials",
+        ),
+        (
+            "sensor θ(1+ρ), ρ uniform ±10 %",
+            vec!["sensor.2:mul-uniform:-0.1,0.1".into()],
+            "100 %, 54 trials",
+        ),
+        (
+            "sensor θ + Gaussian, variance 0.1 rad²",
+            vec![gauss(0.1)],
+            "100 %, 164 trials",
+        ),
+        (
+            "sensor θ + Gaussian, variance 0.2 rad²",
+            vec![gauss(0.2)],
+            "100 %, 193 trials",
+        ),
+        (
+            "sensor θ + Gaussian, variance 0.1 deg²",
+            vec![gauss(0.1 * deg * deg)],
+            "100 %, 164 trials (variance 0.1)",
+        ),
+        (
+            "sensor θ + Gaussian, variance 0.2 deg²",
+            vec![gauss(0.2 * deg * deg)],
+            "100 %, 193 trials (variance 0.2)",
+        ),
+    ];
+    let mut rows = Vec::new();
+    for (i, (condition, specs, reported)) in conditions.iter().enumerate() {
+        report.stage(format!(
+            "cartpole: Si & Wang's Table II, noise {} of {SI_WANG_ROWS}",
+            i + 1
+        ));
+        let mut c = base.clone();
+        c.noise = noise(&specs.iter().map(String::as_str).collect::<Vec<_>>());
+        let runs = plain_runs(&c, &[0.0], seeds).map_err(fail)?;
+        let mut row = table_row(condition, &c.noise, &[0.0], &runs);
+        row.reference = Some((*reported).into());
+        rows.push(row);
+        report.step();
+    }
+    let table = Table {
+        table: "table2-si-wang".into(),
+        plant: "cartpole".into(),
+        setting: format!(
+            "cartpole, the si-wang protocol (Si & Wang 2001), {seeds} seeds, success = a trial of {steps} steps within 1000; each cell: successes, mean trials of the successful runs (in brackets: counted from their last re-draw of the weights); 'reported' is Si & Wang's Table II (100 runs)"
+        ),
+        betas: vec![0.0],
+        rows,
+    };
+    let j = save(dir, "table2-si-wang", &table)?;
+    let md = dir.join("table2-si-wang.md");
+    crate::results::write_atomic(&md, table.markdown().as_bytes())?;
+    report.say(format!("wrote {} and {}", j.display(), md.display()))?;
+    Ok(())
+}
+
+fn linear(dir: &Path, seeds: usize, report: &dyn Reporter) -> Result<(), Error> {
+    let p = plant("linear")?;
+    let base = Config::for_plant(p.as_ref());
+    let setting = |s: &str| {
+        format!("linear plant, paper settings (N_h = 6, l = 0.1, weights ±0.4, Q = I, R = 0.1, x0 = [-1, 1]), {seeds} seeds; {s}")
+    };
+
+    // Fig. 2: state trajectories.
+    report.stage("linear: Fig. 2".into());
+    let mut c = base.clone();
+    c.steps = 600;
+    let runs = record_runs(&c, CURVE_BETAS, seeds, &|_, _| None).map_err(fail)?;
+    let fig = CurveFigure {
+        figure: "fig2".into(),
+        plant: "linear".into(),
+        setting: setting("600 steps; median and interquartile range over seeds"),
+        seed: c.seed,
+        curves: CURVE_BETAS
+            .iter()
+            .zip(&runs)
+            .map(|(&b, r)| state_curves(r, b, 2, &[(0, "x1"), (1, "x2")], 600))
+            .collect(),
+    };
+    figure(
+        dir,
+        "fig2",
+        &fig,
+        || {
+            svg::curves(
+                &fig,
+                "Fig. 2, linear plant: state trajectories",
+                &["x1", "x2"],
+                None,
+                false,
+            )
+        },
+        report,
+    )?;
+
+    // Fig. 3: events versus β.
+    report.stage("linear: Fig. 3".into());
+    let mut c = base.clone();
+    c.steps = 1000;
+    let runs = plain_runs(&c, LINEAR_GRID, seeds).map_err(fail)?;
+    let fig = EventsFigure {
+        figure: "fig3".into(),
+        plant: "linear".into(),
+        setting: setting("1000 steps"),
+        seed: c.seed,
+        points: LINEAR_GRID
+            .iter()
+            .zip(&runs)
+            .map(|(&b, r)| events_point(b, &r.iter().map(|o| &o.metrics).collect::<Vec<_>>()))
+            .collect(),
+    };
+    figure(
+        dir,
+        "fig3",
+        &fig,
+        || svg::events(&fig, "Fig. 3, linear plant: learning events versus β"),
+        report,
+    )?;
+
+    // Fig. 4: weight drift under the paper's noise, and under a tenth of it.
+    for (name, spec, what) in [
+        (
+            "fig4",
+            "process:gauss:0.1,1@100..300",
+            "the paper's noise N(0.1, 1)",
+        ),
+        (
+            "fig4-small-noise",
+            "process:gauss:0.01,0.1@100..300",
+            "a tenth of the paper's noise, N(0.01, 0.1²)",
+        ),
+    ] {
+        report.stage(format!("linear: {name}"));
+        let mut c = base.clone();
+        c.steps = 500;
+        c.agent.time_driven_steps = 100;
+        c.noise = noise(&[spec]);
+        let runs = record_runs(&c, CURVE_BETAS, seeds, &|_, _| None).map_err(fail)?;
+        let fig = CurveFigure {
+            figure: name.into(),
+            plant: "linear".into(),
+            setting: setting(&format!(
+                "500 steps: 0-99 time-driven without noise, {what} added to x(k+1) on steps 100-299, none after"
+            )),
+            seed: c.seed,
+            curves: CURVE_BETAS
+                .iter()
+                .zip(&runs)
+                .map(|(&b, r)| eta_curves(r, b, 500))
+                .collect(),
+        };
+        let title = format!("Fig. 4, linear plant: weight variation η(k) under {what}");
+        figure(
+            dir,
+            name,
+            &fig,
+            || svg::curves(&fig, &title, &["η (eq. 39)"], None, true),
+            report,
+        )?;
+    }
+    Ok(())
+}
+
+fn physics(name: &str, dir: &Path, seeds: usize, report: &dyn Reporter) -> Result<(), Error> {
+    let p = plant(name)?;
+    let base = Config::for_plant(p.as_ref());
+    let m = p.state_dim();
+    let dt = p.dt();
+    let setting = |s: &str| format!("{name}, the physics protocol (README), {seeds} seeds; {s}");
+    // The plant's useful range of eq. 25 (its registry row): Fig. 3 adds its sweep grid to
+    // the common one, Fig. 2 and Table II use its figure β values.
+    let learning = row(name)?
+        .learning
+        .ok_or_else(|| Error::invalid(format!("{name} has no physics protocol")))?;
+    let mut grid: Vec<f64> = PHYSICS_GRID.iter().chain(learning.betas).copied().collect();
+    grid.sort_by(f64::total_cmp);
+    grid.dedup();
+
+    // Fig. 3: events and success versus β, learning from scratch.
+    report.stage(format!("{name}: Fig. 3"));
+    let runs = plain_runs(&base, &grid, seeds).map_err(fail)?;
+    let fig = EventsFigure {
+        figure: "fig3".into(),
+        plant: name.into(),
+        setting: setting("runs of up to 1000 trials, success = a trial of 5000 steps"),
+        seed: base.seed,
+        points: grid
+            .iter()
+            .zip(&runs)
+            .map(|(&b, r)| events_point(b, &r.iter().map(|o| &o.metrics).collect::<Vec<_>>()))
+            .collect(),
+    };
+    figure(
+        dir,
+        "fig3",
+        &fig,
+        || svg::events(&fig, &format!("Fig. 3, {name}: learning events versus β")),
+        report,
+    )?;
+
+    // The weights each (β, seed) run ended with.
+    let learned = |beta: f64, seed: u64| -> Option<Weights> {
+        let b = grid.iter().position(|g| *g == beta)?;
+        runs[b]
+            .iter()
+            .find(|o| o.seed == seed)
+            .map(|o| o.final_weights.clone())
+    };
+
+    // Fig. 2: the learned controller's response from x0, still learning at its β.
+    report.stage(format!("{name}: Fig. 2"));
+    let curve_betas = learning.figure_betas;
+    let mut c = base.clone();
+    c.steps = 250;
+    c.max_trials = 1;
+    let rec = record_runs(&c, curve_betas, seeds, &|b, seed| {
+        learned(curve_betas[b], seed)
+    })
+    .map_err(fail)?;
+    // The components the plant's registry row shows, named as in its state.
+    let shown = row(name)?.shown;
+    let which: Vec<(usize, &str)> = shown
+        .iter()
+        .map(|&(i, _)| (i, p.state_names()[i]))
+        .collect();
+    let labels: Vec<&str> = shown.iter().map(|&(_, label)| label).collect();
+    let fig = CurveFigure {
+        figure: "fig2".into(),
+        plant: name.into(),
+        setting: setting("the weights each run ended with, from x0 for 250 steps (5 s), learning on at the same β; a curve stops where a trial failed"),
+        seed: c.seed,
+        curves: curve_betas
+            .iter()
+            .zip(&rec)
+            .map(|(&b, r)| state_curves(r, b, m, &which, 250))
+            .collect(),
+    };
+    figure(
+        dir,
+        "fig2",
+        &fig,
+        || {
+            svg::curves(
+                &fig,
+                &format!("Fig. 2, {name}: response of the learned controller"),
+                &labels,
+                dt,
+                false,
+            )
+        },
+        report,
+    )?;
+
+    // Fig. 4: drift under process noise, from the weights learned time-driven.
+    report.stage(format!("{name}: Fig. 4"));
+    let scale = base
+        .agent
+        .input_scale
+        .clone()
+        .unwrap_or_else(|| vec![1.0; m + 1]);
+    let specs: Vec<String> = (0..m)
+        .map(|i| format!("process.{i}:gauss:0,{}@100..300", 0.02 * scale[i]))
+        .collect();
+    let mut c = base.clone();
+    c.steps = 500;
+    c.agent.time_driven_steps = 100;
+    c.noise = noise(&specs.iter().map(String::as_str).collect::<Vec<_>>());
+    let rec = record_runs(&c, DRIFT_BETAS, seeds, &|_, seed| learned(0.0, seed)).map_err(fail)?;
+    let fig = CurveFigure {
+        figure: "fig4".into(),
+        plant: name.into(),
+        setting: setting("from the weights each seed learned time-driven: 0-99 time-driven without noise, Gaussian noise of 2 % of each state component's scale added to x(k+1) on steps 100-299, none after; failed trials restart"),
+        seed: c.seed,
+        curves: DRIFT_BETAS
+            .iter()
+            .zip(&rec)
+            .map(|(&b, r)| eta_curves(r, b, 500))
+            .collect(),
+    };
+    for (b, r) in DRIFT_BETAS.iter().zip(&rec) {
+        let events: u64 = r.iter().map(|x| x.outcome.metrics.events).sum();
+        let steps: usize = r.iter().map(|x| x.outcome.metrics.steps).sum();
+        report.say(format!(
+            "{name} fig4 beta {b}: {:.3} events per step",
+            events as f64 / steps as f64
+        ))?;
+    }
+    figure(
+        dir,
+        "fig4",
+        &fig,
+        || {
+            // Six β whose bands overlap on one log axis: one panel each.
+            svg::small_multiples(
+                &fig,
+                &format!("Fig. 4, {name}: weight variation η(k) under process noise"),
+                "η (eq. 39)",
+                None,
+                true,
+            )
+        },
+        report,
+    )?;
+
+    if name == "cartpole" {
+        table2(dir, &base, learning.figure_betas, seeds, report)?;
+    }
+    Ok(())
+}
+
+fn table2(
+    dir: &Path,
+    base: &Config,
+    betas: &[f64],
+    seeds: usize,
+    report: &dyn Reporter,
+) -> Result<(), Error> {
+    let conditions: [(&str, Vec<&str>); 7] = [
+        ("none", vec![]),
+        (
+            "actuator uniform ±5 % of F_max",
+            vec!["actuator:uniform:-0.5,0.5"],
+        ),
+        (
+            "actuator uniform ±10 % of F_max",
+            vec!["actuator:uniform:-1,1"],
+        ),
+        (
+            "sensor θ(1+ρ), ρ uniform ±5 %",
+            vec!["sensor.2:mul-uniform:-0.05,0.05"],
+        ),
+        (
+            "sensor θ(1+ρ), ρ uniform ±10 %",
+            vec!["sensor.2:mul-uniform:-0.1,0.1"],
+        ),
+        (
+            "sensor θ + Gaussian, variance 0.1 rad²",
+            vec!["sensor.2:gauss:0,0.31622776601683794"],
+        ),
+        (
+            "sensor θ + Gaussian, variance 0.2 rad²",
+            vec!["sensor.2:gauss:0,0.4472135954999579"],
+        ),
+    ];
+    let mut rows = Vec::new();
+    for (i, (condition, specs)) in conditions.iter().enumerate() {
+        report.stage(format!("cartpole: Table II, noise {} of 7", i + 1));
+        let mut c = base.clone();
+        c.noise = noise(specs);
+        let runs = plain_runs(&c, betas, seeds).map_err(fail)?;
+        rows.push(table_row(condition, &c.noise, betas, &runs));
+        report.step();
+    }
+    let table = Table {
+        table: "table2".into(),
+        plant: "cartpole".into(),
+        setting: format!(
+            "cartpole, the physics protocol, {seeds} seeds; each cell: successes, mean trials of the successful runs (in brackets: counted from their last re-draw of the weights), updates per step as a share of time-driven (β = 0) in the same row"
+        ),
+        betas: betas.to_vec(),
+        rows,
+    };
+    let j = save(dir, "table2", &table)?;
+    let md = dir.join("table2.md");
+    crate::results::write_atomic(&md, table.markdown().as_bytes())?;
+    report.say(format!("wrote {} and {}", j.display(), md.display()))?;
+    Ok(())
+}
+
+/// The frontier of trigger rules on `name`: `frontier.json` and `.svg` (success or cost
+/// versus updates per step, one curve per rule) and `frontier.md`, the verdict at matched
+/// budgets.
+fn frontier(name: &str, dir: &Path, seeds: usize, report: &dyn Reporter) -> Result<(), Error> {
+    report.stage(format!("{name}: frontier of trigger rules"));
+    let p = plant(name)?;
+    let base = Config::for_plant(p.as_ref());
+    let triggers = parse_groups(row(name)?.frontier)?;
+    let runs = trigger_runs(&base, &triggers, seeds).map_err(fail)?;
+    let cells: Vec<_> = triggers
+        .iter()
+        .zip(&runs)
+        .map(|(t, r)| (*t, r.iter().map(|o| &o.metrics).collect::<Vec<_>>()))
+        .collect();
+    let setting = format!(
+        "{name}, the {} protocol, {seeds} seeds per cell; x = all updates over all steps of a cell",
+        base.protocol
+    );
+    let fig = frontier_of(name, &setting, &cells);
+    let md = dir.join("frontier.md");
+    crate::results::write_atomic(&md, fig.verdict_markdown().as_bytes())?;
+    figure(
+        dir,
+        "frontier",
+        &fig,
+        || {
+            svg::frontier(
+                &fig,
+                &format!("{name}: trigger rules at equal update budgets ({seeds} seeds)"),
+            )
+        },
+        report,
+    )?;
+    report.say(format!("wrote {}", md.display()))
+}
