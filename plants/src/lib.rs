@@ -123,7 +123,7 @@ pub trait Plant: Send {
     /// Advances one step under the control `u` (length [`Plant::control_dim`]).
     ///
     /// It runs inside the learning loop: a plant should not allocate here (the linear plant
-    /// and the analytic twins do not, `tests/alloc.rs`; rapier's step does).
+    /// and the analytic twins do not, `tests/experiment/allocation.rs`; rapier's step does).
     fn step(&mut self, u: &[f64]);
 
     /// [`Plant::step`] under `u`, then the new state into `out` (length

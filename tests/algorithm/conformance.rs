@@ -33,12 +33,18 @@ struct Trace {
 }
 
 fn trace() -> Trace {
-    let text = include_str!("data/linear_paper_trace.json");
+    let text = include_str!(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/data/linear_paper_trace.json"
+    ));
     serde_json::from_str(text).expect("trace parses")
 }
 
 fn learned_trace() -> Trace {
-    let text = include_str!("data/linear_learned_input_trace.json");
+    let text = include_str!(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/data/linear_learned_input_trace.json"
+    ));
     serde_json::from_str(text).expect("trace parses")
 }
 

@@ -3,6 +3,11 @@
 //! row promises an allocation-free step. The rapier plants are left out: rapier's own step
 //! allocates (its multibody solver builds small vectors every step), which this project does
 //! not control; their analytic counterparts are in.
+//!
+//! The counting allocator is the global allocator of the whole test binary, but only the
+//! measuring thread counts, and only during the measured run: the other tests, which run in
+//! parallel on their own threads, do not change the counts, so this test needs no binary of
+//! its own.
 
 use edhdp::experiment::config::Config;
 use edhdp::experiment::runner::{run, Silent};

@@ -1,0 +1,4 @@
+//! Closed-loop runs of the library's runner.
+
+mod allocation;
+mod runner;

@@ -1,0 +1,154 @@
+//! `reproduce` and `plot`: the figures' JSON and SVG are written, and the same command writes
+//! the same files (so the committed SVGs are the ones `reproduce` produces). The drawing as a
+//! library is tested in `figures`.
+
+use super::{edhdp, tmp};
+
+use std::path::Path;
+
+fn read(p: &Path) -> String {
+    std::fs::read_to_string(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
+}
+
+#[test]
+fn reproduce_writes_deterministic_figures() {
+    let (a, b) = (tmp("paper-a"), tmp("paper-b"));
+    for dir in [&a, &b] {
+        let o = edhdp(&[
+            "reproduce",
+            "--plants",
+            "linear",
+            "--seeds",
+            "3",
+            "--out-dir",
+            dir.to_str().unwrap(),
+        ]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        // A line as each figure is written (a progress bar too, on a terminal).
+        let text = String::from_utf8_lossy(&o.stdout);
+        assert_eq!(
+            text.lines().filter(|l| l.starts_with("wrote ")).count(),
+            6,
+            "{text}"
+        );
+    }
+    for name in ["fig2", "fig3", "fig4", "fig4-small-noise", "frontier"] {
+        let (ja, sa) = (
+            a.join(format!("linear/{name}.json")),
+            a.join(format!("linear/{name}.svg")),
+        );
+        let v: serde_json::Value = serde_json::from_str(&read(&ja)).unwrap();
+        assert_eq!(v["plant"], "linear");
+        let svg = read(&sa);
+        let legend = if name == "frontier" {
+            "periodic"
+        } else {
+            "β = 0"
+        };
+        assert!(svg.starts_with("<svg") && svg.contains(legend), "{name}");
+        // Ticks near zero read 0, not a rounding residue like -2e-16.
+        assert!(!svg.contains("e-16") && !svg.contains("e-17"), "{name}");
+        assert_eq!(
+            read(&ja),
+            read(&b.join(format!("linear/{name}.json"))),
+            "{name}.json"
+        );
+        assert_eq!(
+            svg,
+            read(&b.join(format!("linear/{name}.svg"))),
+            "{name}.svg"
+        );
+    }
+    let v: serde_json::Value = serde_json::from_str(&read(&a.join("linear/fig3.json"))).unwrap();
+    let events: Vec<f64> = v["points"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| p["events_median"].as_f64().unwrap())
+        .collect();
+    assert!(events.first().unwrap() > events.last().unwrap());
+}
+
+#[test]
+fn reproduce_makes_only_the_parts_asked_for() {
+    // `--parts frontier` writes the frontier and nothing else: none of the figures. On the
+    // linear plant only, so it is quick.
+    let dir = tmp("paper-parts");
+    let o = edhdp(&[
+        "reproduce",
+        "--plants",
+        "linear",
+        "--parts",
+        "frontier",
+        "--seeds",
+        "2",
+        "--out-dir",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let mut names: Vec<String> = std::fs::read_dir(dir.join("linear"))
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| !n.starts_with('.'))
+        .collect();
+    names.sort();
+    assert_eq!(names, ["frontier.json", "frontier.md", "frontier.svg"]);
+}
+
+#[test]
+fn plot_draws_a_sweep_file() {
+    let out = tmp("sweep.json");
+    let o = edhdp(&[
+        "sweep",
+        "--plant",
+        "linear",
+        "--betas",
+        "0,0.001,0.01",
+        "--seeds",
+        "3",
+        "--steps",
+        "300",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success());
+    let o = edhdp(&["plot", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let svg = read(&tmp("sweep-linear-events.svg"));
+    assert!(svg.starts_with("<svg") && svg.contains("learning events"));
+    let bad = tmp("not-results.json");
+    std::fs::write(&bad, "[1, 2]").unwrap();
+    let o = edhdp(&["plot", bad.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+}
+
+#[test]
+fn plot_draws_a_single_beta_file_run_by_run() {
+    let out = tmp("single.json");
+    let o = edhdp(&[
+        "bench",
+        "--beta",
+        "0.01",
+        "--seeds",
+        "4",
+        "--steps",
+        "200",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success());
+    let dir = tmp("single-plots");
+    let o = edhdp(&[
+        "plot",
+        out.to_str().unwrap(),
+        "--out-dir",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let svg = read(&dir.join("single-linear-events.svg"));
+    assert!(
+        svg.contains("learning events per run") && svg.contains("seed"),
+        "{svg}"
+    );
+    assert!(svg.contains("succeeded (4)"));
+}

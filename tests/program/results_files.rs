@@ -1,0 +1,251 @@
+//! What a results file holds: the documented fields, diverged runs as data (never a NaN),
+//! consistent counts; the reader refuses files that are inconsistent; `cli::results` returns
+//! the file it writes.
+
+use super::{bench, cell, edhdp, json, s, status, tmp};
+
+use std::path::Path;
+
+#[test]
+fn bench_writes_the_documented_fields() {
+    let out = tmp("fields.json");
+    let o = bench(&out, &["--beta", "0.01", "--seeds", "3", "--steps", "200"]);
+    assert!(String::from_utf8_lossy(&o.stdout).contains("events"));
+    let file = json(&out);
+    assert_eq!(file["schema_version"], 2);
+    assert_eq!(file["kind"], "bench");
+    for key in [
+        "generator",
+        "version",
+        "git_commit",
+        "git_dirty",
+        "rustc",
+        "cpu",
+        "cores",
+        "created_utc",
+    ] {
+        assert!(file["meta"].get(key).is_some(), "meta.{key} missing");
+    }
+    let v = cell(&out);
+    assert_eq!(v["config"]["trigger"], "paper:0.01");
+    assert_eq!(v["config"]["protocol"], "paper");
+    for key in [
+        "plant",
+        "protocol",
+        "trigger",
+        "steps",
+        "seeds",
+        "seed",
+        "q",
+        "r",
+        "l_c",
+        "l_a",
+        "critic_hidden",
+        "actor_hidden",
+        "alpha",
+        "noise",
+        "x0",
+    ] {
+        assert!(v["config"].get(key).is_some(), "config.{key} missing");
+    }
+    let runs = v["runs"].as_array().unwrap();
+    assert_eq!(runs.len(), 3);
+    for (i, run) in runs.iter().enumerate() {
+        assert_eq!(run["seed"], i as u64);
+        for key in [
+            "critic_input",
+            "critic_output",
+            "actor_input",
+            "actor_output",
+        ] {
+            assert!(run["initial_weights"].get(key).is_some());
+        }
+        assert_eq!(run["final_state"].as_array().unwrap().len(), 2);
+        for key in [
+            "events",
+            "updates",
+            "cost",
+            "final_state_norm",
+            "max_state_norm",
+            "eta",
+            "diverged",
+            "lr_violations",
+        ] {
+            assert!(run["metrics"].get(key).is_some(), "metrics.{key} missing");
+        }
+    }
+    for key in ["mean", "median", "std", "min", "max"] {
+        assert!(v["aggregate"]["metrics"]["events"].get(key).is_some());
+    }
+}
+
+#[test]
+fn diverged_runs_are_data_and_never_nan() {
+    // Learning rates far beyond eq. 26 make every run diverge; the bench still succeeds and
+    // the file says where each run diverged.
+    let out = tmp("diverged.json");
+    bench(
+        &out,
+        &[
+            "--seeds", "3", "--steps", "3000", "--l-c", "40", "--l-a", "40",
+        ],
+    );
+    let text = std::fs::read_to_string(&out).unwrap();
+    assert!(!text.contains("NaN") && !text.contains("null") && !text.contains("inf"));
+    let v = cell(&out);
+    for run in v["runs"].as_array().unwrap() {
+        assert_eq!(run["metrics"]["diverged"], true);
+        assert!(run["metrics"]["divergence"]["step"].is_u64());
+    }
+    assert_eq!(v["aggregate"]["diverged"], 3);
+}
+
+// Counts are consistent: a run stopped at its first update counts that step, so events
+// never exceed steps and the event ratio is events / steps, at most 1.
+#[test]
+fn counts_stay_consistent_when_a_run_diverges_at_once() {
+    let out = tmp("counts.json");
+    let o = edhdp(&[
+        "bench",
+        "--seeds",
+        "3",
+        "--steps",
+        "100",
+        "--l-c",
+        "40",
+        "--l-a",
+        "40",
+        "--divergence-limit",
+        "2",
+        "--out",
+        s(&out),
+    ]);
+    assert!(o.status.success());
+    let v = json(&out);
+    for r in v["cells"][0]["runs"].as_array().unwrap() {
+        let m = &r["metrics"];
+        let (steps, events) = (m["steps"].as_u64().unwrap(), m["events"].as_u64().unwrap());
+        assert_eq!(m["divergence"]["step"], 1, "{m}");
+        assert_eq!(
+            (steps, events, m["updates"].as_u64().unwrap()),
+            (2, 2, 1),
+            "{m}"
+        );
+        assert_eq!(
+            m["event_ratio"].as_f64().unwrap(),
+            events as f64 / steps as f64
+        );
+        assert_eq!(m["last_trial_steps"], 2);
+    }
+    // The identities of docs/results.md, over the committed baseline.
+    let base = json(Path::new("results/sweep.json"));
+    for c in base["cells"].as_array().unwrap() {
+        for r in c["runs"].as_array().unwrap() {
+            let m = &r["metrics"];
+            let n = |k: &str| m[k].as_u64().unwrap();
+            assert!(n("events") <= n("steps"), "{m}");
+            assert_eq!(
+                m["event_ratio"].as_f64().unwrap(),
+                n("events") as f64 / n("steps") as f64
+            );
+            if m["diverged"] == false {
+                let expected = n("events") - u64::from(m["success"] == true);
+                assert_eq!(n("updates"), expected, "{m}");
+            }
+        }
+    }
+}
+
+// The results reader checks what the schema cannot: the kind, the shard, one cell per
+// (plant, β), runs within the cell's seeds.
+#[test]
+fn results_files_of_unknown_kind_or_inconsistent_are_refused() {
+    let good = tmp("reader-good.json");
+    let o = edhdp(&[
+        "sweep",
+        "--plant",
+        "linear",
+        "--betas",
+        "0,0.1",
+        "--seeds",
+        "2",
+        "--steps",
+        "20",
+        "--out",
+        s(&good),
+    ]);
+    assert!(o.status.success());
+    let v = json(&good);
+    type Edit = fn(&mut serde_json::Value);
+    let cases: [(&str, Edit, &str); 5] = [
+        ("weird", |v| v["kind"] = "weird".into(), "kind \"weird\""),
+        (
+            "shard",
+            |v| v["shard"] = serde_json::json!({"index": 0, "count": 0}),
+            "shard 0/0",
+        ),
+        (
+            "twice",
+            |v| {
+                let c = v["cells"][0].clone();
+                v["cells"][1] = c;
+            },
+            "two cells for linear paper:0",
+        ),
+        (
+            "seeds",
+            |v| v["cells"][0]["config"]["seeds"] = 1.into(),
+            "2 runs for 1 seeds",
+        ),
+        (
+            "order",
+            |v| v["cells"][0]["runs"][1]["seed"] = 0.into(),
+            "seed order",
+        ),
+    ];
+    for (name, edit, needle) in cases {
+        let mut bad = v.clone();
+        edit(&mut bad);
+        let p = tmp(&format!("reader-{name}.json"));
+        std::fs::write(&p, bad.to_string()).unwrap();
+        for args in [
+            vec!["compare", s(&good), s(&p)],
+            vec!["export", s(&p), "--format", "github"],
+            vec!["plot", s(&p), "--out-dir", s(&tmp("reader-plots"))],
+        ] {
+            let err = status(&edhdp(&args), 2, needle);
+            assert!(
+                err.contains(p.file_name().unwrap().to_str().unwrap()),
+                "{err}"
+            );
+        }
+    }
+}
+
+/// `cli::results` (what the Python bindings call) returns the file it writes, prints nothing,
+/// and turns any other command or a malformed argument into a one-line usage error.
+#[test]
+fn results_returns_the_file_it_writes() {
+    let out = tmp("results-api.json");
+    let path = out.to_str().unwrap();
+    let args = [
+        "bench", "--plant", "linear", "--seeds", "2", "--steps", "50", "--out", path,
+    ];
+    let file = edhdp::cli::results(args).unwrap();
+    assert_eq!(file.cells.len(), 1);
+    assert_eq!(serde_json::to_value(&file).unwrap(), json(&out));
+    for (args, needle) in [
+        (vec!["plants"], "only bench and sweep"),
+        (
+            vec!["bench", "--colour", "red"],
+            "unexpected argument '--colour'",
+        ),
+        (
+            vec!["bench", "--plant", "nope"],
+            "[possible values: linear,",
+        ),
+    ] {
+        let e = edhdp::cli::results(args).unwrap_err().to_string();
+        assert!(e.contains(needle) && !e.contains('\n'), "{e}");
+    }
+}

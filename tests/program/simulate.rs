@@ -1,0 +1,120 @@
+//! `simulate`: the states for given inputs, streamed line by line; a bad line, however late,
+//! named.
+
+use super::{edhdp, fails, s, status, tmp};
+
+use std::io::{Read, Write};
+use std::process::{Command, Stdio};
+use std::time::Duration;
+
+#[test]
+fn simulate_prints_the_states() {
+    let inputs = tmp("inputs.csv");
+    std::fs::write(&inputs, "1.0\n# a comment\n\n-2\n0.5\n").unwrap();
+    let o = edhdp(&[
+        "simulate",
+        "--plant",
+        "pendulum",
+        "--x0",
+        "0.1,0",
+        "--inputs",
+        inputs.to_str().unwrap(),
+    ]);
+    assert!(o.status.success());
+    let text = String::from_utf8(o.stdout).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    // k, the state, the applied (saturated) control, whether the state is a failure; the
+    // last row, after the last input, has no control.
+    assert_eq!(lines[0], "k,theta,theta_dot,u,failed");
+    assert!(lines[1].starts_with("0,0.1,0,0.9"), "{}", lines[1]);
+    assert!(lines[1].ends_with(",0"));
+    assert!(
+        lines[4].starts_with("3,") && lines[4].ends_with(",,0"),
+        "{}",
+        lines[4]
+    );
+    assert_eq!(lines.len(), 5);
+    // --stop-at-failure ends at the first failed state (|θ| > 90°).
+    let push = tmp("push.csv");
+    std::fs::write(&push, "3\n".repeat(500)).unwrap();
+    let o = edhdp(&[
+        "simulate",
+        "--plant",
+        "pendulum",
+        "--x0",
+        "0.1,0",
+        "--inputs",
+        push.to_str().unwrap(),
+        "--stop-at-failure",
+    ]);
+    let text = String::from_utf8(o.stdout).unwrap();
+    let last = text.lines().last().unwrap();
+    assert!(last.ends_with(",,1"), "{last}");
+    assert!(text.lines().count() < 500);
+    assert_eq!(text.lines().filter(|l| l.ends_with(",1")).count(), 1);
+    let bad = tmp("bad-inputs.csv");
+    std::fs::write(&bad, "1.0\nabc\n").unwrap();
+    fails(
+        &[
+            "simulate",
+            "--plant",
+            "pendulum",
+            "--inputs",
+            bad.to_str().unwrap(),
+        ],
+        "line 2",
+    );
+    fails(
+        &[
+            "simulate",
+            "--plant",
+            "pendulum",
+            "--x0",
+            "1,2,3",
+            "--inputs",
+            inputs.to_str().unwrap(),
+        ],
+        "--x0",
+    );
+}
+
+// `simulate` streams: rows come out while the input is still being read, and a bad late
+// line is still a clear error.
+#[test]
+fn simulate_streams_its_input_line_by_line() {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_edhdp"))
+        .args(["simulate", "--plant", "pendulum", "--inputs", "-"])
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    let mut stdin = child.stdin.take().unwrap();
+    let mut stdout = child.stdout.take().unwrap();
+    // Enough rows to fill the output buffer, with stdin left open.
+    stdin.write_all("0.1\n".repeat(5000).as_bytes()).unwrap();
+    stdin.flush().unwrap();
+    let (tx, rx) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        let mut buf = [0u8; 4096];
+        let n = stdout.read(&mut buf).unwrap_or(0);
+        let _ = tx.send(String::from_utf8_lossy(&buf[..n]).to_string());
+    });
+    let first = rx
+        .recv_timeout(Duration::from_secs(30))
+        .expect("no output before the input ended");
+    assert!(
+        first.starts_with("k,theta,theta_dot,u,failed\n0,"),
+        "{first}"
+    );
+    drop(stdin);
+    child.wait().unwrap();
+
+    let bad = tmp("late-bad.csv");
+    let mut text = "0.5\n".repeat(20_000);
+    text.push_str("oops\n");
+    std::fs::write(&bad, text).unwrap();
+    let o = edhdp(&["simulate", "--plant", "pendulum", "--inputs", s(&bad)]);
+    let err = status(&o, 2, "line 20001");
+    assert!(err.contains("late-bad.csv"), "{err}");
+}
