@@ -75,9 +75,9 @@ pub fn jobs(cells: &[CellSpec], shard: Option<Shard>) -> Vec<Job> {
 /// A finished job.
 #[derive(Clone, Debug)]
 pub struct Finished {
-    /// The job.
+    /// Which (cell, seed) job finished.
     pub job: Job,
-    /// Its run.
+    /// What the run left for the results file.
     pub run: RunRecord,
     /// Its wall-clock time.
     pub timing: Timing,

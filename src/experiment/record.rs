@@ -15,7 +15,7 @@ pub struct RunRecord {
     pub initial_weights: Weights,
     /// The plant's state at the end.
     pub final_state: Vec<f64>,
-    /// The metrics.
+    /// What the run measured: trials, events, updates, cost, η, success, divergence.
     pub metrics: RunMetrics,
 }
 

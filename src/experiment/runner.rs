@@ -81,7 +81,7 @@ pub struct RunOutcome {
     pub final_weights: Weights,
     /// The plant's state at the end (the last state within the limits, if the run diverged).
     pub final_state: Vec<f64>,
-    /// The metrics.
+    /// What the run measured: trials, events, updates, cost, η, success, divergence.
     pub metrics: RunMetrics,
 }
 

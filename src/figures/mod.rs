@@ -85,7 +85,7 @@ pub struct CurveFigure {
 pub struct EventsPoint {
     /// β.
     pub beta: f64,
-    /// Runs.
+    /// How many runs the point summarises, diverged ones included.
     pub runs: usize,
     /// Runs that diverged (left out of the quartiles).
     pub diverged: usize,
@@ -138,9 +138,9 @@ impl Observer for Recorder {
 
 /// A recorded run.
 pub struct Recorded {
-    /// The run.
+    /// The run's outcome (its metrics, weights and final state).
     pub outcome: RunOutcome,
-    /// Its record.
+    /// What the recorder saw at every step (states, events, η).
     pub record: Recorder,
 }
 
@@ -311,7 +311,7 @@ pub fn events_point(beta: f64, runs: &[&RunMetrics]) -> EventsPoint {
 pub struct TableCell {
     /// β.
     pub beta: f64,
-    /// Runs.
+    /// How many runs the point summarises, diverged ones included.
     pub runs: usize,
     /// Runs that succeeded.
     pub successes: usize,
@@ -460,7 +460,7 @@ impl Table {
 pub struct FrontierPoint {
     /// The rule's parameter.
     pub parameter: f64,
-    /// Runs.
+    /// How many runs the point summarises, diverged ones included.
     pub runs: usize,
     /// Runs that diverged.
     pub diverged: usize,

@@ -24,7 +24,7 @@ pub const SCHEMA_VERSION: u32 = 2;
 /// One physical parameter of the plant.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ParameterRecord {
-    /// Name.
+    /// The parameter's name as the plant gives it (`cart_friction`), the key of `--plant-param`.
     pub name: String,
     /// Value in SI units.
     pub value: f64,

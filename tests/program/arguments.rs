@@ -2,7 +2,7 @@
 //! (1 for an output that cannot be written), before any work, nothing written and no panic;
 //! clap's own parsing errors keep their whole message.
 
-use super::{bench, edhdp, fails, json, s, status, tmp, QUICK};
+use super::{bench, edhdp, edhdp_line, fails, json, s, status, tmp, QUICK};
 
 use std::path::Path;
 
@@ -355,17 +355,10 @@ fn an_init_file_with_too_many_units_is_named() {
 fn the_largest_seed_is_usable() {
     let out = tmp("max-seed.json");
     let max = u64::MAX.to_string();
-    let o = edhdp(&[
-        "bench",
-        "--seed",
-        &max,
-        "--seeds",
-        "1",
-        "--steps",
-        "20",
-        "--out",
-        s(&out),
-    ]);
+    let o = edhdp_line(
+        "bench --seeds 1 --steps 20 --seed",
+        &[&max, "--out", s(&out)],
+    );
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     assert_eq!(json(&out)["cells"][0]["runs"][0]["seed"], u64::MAX);
     let o = edhdp(&["bench", "--seed", &max, "--seeds", "2", "--out", s(&out)]);

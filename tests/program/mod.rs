@@ -25,6 +25,14 @@ fn edhdp(args: &[&str]) -> Output {
         .expect("the binary runs")
 }
 
+/// Runs the program with the whitespace-separated words of `line`, then `tail` (the paths):
+/// `edhdp_line("bench --seeds 3", &["--out", s(&out)])`.
+fn edhdp_line(line: &str, tail: &[&str]) -> Output {
+    let mut args: Vec<&str> = line.split_whitespace().collect();
+    args.extend_from_slice(tail);
+    edhdp(&args)
+}
+
 /// Runs the program with `args`, `stdin` and `stdout` given; stderr is captured.
 fn edhdp_with(args: &[&str], stdin: Stdio, stdout: Stdio) -> Output {
     Command::new(env!("CARGO_BIN_EXE_edhdp"))

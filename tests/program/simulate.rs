@@ -1,7 +1,7 @@
 //! `simulate`: the states for given inputs, streamed line by line; a bad line, however late,
 //! named.
 
-use super::{edhdp, fails, s, status, tmp};
+use super::{edhdp, edhdp_line, fails, s, status, tmp};
 
 use std::io::{Read, Write};
 use std::process::{Command, Stdio};
@@ -11,15 +11,10 @@ use std::time::Duration;
 fn simulate_prints_the_states() {
     let inputs = tmp("inputs.csv");
     std::fs::write(&inputs, "1.0\n# a comment\n\n-2\n0.5\n").unwrap();
-    let o = edhdp(&[
-        "simulate",
-        "--plant",
-        "pendulum",
-        "--x0",
-        "0.1,0",
-        "--inputs",
-        inputs.to_str().unwrap(),
-    ]);
+    let o = edhdp_line(
+        "simulate --plant pendulum --x0 0.1,0 --inputs",
+        &[inputs.to_str().unwrap()],
+    );
     assert!(o.status.success());
     let text = String::from_utf8(o.stdout).unwrap();
     let lines: Vec<&str> = text.lines().collect();
@@ -37,16 +32,10 @@ fn simulate_prints_the_states() {
     // --stop-at-failure ends at the first failed state (|θ| > 90°).
     let push = tmp("push.csv");
     std::fs::write(&push, "3\n".repeat(500)).unwrap();
-    let o = edhdp(&[
-        "simulate",
-        "--plant",
-        "pendulum",
-        "--x0",
-        "0.1,0",
-        "--inputs",
-        push.to_str().unwrap(),
-        "--stop-at-failure",
-    ]);
+    let o = edhdp_line(
+        "simulate --plant pendulum --x0 0.1,0 --inputs",
+        &[push.to_str().unwrap(), "--stop-at-failure"],
+    );
     let text = String::from_utf8(o.stdout).unwrap();
     let last = text.lines().last().unwrap();
     assert!(last.ends_with(",,1"), "{last}");
