@@ -11,7 +11,7 @@ const LAYERS: &[(&str, &[&str])] = &[
     ("stats", &[]),
     ("algorithm", &["error"]),
     ("experiment", &["algorithm", "error", "stats"]),
-    ("results", &["experiment", "algorithm", "error"]),
+    ("results", &["experiment", "algorithm", "error", "stats"]),
     (
         "figures",
         &["results", "experiment", "algorithm", "error", "stats"],

@@ -7,6 +7,7 @@ use clap::{Args, ValueEnum};
 use edhdp::error::Error;
 use edhdp::results;
 use edhdp::results::compare::{compare, Change, Comparison};
+use edhdp::results::verdict::{Call, ALPHA};
 use std::fmt::Write as _;
 use std::path::PathBuf;
 
@@ -17,6 +18,17 @@ pub enum Format {
     Terminal,
     /// A Markdown table, for a pull-request comment.
     Markdown,
+}
+
+/// What makes `compare` exit 3.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum FailOn {
+    /// Any change of a configuration or a deterministic metric (the same configuration gives
+    /// the same bits: what CI's baseline check pins).
+    Change,
+    /// Only a significant regression of a learning metric (a verdict `regressed`), a missing
+    /// cell or a slowdown: for changes of behaviour or of seeds.
+    Regression,
 }
 
 /// Arguments of `compare`.
@@ -33,6 +45,9 @@ pub struct CompareArgs {
     /// (timings from different machines are not comparable).
     #[arg(long, default_value_t = 50.0, allow_negative_numbers = true)]
     pub time_threshold: f64,
+    /// What exits 3: any change (the default), or only a significant regression.
+    #[arg(long, value_enum, default_value = "change")]
+    pub fail_on: FailOn,
 }
 
 /// Runs the comparison; returns the exit status (0, or [`EXIT_REGRESSION`]).
@@ -74,13 +89,108 @@ pub fn run(args: CompareArgs) -> Result<u8, Error> {
         let _ = writeln!(s, "base {}: {}", args.base.display(), base.meta.machine());
         let _ = writeln!(s, "head {}: {}", args.head.display(), head.meta.machine());
     }
+    report_verdicts(&mut s, &c, md);
     report(&mut s, &c, md, args.time_threshold);
     emit(&s)?;
-    Ok(if c.regressed() {
-        EXIT_REGRESSION
+    let failed = match args.fail_on {
+        FailOn::Change => c.regressed(),
+        FailOn::Regression => c.significantly_regressed(),
+    };
+    Ok(if failed { EXIT_REGRESSION } else { EXIT_OK })
+}
+
+/// The verdicts first: for each cell whose runs differ and each learning metric, the test, both
+/// means, the effect with its interval, the p-value after Holm's correction, and the call.
+fn report_verdicts(s: &mut String, c: &Comparison, md: bool) {
+    let v = &c.verdicts;
+    if v.rows.is_empty() {
+        return;
+    }
+    let title = format!(
+        "Verdicts ({} tests, Holm-corrected, family-wise level {}; {} of {} common cell(s) have \
+         identical runs: no change)",
+        v.rows.iter().filter(|r| r.call != Call::TooFew).count(),
+        ALPHA,
+        v.identical,
+        c.common
+    );
+    let header = [
+        "cell",
+        "metric",
+        "test",
+        "runs",
+        "base",
+        "head",
+        "effect [95% CI]",
+        "p (Holm)",
+        "verdict",
+    ];
+    let row = |r: &edhdp::results::verdict::Verdict| -> Vec<String> {
+        let n = |x: f64| super::table::num(x);
+        vec![
+            r.cell.to_string(),
+            r.metric.to_string(),
+            r.test.name().to_string(),
+            if r.test.paired() {
+                format!("{} pairs", r.runs.0)
+            } else {
+                format!("{} / {}", r.runs.0, r.runs.1)
+            },
+            n(r.base),
+            n(r.head),
+            format!(
+                "{} [{}, {}]",
+                Signed(r.effect),
+                n(r.interval.0),
+                n(r.interval.1)
+            ),
+            if r.call == Call::TooFew {
+                "-".into()
+            } else {
+                n(r.p_holm)
+            },
+            r.call.name().to_string(),
+        ]
+    };
+    if md {
+        let _ = writeln!(s, "#### {title}\n");
+        let _ = writeln!(s, "| {} |", header.join(" | "));
+        let _ = writeln!(s, "|{}", "---|".repeat(header.len()));
+        for r in &v.rows {
+            let _ = writeln!(s, "| {} |", row(r).join(" | "));
+        }
+        s.push('\n');
     } else {
-        EXIT_OK
-    })
+        let _ = writeln!(s, "{title}:");
+        let mut t = super::table::Table::new(&header);
+        for r in &v.rows {
+            t.row(row(r));
+        }
+        s.push_str(&t.render());
+    }
+    let _ = writeln!(
+        s,
+        "{b}verdicts: {} improved, {} regressed, {} no evidence of change, {} too few runs{b}\n",
+        v.count(Call::Improved),
+        v.count(Call::Regressed),
+        v.count(Call::NoEvidence),
+        v.count(Call::TooFew),
+        b = if md { "**" } else { "" },
+    );
+}
+
+/// A number with its sign, as the table prints numbers.
+struct Signed(f64);
+
+impl std::fmt::Display for Signed {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let text = super::table::num(self.0);
+        if self.0 > 0.0 {
+            write!(f, "+{text}")
+        } else {
+            write!(f, "{text}")
+        }
+    }
 }
 
 fn report(s: &mut String, c: &Comparison, md: bool, threshold: f64) {

@@ -1,6 +1,7 @@
 //! What changed between two results files: configurations, deterministic metrics, timings.
 
 use crate::experiment::metrics::Aggregate;
+use crate::results::verdict::{verdicts, Call, Verdicts};
 use crate::results::{Cell, CellKey, ResultsFile};
 
 /// Reads one figure of a cell.
@@ -57,12 +58,23 @@ pub struct Comparison {
     pub added: Vec<CellKey>,
     /// Cells in both.
     pub common: usize,
+    /// What the changes of the learning metrics mean, given the runs' spread.
+    pub verdicts: Verdicts,
 }
 
 impl Comparison {
     /// Whether anything fails the comparison (exit 3): a change, a slowdown, a missing cell.
     pub fn regressed(&self) -> bool {
         !self.changes.is_empty() || !self.slower.is_empty() || !self.removed.is_empty()
+    }
+
+    /// Whether the head is significantly worse ([`Call::Regressed`] in a verdict), slower, or
+    /// lacks a cell of the base: what fails a comparison that expects other bits (another
+    /// seed, a change of behaviour) but no regression.
+    pub fn significantly_regressed(&self) -> bool {
+        self.verdicts.count(Call::Regressed) > 0
+            || !self.slower.is_empty()
+            || !self.removed.is_empty()
     }
 }
 
@@ -143,7 +155,10 @@ pub fn config_diff(
 
 /// Compares `head` against `base`; timings count only beyond `time_threshold` percent.
 pub fn compare(base: &ResultsFile, head: &ResultsFile, time_threshold: f64) -> Comparison {
-    let mut c = Comparison::default();
+    let mut c = Comparison {
+        verdicts: verdicts(base, head),
+        ..Comparison::default()
+    };
     for b in &base.cells {
         let key = b.key();
         let Some(h) = head.cells.iter().find(|h| h.key() == key) else {

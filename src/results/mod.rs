@@ -5,6 +5,7 @@ pub mod export;
 pub mod files;
 pub mod merge;
 pub mod meta;
+pub mod verdict;
 
 use crate::error::Error;
 use crate::experiment::config::Config;

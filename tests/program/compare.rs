@@ -1,7 +1,7 @@
 //! `compare`: a file against itself, a changed configuration and moved summaries (exit 3),
 //! unusable files named (exit 2).
 
-use super::{edhdp, json, sweep, tmp};
+use super::{edhdp, edhdp_line, json, sweep, tmp};
 
 use std::path::Path;
 
@@ -102,4 +102,79 @@ fn compare_refuses_unusable_files_naming_them() {
     let missing = tmp("missing-field.json");
     std::fs::write(&missing, text.replacen("\"cells\"", "\"cellz\"", 1)).unwrap();
     check(&missing, "cells");
+}
+
+/// Two samples of seeds of one configuration: no evidence of change in any cell, and
+/// `--fail-on regression` exits 0 where the default (any change) exits 3. The same runs made
+/// worse (every success turned into a failure, the costs doubled): `regressed`, exit 3.
+#[test]
+fn compare_tells_another_sample_from_a_regression() {
+    use edhdp::results::{read, write_json, Cell};
+    let (a, b, worse) = (
+        tmp("verdict-a.json"),
+        tmp("verdict-b.json"),
+        tmp("verdict-worse.json"),
+    );
+    let (sa, sb) = (a.to_str().unwrap(), b.to_str().unwrap());
+    let grid = "sweep --plant linear --betas 0.01,0.1 --seeds 20 --steps 300";
+    assert!(edhdp_line(grid, &["--out", sa]).status.success());
+    let other = format!("{grid} --seed 100");
+    assert!(edhdp_line(&other, &["--out", sb]).status.success());
+    let o = edhdp(&["compare", sa, sb, "--fail-on", "regression"]);
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert_eq!(o.status.code(), Some(0), "{text}");
+    assert!(
+        text.contains("verdicts: 0 improved, 0 regressed, 8 no evidence of change"),
+        "{text}"
+    );
+    assert!(
+        text.find("Verdicts (") < text.find("Changed ("),
+        "verdicts lead: {text}"
+    );
+    assert_eq!(edhdp(&["compare", sa, sb]).status.code(), Some(3));
+
+    let mut file = read(&b).unwrap();
+    for cell in &mut file.cells {
+        let mut runs = cell.runs.clone();
+        for r in &mut runs {
+            r.metrics.success = false;
+            r.metrics.cost *= 2.0;
+        }
+        *cell = Cell::new(
+            cell.plant.clone(),
+            cell.config.clone(),
+            runs,
+            cell.timing.clone(),
+        );
+    }
+    write_json(&worse, &file).unwrap();
+    for format in ["terminal", "markdown"] {
+        let o = edhdp(&[
+            "compare",
+            sa,
+            worse.to_str().unwrap(),
+            "--fail-on",
+            "regression",
+            "--format",
+            format,
+        ]);
+        let text = String::from_utf8_lossy(&o.stdout);
+        assert_eq!(o.status.code(), Some(3), "{text}");
+        assert!(
+            text.contains("| success |") || format == "terminal",
+            "{text}"
+        );
+        assert!(text.contains("regressed"), "{text}");
+    }
+    // Paired: the same seeds, the same runs made worse.
+    let o = edhdp(&[
+        "compare",
+        sb,
+        worse.to_str().unwrap(),
+        "--fail-on",
+        "regression",
+    ]);
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert_eq!(o.status.code(), Some(3), "{text}");
+    assert!(text.contains("paired, McNemar exact"), "{text}");
 }

@@ -1,5 +1,8 @@
 //! Statistics over seeds: interquartile mean, a seeded bootstrap confidence interval for the
-//! mean, and the Wilson interval for a rate.
+//! mean, and the Wilson interval for a rate; [`significance`] holds the tests that compare two
+//! samples of runs.
+
+pub mod significance;
 
 use rand::rngs::Xoshiro256PlusPlus;
 use rand::{Rng, SeedableRng};
