@@ -1,8 +1,9 @@
 //! Event-driven direct heuristic dynamic programming (dHDP) after Zhao, Si and Sun, with the
 //! harness that measures it on the paper's linear plant and on rapier physics plants.
 //!
-//! Data flows plant → [`runner`] (noise, divergence checks, trials) → [`agent`] (trigger,
-//! networks, updates) → [`metrics`] → [`results`]. The algorithm modules do no I/O.
+//! Data flows plant → [`runner`](experiment::runner) (noise, divergence checks, trials) →
+//! [`agent`](algorithm::agent) (trigger, networks, updates) →
+//! [`metrics`](experiment::metrics) → [`results`]. The algorithm modules do no I/O.
 //!
 //! One run of event-driven dHDP on the paper's linear plant, with the paper's protocol and
 //! the event condition of eq. 25 at β = 0.01:

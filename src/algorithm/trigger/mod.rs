@@ -164,7 +164,7 @@ impl Clone for Box<dyn Rule> {
 /// `paper:0.001`, `periodic:4`, … (`RULE:PARAMETER`).
 ///
 /// ```
-/// use edhdp::trigger::TriggerSpec;
+/// use edhdp::algorithm::trigger::TriggerSpec;
 ///
 /// let t: TriggerSpec = "periodic:4".parse().unwrap();
 /// assert_eq!((t.rule, t.parameter), ("periodic", 4.0));
@@ -261,7 +261,7 @@ impl FromStr for TriggerSpec {
 /// the cell at fault.
 ///
 /// ```
-/// use edhdp::trigger::{parse_groups, TriggerSpec};
+/// use edhdp::algorithm::trigger::{parse_groups, TriggerSpec};
 ///
 /// let cells = parse_groups("paper:0,0.1 value:0.5").unwrap();
 /// assert_eq!(cells, vec![TriggerSpec::paper(0.0), TriggerSpec::paper(0.1), "value:0.5".parse().unwrap()]);
