@@ -121,6 +121,32 @@ pub fn run<O: Observer>(
     Episode::new(config, plant, seed, init)?.run(plant, observer)
 }
 
+/// An arm of [`Episode::run`]'s dispatch on the state dimension `m`: each has its own copy of
+/// the step loop, compiled with `m` as a constant so that the loops over `x` unroll; any other
+/// dimension runs the same loop with `m` read at run time (the same bits, more slowly). The
+/// registered plants' dimensions: 2 (the linear plant, the pendulum and its twins), 4 (the
+/// cart-pole and its twins), 6 (the double-pole cart and its twins); the agent's tests check
+/// that every registered plant has an arm.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum StateArm {
+    /// `m = 2`.
+    M2 = 2,
+    /// `m = 4`.
+    M4 = 4,
+    /// `m = 6`.
+    M6 = 6,
+}
+
+impl StateArm {
+    /// Every arm.
+    const ALL: [StateArm; 3] = [StateArm::M2, StateArm::M4, StateArm::M6];
+
+    /// The arm that runs the state dimension `m`, if one has it as a constant.
+    pub(crate) fn of(m: usize) -> Option<Self> {
+        Self::ALL.into_iter().find(|a| *a as usize == m)
+    }
+}
+
 /// A run ready to start: weights drawn, agent built, noise seeded, buffers sized. Separating
 /// this set-up from [`Episode::run`] lets benches time the step loop alone.
 pub struct Episode<'c> {
@@ -182,11 +208,12 @@ impl<'c> Episode<'c> {
     ) -> Result<RunOutcome, RunError> {
         // The state dimensions of the registered plants as constants, so that the step's
         // loops over x unroll; any other dimension runs the same code with a variable one.
-        match self.x_now.len() {
-            2 => self.run_with(plant, observer, 2),
-            4 => self.run_with(plant, observer, 4),
-            6 => self.run_with(plant, observer, 6),
-            m => self.run_with(plant, observer, m),
+        let m = self.x_now.len();
+        match StateArm::of(m) {
+            Some(StateArm::M2) => self.run_with(plant, observer, const { StateArm::M2 as usize }),
+            Some(StateArm::M4) => self.run_with(plant, observer, const { StateArm::M4 as usize }),
+            Some(StateArm::M6) => self.run_with(plant, observer, const { StateArm::M6 as usize }),
+            None => self.run_with(plant, observer, m),
         }
     }
 
