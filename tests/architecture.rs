@@ -94,7 +94,14 @@ fn layers_import_only_downward() {
             .find(|(l, _)| *l == layer)
             .unwrap_or_else(|| panic!("{}: layer {layer} is not in LAYERS", path.display()))
             .1;
-        for named in named_layers(&std::fs::read_to_string(path).unwrap()) {
+        // Test code may reach up (the agent's tests run it under a protocol and a runner arm):
+        // only what the library is built from counts.
+        if path.file_name().is_some_and(|n| n == "tests.rs") {
+            continue;
+        }
+        let text = std::fs::read_to_string(path).unwrap();
+        let code = text.split("#[cfg(test)]").next().unwrap_or("");
+        for named in named_layers(code) {
             if named != layer && !allowed.contains(&named.as_str()) {
                 wrong.push(format!("{}: {layer} imports {named}", path.display()));
             }

@@ -186,7 +186,7 @@ impl Config {
                 plant.name()
             ));
         }
-        self.agent.check()?;
+        self.agent.check().map_err(|e| e.to_string())?;
         if self.steps == 0 || self.steps > MAX_STEPS {
             return Err(format!(
                 "steps must be between 1 and {MAX_STEPS}, got {}",

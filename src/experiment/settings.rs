@@ -215,7 +215,7 @@ impl Settings {
                 }
                 c.agent.critic_hidden = nhc;
                 c.agent.actor_hidden = nha;
-                if let Err(e) = c.agent.check() {
+                if let Err(e) = c.agent.check().map_err(|e| e.to_string()) {
                     if e.starts_with("critic_hidden") || e.starts_with("actor_hidden") {
                         return Err(Error::input(path, format!("its weights: {e}")));
                     }
