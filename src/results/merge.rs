@@ -8,6 +8,9 @@ use crate::results::{Cell, ResultsFile};
 /// Merges `files` (each with its name, for errors): cells are matched by plant and β, their
 /// configurations must agree, runs are joined by seed (a seed present twice must have the same
 /// run), and aggregates are recomputed. Cells keep the order in which they first appear.
+/// Shard files (`--shard I/N`) must add up to the whole sweep: a run missing from the merge is
+/// refused, naming its shard ("shard 2/4 is missing", or incomplete when its file is a
+/// checkpoint of a run that did not finish).
 pub fn merge(files: &[(String, ResultsFile)], meta: Meta) -> Result<ResultsFile, Error> {
     merge_text(files, meta).map_err(Error::Invalid)
 }
@@ -49,6 +52,7 @@ fn merge_text(files: &[(String, ResultsFile)], meta: Meta) -> Result<ResultsFile
             }
         }
     }
+    check_shards(files, &cells)?;
     let cells: Vec<Cell> = cells
         .into_iter()
         .map(|mut c| {
@@ -61,4 +65,47 @@ fn merge_text(files: &[(String, ResultsFile)], meta: Meta) -> Result<ResultsFile
     let mut file = ResultsFile::new(kind, meta, None, cells);
     file.complete = file.cells.iter().all(Cell::is_complete);
     Ok(file)
+}
+
+/// When `files` are shards, that the merged `cells` hold every job of the sweep; otherwise the
+/// shard a missing job belongs to, by name. The jobs are numbered as `experiment::jobs::jobs`
+/// numbers them: cell by cell (in the order of the file holding the most cells, a finished
+/// shard holds them all) and seed by seed.
+fn check_shards(files: &[(String, ResultsFile)], cells: &[Cell]) -> Result<(), String> {
+    let Some(count) = files.iter().find_map(|(_, f)| f.shard).map(|s| s.count) else {
+        return Ok(());
+    };
+    let order = files
+        .iter()
+        .max_by_key(|(_, f)| f.cells.len())
+        .map(|(_, f)| f.cells.iter().map(Cell::key).collect::<Vec<_>>())
+        .unwrap_or_default();
+    let mut job = 0usize;
+    for key in &order {
+        let Some(cell) = cells.iter().find(|c| &c.key() == key) else {
+            continue;
+        };
+        for seed_index in 0..cell.config.seeds {
+            let seed = cell.config.seed + seed_index as u64;
+            if !cell.runs.iter().any(|r| r.seed == seed) {
+                let index = job % count + 1;
+                let holder = files.iter().find(|(_, f)| {
+                    f.shard
+                        .is_some_and(|s| s.index == index && s.count == count)
+                });
+                return Err(match holder {
+                    None => format!(
+                        "shard {index}/{count} is missing (cell {key} lacks seed {seed}); \
+                         give every shard's file"
+                    ),
+                    Some((name, _)) => format!(
+                        "{name}: shard {index}/{count} is incomplete (cell {key} lacks seed \
+                         {seed}): a checkpoint of a shard that did not finish? rerun it"
+                    ),
+                });
+            }
+            job += 1;
+        }
+    }
+    Ok(())
 }

@@ -1,5 +1,6 @@
 //! A sweep in pieces: killed and resumed, resumed with other arguments (refused), in shards
-//! merged back into the unsharded sweep, bad shards refused.
+//! merged back into the unsharded sweep (a missing or unfinished shard refused), bad shards
+//! refused.
 
 use super::{cells, edhdp, json, s, status, sweep, tmp, QUICK};
 
@@ -118,6 +119,26 @@ fn merged_shards_equal_the_unsharded_sweep() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     assert_eq!(cells(&merged), cells(&full));
     assert_eq!(json(&merged)["complete"], true);
+
+    // Three of the four shards: refused in one line naming the missing one, nothing written.
+    let partial = tmp("merged-partial.json");
+    let mut args = vec!["merge"];
+    args.extend([0, 2, 3].map(|i| shards[i].to_str().unwrap()));
+    args.extend(["--out", partial.to_str().unwrap()]);
+    let err = status(&edhdp(&args), 2, "shard 2/4 is missing");
+    assert_eq!(err.trim().lines().count(), 1, "{err}");
+    assert!(!partial.exists());
+
+    // A shard's checkpoint (a killed shard: its first cell only) is refused as incomplete.
+    let killed = tmp("shard2-killed.json");
+    let mut checkpoint = json(&shards[1]);
+    checkpoint["cells"].as_array_mut().unwrap().truncate(1);
+    std::fs::write(&killed, checkpoint.to_string()).unwrap();
+    let mut args = vec!["merge"];
+    args.extend([s(&shards[0]), s(&killed), s(&shards[2]), s(&shards[3])]);
+    args.extend(["--out", s(&partial)]);
+    status(&edhdp(&args), 2, "shard 2/4 is incomplete");
+    assert!(!partial.exists());
 }
 
 #[test]
