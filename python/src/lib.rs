@@ -13,14 +13,15 @@ use edhdp::algorithm::trigger::{parse_groups, TriggerSpec};
 use edhdp::error::{Error, ErrorKind};
 use edhdp::experiment::config::Config;
 use edhdp::experiment::config::Redraw;
-use edhdp::experiment::jobs::Shard;
+use edhdp::experiment::jobs::{jobs, Shard};
 use edhdp::experiment::noise::NoiseSpec;
 use edhdp::experiment::protocol::Protocol;
 use edhdp::experiment::runner::{stream_seed, Stream};
 use edhdp::experiment::settings::{InitialWeights, Settings};
 use edhdp::plants::{self, Plant};
 use edhdp::results::files::Output;
-use edhdp::results::{read_weights, ResultsFile};
+use edhdp::results::meta::Meta;
+use edhdp::results::{self, read_weights, ResultsFile};
 use edhdp::study::{bench, execute, sweep_cells, Bench, Plan, Quiet};
 use pyo3::exceptions::{PyOSError, PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
@@ -557,15 +558,9 @@ fn run_bench(py: Python<'_>, options: Bound<'_, PyDict>) -> PyResult<String> {
     json(&file.map_err(py_error)?)
 }
 
-/// `edhdp.sweep`: every (plant, trigger) cell over the same seeds (the library's
-/// `study::execute` of `study::sweep_cells`), with the GIL released; writes `out` and returns
-/// the results file as JSON text. `options` are the keyword arguments (`plant`, `betas` or
-/// `triggers`, `out`, `shard`, `resume`, `force`, `threads`, and every run setting).
-#[pyfunction]
-fn run_sweep(py: Python<'_>, options: Bound<'_, PyDict>) -> PyResult<String> {
-    let kw = Keywords {
-        dict: options.copy()?,
-    };
+/// The plants and the trigger rules of a sweep's keyword arguments (`plant`, `betas` or
+/// `triggers`), taken from `kw`.
+fn sweep_choice(kw: &Keywords<'_>) -> PyResult<(Vec<String>, Option<Vec<TriggerSpec>>)> {
     let names: Vec<String> = kw
         .texts("plant")?
         .iter()
@@ -610,6 +605,19 @@ fn run_sweep(py: Python<'_>, options: Bound<'_, PyDict>) -> PyResult<String> {
         }
         (None, true) => None,
     };
+    Ok((plants, given))
+}
+
+/// `edhdp.sweep`: every (plant, trigger) cell over the same seeds (the library's
+/// `study::execute` of `study::sweep_cells`), with the GIL released; writes `out` and returns
+/// the results file as JSON text. `options` are the keyword arguments (`plant`, `betas` or
+/// `triggers`, `out`, `shard`, `resume`, `force`, `threads`, and every run setting).
+#[pyfunction]
+fn run_sweep(py: Python<'_>, options: Bound<'_, PyDict>) -> PyResult<String> {
+    let kw = Keywords {
+        dict: options.copy()?,
+    };
+    let (plants, given) = sweep_choice(&kw)?;
     let out = kw
         .path("out")?
         .ok_or_else(|| PyValueError::new_err("out: a results file is required"))?;
@@ -638,6 +646,75 @@ fn run_sweep(py: Python<'_>, options: Bound<'_, PyDict>) -> PyResult<String> {
     json(&file.map_err(py_error)?)
 }
 
+/// `edhdp.distributed`'s check of a sweep's keyword arguments before anything is submitted:
+/// the same checks as `run_sweep` (every keyword known and valid, every cell's configuration
+/// valid), without running anything. Returns the number of (cell, seed) jobs of the sweep (of
+/// its `shard` when one is given); raises `ValueError` naming a bad argument. `out`,
+/// `resume`, `force` and `threads` are checked and ignored.
+#[pyfunction]
+fn check_sweep(options: Bound<'_, PyDict>) -> PyResult<usize> {
+    let kw = Keywords {
+        dict: options.copy()?,
+    };
+    let (plants, given) = sweep_choice(&kw)?;
+    kw.path("out")?;
+    let shard = kw.parsed("shard", |s| s.parse::<Shard>())?;
+    kw.bool("resume")?;
+    kw.bool("force")?;
+    kw.usize("threads")?;
+    let settings = settings(&kw)?;
+    kw.finish()?;
+    let cells = sweep_cells(&plants, given.as_deref(), &settings).map_err(py_error)?;
+    Ok(jobs(&cells, shard).len())
+}
+
+/// A results file given as JSON text, parsed and checked as the library reads a file
+/// (`results::parse`); `name` names it in errors.
+fn parse_results(name: &str, text: &str) -> PyResult<ResultsFile> {
+    results::parse(std::path::Path::new(name), text.as_bytes()).map_err(py_error)
+}
+
+/// `edhdp merge` of results files given as JSON texts (shard files from `run_sweep` with
+/// `shard`): the library's `results::merge::merge`, refusing a missing or unfinished shard by
+/// name. Returns the merged file as JSON text.
+#[pyfunction]
+fn merge(py: Python<'_>, texts: Vec<String>) -> PyResult<String> {
+    let merged = py.detach(|| -> PyResult<ResultsFile> {
+        let files = texts
+            .iter()
+            .enumerate()
+            .map(|(i, text)| {
+                let name = format!("results #{}", i + 1);
+                Ok((name.clone(), parse_results(&name, text)?))
+            })
+            .collect::<PyResult<Vec<_>>>()?;
+        let threads = files.iter().map(|(_, f)| f.meta.threads).max().unwrap_or(1);
+        edhdp::results::merge::merge(&files, Meta::now(threads)).map_err(py_error)
+    })?;
+    json(&merged)
+}
+
+/// Reads and checks the results file at `path` (schema, consistency) as the library does;
+/// returns it as JSON text. Raises `ValueError` naming the file when it is unusable.
+#[pyfunction]
+fn read_results(py: Python<'_>, path: PathBuf) -> PyResult<String> {
+    let file = py.detach(|| results::read(&path)).map_err(py_error)?;
+    json(&file)
+}
+
+/// Writes a results file given as JSON text to `path`, checked, locked and atomically (the
+/// library's output files); refuses an existing file unless `force`.
+#[pyfunction]
+#[pyo3(signature = (text, path, force = false))]
+fn write_results(py: Python<'_>, text: String, path: PathBuf, force: bool) -> PyResult<()> {
+    let file = parse_results(&path.display().to_string(), &text)?;
+    py.detach(|| -> Result<(), Error> {
+        let _lock = edhdp::results::files::prepare(&path, force)?;
+        results::write_json(&path, &file)
+    })
+    .map_err(py_error)
+}
+
 /// The native part of the `edhdp` package.
 #[pymodule]
 fn _edhdp(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -645,6 +722,10 @@ fn _edhdp(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(plant_names, m)?)?;
     m.add_function(wrap_pyfunction!(run_bench, m)?)?;
     m.add_function(wrap_pyfunction!(run_sweep, m)?)?;
+    m.add_function(wrap_pyfunction!(check_sweep, m)?)?;
+    m.add_function(wrap_pyfunction!(merge, m)?)?;
+    m.add_function(wrap_pyfunction!(read_results, m)?)?;
+    m.add_function(wrap_pyfunction!(write_results, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }
