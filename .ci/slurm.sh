@@ -175,7 +175,7 @@ wait_job() {
     local start=$SECONDS
     while [ -n "$(squeue -h -j "$1" -o %i 2>/dev/null)" ]; do
         [ $((SECONDS - start)) -lt "$2" ] || die "job $1 still queued after $2 s: $(squeue)"
-        sleep 0.5
+        sleep 0.2
     done
 }
 
@@ -184,12 +184,15 @@ merge() {
     "$EDHDP" merge "$1"/shard-*.json --out "$2" >"$2.log" 2>&1
 }
 
-# 1. The job array, merged, equals the single-machine sweep.
-args=(--plant linear --seeds 4 --steps 200)
+# 1. The job array, merged, equals the single-machine sweep (docs/sweeps.md's timed sweep:
+# 100 seeds of the linear plant's 5 cells, 0.1 s on one core; the rest is Slurm's overhead).
+args=(--plant linear --seeds 100)
 t=$SECONDS
+t0=$(date +%s.%N)
 submit --array=1-4 "$script" "$scratch/run1" "${args[@]}"
 say "submitted job array $job (4 shards of sweep ${args[*]})"
 wait_job "$job" 120
+say "job array $job: from sbatch to an empty queue in $(awk "BEGIN { printf \"%.1f\", $(date +%s.%N) - $t0 }") s"
 for i in 1 2 3 4; do
     [ -s "$scratch/run1/shard-$i.json" ] || die "shard $i of job $job wrote no file"
 done
