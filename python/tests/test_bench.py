@@ -64,6 +64,9 @@ def test_sweep_returns_one_cell_per_plant_and_trigger():
         (lambda: edhdp.bench("linear", colour="red"), "unexpected keyword argument 'colour'"),
         (lambda: edhdp.bench("linear", l_c=math_inf()), "l_c"),
         (lambda: edhdp.sweep("linear,linear"), "given twice"),
+        # Legal but extreme: refused by the configuration's check, never a PanicException.
+        (lambda: edhdp.bench("linear", init_range=1e308), "init_range"),
+        (lambda: edhdp.bench("cartpole", seeds=1, steps=20, redraw=(2**64 - 1, 1)), "redraw"),
     ],
 )
 def test_bad_arguments_raise_value_error_with_one_line(call, message):

@@ -73,7 +73,10 @@ where
                         ExitCode::from(EXIT_OK)
                     }
                     Err(err) => {
-                        eprintln!("error: {}", Error::io(std::path::Path::new(STDOUT), err));
+                        warn(&format!(
+                            "error: {}\n",
+                            Error::io(std::path::Path::new(STDOUT), err)
+                        ));
                         ExitCode::from(EXIT_FAILURE)
                     }
                 };
@@ -94,14 +97,14 @@ where
             if short.is_empty() {
                 short.push_str("error: invalid arguments\n");
             }
-            eprint!("{short}");
+            warn(&short);
             return ExitCode::from(EXIT_USAGE);
         }
     };
     match run(cli) {
         Ok(code) => ExitCode::from(code),
         Err(e) => {
-            eprintln!("error: {}", exit::message(&e));
+            warn(&format!("error: {}\n", exit::message(&e)));
             ExitCode::from(exit::code(&e))
         }
     }
@@ -139,6 +142,14 @@ fn rule_names() -> String {
         .map(|r| r.name)
         .collect::<Vec<_>>()
         .join(", ")
+}
+
+/// Writes `text` to stderr, ignoring a failure: an error that cannot be told (`2>/dev/full`, a
+/// closed stderr) leaves the exit status to tell it; `eprint!` would panic instead.
+fn warn(text: &str) {
+    use std::io::Write;
+    let mut err = std::io::stderr().lock();
+    let _ = err.write_all(text.as_bytes()).and_then(|()| err.flush());
 }
 
 /// How errors name the standard output.

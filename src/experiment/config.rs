@@ -91,6 +91,9 @@ pub const DEFAULT_DIVERGENCE_LIMIT: f64 = 1e6;
 pub const MAX_STEPS: usize = 100_000_000;
 /// Most seeds a bench may have.
 pub const MAX_SEEDS: usize = 100_000;
+/// Largest `init_range`: weights are drawn uniform in `[-R, R]`, whose width `2R` must stay a
+/// finite number (beyond about 9e307 it overflows and the draw cannot be made).
+pub const MAX_INIT_RANGE: f64 = 1e300;
 
 impl Config {
     /// The defaults for `plant`: its default protocol ([`Protocol::default_for`]).
@@ -187,6 +190,12 @@ impl Config {
             ));
         }
         self.agent.check()?;
+        if self.agent.init_range > MAX_INIT_RANGE {
+            return Err(format!(
+                "init_range must be a finite number between 0 and {MAX_INIT_RANGE:e}, got {}",
+                self.agent.init_range
+            ));
+        }
         if self.steps == 0 || self.steps > MAX_STEPS {
             return Err(format!(
                 "steps must be between 1 and {MAX_STEPS}, got {}",
@@ -286,9 +295,10 @@ impl Config {
             }
         }
         if let Some(r) = &self.redraw {
-            if r.failures < 2 {
+            if r.failures < 2 || r.failures > MAX_TRIALS {
                 return Err(format!(
-                    "redraw.failures must be at least 2, got {}",
+                    "redraw.failures must be between 2 and {MAX_TRIALS} (the most trials a run \
+                     may have), got {}",
                     r.failures
                 ));
             }

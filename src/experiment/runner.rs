@@ -254,7 +254,12 @@ impl<'c> Episode<'c> {
         let mut redraws = 0;
         let mut redraw_trial = 0;
         let mut redraw_rng = Xoshiro256PlusPlus::seed_from_u64(stream_seed(seed, Stream::Redraws));
-        let mut recent: Vec<usize> = Vec::with_capacity(config.redraw.map_or(0, |r| r.failures));
+        // At most `failures` lengths, and never more than the run's trials.
+        let mut recent: Vec<usize> = Vec::with_capacity(
+            config
+                .redraw
+                .map_or(0, |r| r.failures.min(config.max_trials)),
+        );
         // η as of the last update whose weights passed the checks.
         let mut eta = 0.0;
 

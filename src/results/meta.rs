@@ -41,7 +41,11 @@ impl Meta {
             cores: std::thread::available_parallelism().map_or(1, usize::from),
             threads,
             created_utc: utc_now(),
-            command: std::env::args().collect(),
+            // An argument that is not UTF-8 (a file name) is kept, its bad bytes as U+FFFD:
+            // `std::env::args` would panic on it.
+            command: std::env::args_os()
+                .map(|a| a.to_string_lossy().into_owned())
+                .collect(),
         }
     }
 

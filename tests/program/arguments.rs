@@ -453,3 +453,77 @@ fn duplicate_cells_are_refused() {
     status(&o, 2, "--plants");
     assert!(!out.exists());
 }
+
+// Legal but extreme input never panics (exit 101): it is refused naming the flag, or it runs.
+#[test]
+fn extreme_but_legal_input_never_panics() {
+    use std::ffi::OsStr;
+    use std::os::unix::ffi::OsStrExt;
+    use std::process::{Command, Stdio};
+    let out = tmp("extreme.json");
+    // A range whose width 2R overflows, and the bound itself.
+    for bad in ["1e308", "1.7976931348623157e308", "1e301"] {
+        let o = edhdp(&["bench", "--init-range", bad, "--out", s(&out)]);
+        status(&o, 2, "--init-range");
+    }
+    let o = edhdp(&[
+        "bench",
+        "--init-range",
+        "1e300",
+        "--steps",
+        "20",
+        "--seeds",
+        "1",
+        "--out",
+        s(&out),
+    ]);
+    status(&o, 0, "");
+    // A re-draw window past every trial a run may have.
+    let o = edhdp(&[
+        "bench",
+        "--plant",
+        "cartpole",
+        "--seeds",
+        "1",
+        "--steps",
+        "20",
+        "--redraw",
+        "18446744073709551615,1",
+        "--out",
+        s(&out),
+        "--force",
+    ]);
+    status(&o, 2, "--redraw");
+    // Arguments that are not UTF-8 (a file name ending in byte 0xff).
+    let mut name = tmp("non-utf8-").into_os_string();
+    name.push(OsStr::from_bytes(b"\xff.json"));
+    for args in [
+        vec!["bench", "--seeds", "1", "--steps", "20", "--out"],
+        vec![
+            "sweep", "--plant", "linear", "--betas", "0", "--seeds", "1", "--steps", "20", "--out",
+        ],
+        vec!["merge", s(&out), "--out"],
+    ] {
+        let o = Command::new(env!("CARGO_BIN_EXE_edhdp"))
+            .args(&args)
+            .arg(&name)
+            .arg("--force")
+            .env_remove("RUST_BACKTRACE")
+            .output()
+            .unwrap();
+        status(&o, 0, "");
+        assert!(std::path::Path::new(&name).is_file(), "{args:?}");
+    }
+    // An error that cannot be told (stderr is full) still exits with its code.
+    let full = std::fs::OpenOptions::new()
+        .write(true)
+        .open("/dev/full")
+        .unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_edhdp"))
+        .args(["bench", "--l-c", "nan", "--out", s(&out)])
+        .env_remove("RUST_BACKTRACE")
+        .stderr(Stdio::from(full))
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+}
