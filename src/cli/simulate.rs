@@ -24,6 +24,9 @@ pub struct SimulateArgs {
     pub stop_at_failure: bool,
 }
 
+/// The longest line of inputs read, in bytes (a control of many components fits many times).
+const MAX_LINE: usize = 65_536;
+
 /// Where the CSV goes; a closed pipe ends the simulation quietly.
 struct Csv<W: Write> {
     out: W,
@@ -133,11 +136,20 @@ pub fn run(args: SimulateArgs) -> Result<(), Error> {
         let next = loop {
             line.clear();
             number += 1;
-            let read = lines
+            // A line is read up to MAX_LINE bytes, so that a stream without newlines
+            // (`/dev/zero`) is refused instead of read until memory runs out.
+            let read = (&mut lines)
+                .take(MAX_LINE as u64 + 1)
                 .read_line(&mut line)
                 .map_err(|e| Error::input(path, format!("line {number}: cannot read: {e}")))?;
             if read == 0 {
                 break false;
+            }
+            if read > MAX_LINE {
+                return Err(Error::input(
+                    path,
+                    format!("line {number}: longer than {MAX_LINE} bytes"),
+                ));
             }
             let text = line.trim();
             if text.is_empty() || text.starts_with('#') {

@@ -205,9 +205,10 @@ pub fn write_json<T: Serialize>(path: &Path, value: &T) -> Result<(), Error> {
 /// results file's `initial_weights`) from `path`; its shapes are checked against a plant later
 /// ([`crate::experiment::settings::Settings::config`]).
 pub fn read_weights(path: &Path) -> Result<crate::algorithm::networks::Weights, Error> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| Error::input(path, format!("cannot read: {e}")))?;
-    serde_json::from_str(&text).map_err(|e| {
+    let bytes = read_input(path)?;
+    let text = std::str::from_utf8(&bytes)
+        .map_err(|e| Error::input(path, format!("not UTF-8 text: {e}")))?;
+    serde_json::from_str(text).map_err(|e| {
         Error::input(
             path,
             format!(
@@ -246,8 +247,88 @@ fn upgrade_v1(v: &mut serde_json::Value) -> Result<(), String> {
 /// Reads a results file, checking its schema version first (files of schema 1 are read as
 /// schema 2: β becomes the trigger `paper:β`); every error names the file.
 pub fn read(path: &Path) -> Result<ResultsFile, Error> {
-    let bytes = std::fs::read(path).map_err(|e| Error::input(path, format!("cannot read: {e}")))?;
+    let bytes = read_input(path)?;
     parse(path, &bytes)
+}
+
+/// The largest input file read ([`read`], [`read_weights`]): 1 GiB, far beyond any results
+/// file (a sweep of 100,000 seeds of 30 cells is about 300 MB).
+pub const MAX_INPUT_BYTES: u64 = 1 << 30;
+
+/// The bytes of the JSON file at `path`, in bounded memory: a regular file or a FIFO (a pipe,
+/// `<(…)`), never a folder or a device (`/dev/zero`, `/dev/urandom` would be read until memory
+/// runs out); at most [`MAX_INPUT_BYTES`]; the read stops at the first byte that cannot be in
+/// JSON text (invalid UTF-8, a control character other than tab, CR, LF). Errors name the file.
+pub fn read_input(path: &Path) -> Result<Vec<u8>, Error> {
+    use std::io::Read;
+    let cannot = |e: std::io::Error| Error::input(path, format!("cannot read: {e}"));
+    let file = std::fs::File::open(path).map_err(cannot)?;
+    let kind = file.metadata().map_err(cannot)?.file_type();
+    let fifo = {
+        use std::os::unix::fs::FileTypeExt;
+        kind.is_fifo()
+    };
+    if !kind.is_file() && !fifo {
+        let what = if kind.is_dir() {
+            "a folder"
+        } else {
+            "a device or a socket"
+        };
+        return Err(Error::input(
+            path,
+            format!("is {what}, not a file: a JSON file is required"),
+        ));
+    }
+    let mut bytes = Vec::new();
+    let mut limited = file.take(MAX_INPUT_BYTES + 1);
+    let mut chunk = vec![0u8; 1 << 16];
+    // `bytes[..valid]` is checked UTF-8; a character cut by the end of a chunk waits.
+    let mut valid = 0;
+    loop {
+        let got = match limited.read(&mut chunk) {
+            Ok(0) => break,
+            Ok(got) => got,
+            Err(e) if e.kind() == std::io::ErrorKind::Interrupted => continue,
+            Err(e) => return Err(cannot(e)),
+        };
+        if let Some(i) = chunk[..got]
+            .iter()
+            .position(|&b| b < 0x20 && !matches!(b, b'\t' | b'\n' | b'\r'))
+        {
+            return Err(Error::input(
+                path,
+                format!(
+                    "not JSON: control byte {:#04x} at byte {}",
+                    chunk[i],
+                    bytes.len() + i
+                ),
+            ));
+        }
+        bytes.extend_from_slice(&chunk[..got]);
+        if bytes.len() as u64 > MAX_INPUT_BYTES {
+            return Err(Error::input(
+                path,
+                format!(
+                    "larger than {} MiB, the most this program reads",
+                    MAX_INPUT_BYTES >> 20
+                ),
+            ));
+        }
+        match std::str::from_utf8(&bytes[valid..]) {
+            Ok(_) => valid = bytes.len(),
+            Err(e) if e.error_len().is_none() => valid += e.valid_up_to(),
+            Err(e) => {
+                return Err(Error::input(
+                    path,
+                    format!(
+                        "not UTF-8 text: invalid byte at byte {}",
+                        valid + e.valid_up_to()
+                    ),
+                ))
+            }
+        }
+    }
+    Ok(bytes)
 }
 
 /// Parses the bytes of a results file read from `path` (named in errors): UTF-8 JSON of this

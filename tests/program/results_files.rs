@@ -285,3 +285,68 @@ fn the_library_bench_is_the_programs() {
     let e = Output::prepare(&out, false).unwrap_err();
     assert_eq!(e.kind(), ErrorKind::Exists);
 }
+
+/// Runs the program with `args` and stdin closed; kills it after `secs` seconds (a reader
+/// that never stops would otherwise run until memory runs out).
+fn bounded(args: &[&str], secs: u64) -> std::process::Output {
+    use std::process::{Command, Stdio};
+    let mut child = Command::new(env!("CARGO_BIN_EXE_edhdp"))
+        .args(args)
+        .env_remove("RUST_BACKTRACE")
+        .stdin(Stdio::null())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let start = std::time::Instant::now();
+    while child.try_wait().unwrap().is_none() {
+        if start.elapsed().as_secs() >= secs {
+            child.kill().unwrap();
+            let _ = child.wait();
+            panic!("{args:?}: still running after {secs} s");
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    child.wait_with_output().unwrap()
+}
+
+// Every input file is read in bounded memory: a device or a folder is refused, a file stops
+// at its first byte that cannot be JSON, and simulate's lines have a bounded length.
+#[test]
+fn input_files_are_read_in_bounded_memory() {
+    let good = tmp("bounded-good.json");
+    bench(&good, &["--seeds", "1", "--steps", "20"]);
+    let out = tmp("bounded-out.json");
+    let zeros = tmp("bounded-zeros.json");
+    // A start of JSON, then 64 MiB of zero bytes: refused at the first of them.
+    let mut bytes = b"{\"schema_version\": 2, ".to_vec();
+    bytes.resize(64 << 20, 0);
+    std::fs::write(&zeros, &bytes).unwrap();
+    for device in ["/dev/urandom", "/dev/zero"] {
+        for args in [
+            vec!["compare", device, s(&good)],
+            vec!["compare", s(&good), device],
+            vec!["export", device, "--format", "bencher"],
+            vec!["merge", device, "--out", s(&out)],
+            vec!["bench", "--init", device, "--out", s(&out)],
+        ] {
+            let o = bounded(&args, 20);
+            let err = status(&o, 2, device);
+            assert!(err.contains("not a file"), "{args:?}: {err}");
+            assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+        }
+    }
+    for args in [
+        vec!["compare", s(&zeros), s(&good)],
+        vec!["bench", "--init", s(&zeros), "--out", s(&out)],
+    ] {
+        let o = bounded(&args, 20);
+        status(&o, 2, "control byte 0x00 at byte 22");
+    }
+    let o = bounded(
+        &["simulate", "--plant", "linear", "--inputs", "/dev/zero"],
+        20,
+    );
+    status(&o, 2, "line 1: longer than");
+    assert!(!out.exists());
+}
