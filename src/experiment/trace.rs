@@ -1,77 +1,93 @@
-//! A per-step trace of one run, kept in memory during the run and written as CSV after it.
+//! A per-step trace of one run, written as CSV row by row while the run goes (through a
+//! buffered writer made before it), so that a trace of any length takes bounded memory.
 
 use crate::algorithm::agent::{Agent, StepInfo};
 use crate::experiment::runner::Observer;
+use std::io::Write;
 
-/// Records, at every step: `k`, the state the agent saw, `u(k)`, whether `k` was an event,
+/// Writes, at every step: `k`, the state the agent saw, `u(k)`, whether `k` was an event,
 /// `V(k)` (critic value at `(x(k), u(k))` with the weights before the step's update), the
-/// threshold `T(k)`, and `‖ω_c‖`, `‖ω_a‖_F` after the step's update.
-#[derive(Clone, Debug)]
-pub struct Trace {
-    m: usize,
-    n: usize,
-    values: Vec<f64>,
+/// threshold `T(k)`, and `‖ω_c‖`, `‖ω_a‖_F` after the step's update; one CSV row each, after
+/// a header naming the state components. Writing does not allocate when `out` does not (a
+/// `BufWriter` allocates its buffer when made).
+#[derive(Debug)]
+pub struct Trace<W: Write> {
+    out: W,
+    rows: usize,
+    /// The first write error; nothing is written after it.
+    error: Option<std::io::Error>,
 }
 
-impl Trace {
-    /// An empty trace for a plant with dimensions `m`, `n`, with room for `steps` steps so that
-    /// recording does not allocate.
-    pub fn new(m: usize, n: usize, steps: usize) -> Self {
+impl<W: Write> Trace<W> {
+    /// A trace written to `out` for a plant with `state_names` and `n` controls; the header is
+    /// written now.
+    pub fn new(mut out: W, state_names: &[&str], n: usize) -> Self {
+        let header = (|| {
+            write!(out, "k")?;
+            for s in state_names {
+                write!(out, ",{s}")?;
+            }
+            for i in 0..n {
+                if n == 1 {
+                    write!(out, ",u")?;
+                } else {
+                    write!(out, ",u{}", i + 1)?;
+                }
+            }
+            writeln!(out, ",event,V,threshold,critic_norm,actor_norm")
+        })();
         Self {
-            m,
-            n,
-            values: Vec::with_capacity(steps.min(10_000_000) * (m + n + 6)),
+            out,
+            rows: 0,
+            error: header.err(),
         }
-    }
-
-    fn width(&self) -> usize {
-        self.m + self.n + 6
     }
 
     /// Steps recorded.
     pub fn len(&self) -> usize {
-        self.values.len() / self.width()
+        self.rows
     }
 
     /// Whether no step was recorded.
     pub fn is_empty(&self) -> bool {
-        self.values.is_empty()
+        self.rows == 0
     }
 
-    /// The trace as CSV, with a header naming the state components.
-    pub fn to_csv(&self, state_names: &[&str]) -> String {
-        let mut out = String::from("k");
-        for s in state_names {
-            out.push(',');
-            out.push_str(s);
+    /// The writer, flushed, or the first error a write met.
+    pub fn finish(mut self) -> std::io::Result<W> {
+        if let Some(e) = self.error.take() {
+            return Err(e);
         }
-        for i in 0..self.n {
-            if self.n == 1 {
-                out.push_str(",u");
-            } else {
-                out.push_str(&format!(",u{}", i + 1));
-            }
+        self.out.flush()?;
+        Ok(self.out)
+    }
+
+    fn row(
+        &mut self,
+        k: usize,
+        x_seen: &[f64],
+        u: &[f64],
+        event: bool,
+        rest: [f64; 4],
+    ) -> std::io::Result<()> {
+        let out = &mut self.out;
+        write!(out, "{k}")?;
+        for v in x_seen.iter().chain(u) {
+            write!(out, ",{v}")?;
         }
-        out.push_str(",event,V,threshold,critic_norm,actor_norm\n");
-        for row in self.values.chunks(self.width()) {
-            for (j, v) in row.iter().enumerate() {
-                if j > 0 {
-                    out.push(',');
-                }
-                if j == 0 || j == self.m + self.n + 1 {
-                    out.push_str(&format!("{}", *v as u64));
-                } else {
-                    out.push_str(&format!("{v}"));
-                }
-            }
-            out.push('\n');
+        write!(out, ",{}", u8::from(event))?;
+        for v in rest {
+            write!(out, ",{v}")?;
         }
-        out
+        writeln!(out)
     }
 }
 
-impl Observer for Trace {
+impl<W: Write> Observer for Trace<W> {
     fn observe(&mut self, k: usize, x_seen: &[f64], agent: &Agent, info: &StepInfo) {
+        if self.error.is_some() {
+            return;
+        }
         let u = agent.control();
         let v = match info.value {
             Some(v) => v,
@@ -81,11 +97,15 @@ impl Observer for Trace {
             }
         };
         let (c, a) = agent.output_norms_sq();
-        self.values.push(k as f64);
-        self.values.extend_from_slice(x_seen);
-        self.values.extend_from_slice(u);
-        self.values.push(if info.event { 1.0 } else { 0.0 });
-        self.values
-            .extend_from_slice(&[v, info.threshold, c.sqrt(), a.sqrt()]);
+        match self.row(
+            k,
+            x_seen,
+            u,
+            info.event,
+            [v, info.threshold, c.sqrt(), a.sqrt()],
+        ) {
+            Ok(()) => self.rows += 1,
+            Err(e) => self.error = Some(e),
+        }
     }
 }

@@ -368,39 +368,102 @@ fn next() -> u64 {
 }
 
 /// Writes `bytes` to `path` so that `path` is either untouched or complete: through a
-/// temporary file in the same folder and a rename. A device or FIFO (`/dev/null`) is written
-/// in place instead (a rename would replace it with a regular file); a symbolic link keeps
-/// pointing at the file it names, which is replaced. Creates missing parent folders.
+/// temporary file in the same folder and a rename ([`Staged`]). A device or FIFO (`/dev/null`)
+/// is written in place instead (a rename would replace it with a regular file); a symbolic
+/// link keeps pointing at the file it names, which is replaced. Creates missing parent folders.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), Error> {
-    match kind(path) {
-        Kind::Folder => return Err(Error::input(path, "is a folder, not a file")),
-        Kind::Special => {
-            let mut f = OpenOptions::new()
-                .write(true)
-                .open(path)
-                .map_err(|e| Error::io(path, e))?;
-            return f
-                .write_all(bytes)
-                .and_then(|()| f.flush())
-                .map_err(|e| Error::io(path, e));
+    let mut staged = Staged::create(path)?;
+    staged.write_all(bytes).map_err(|e| Error::io(path, e))?;
+    staged.commit()
+}
+
+/// A file being written to `path` piece by piece, which appears there complete or not at all:
+/// the bytes go to a temporary file in the same folder, renamed over `path` by
+/// [`Staged::commit`]; dropped without it, the temporary file is removed. A device or FIFO is
+/// written in place (nothing to rename); a symbolic link keeps pointing at the file it names.
+#[derive(Debug)]
+pub struct Staged {
+    /// The output as named (in errors).
+    path: PathBuf,
+    /// The temporary file and the file it replaces, for a regular output.
+    rename: Option<(PathBuf, PathBuf)>,
+    file: File,
+}
+
+impl Staged {
+    /// Starts writing `path`: creates its missing folders and its temporary file (or opens a
+    /// device in place).
+    pub fn create(path: &Path) -> Result<Self, Error> {
+        match kind(path) {
+            Kind::Folder => return Err(Error::input(path, "is a folder, not a file")),
+            Kind::Special => {
+                let file = OpenOptions::new()
+                    .write(true)
+                    .open(path)
+                    .map_err(|e| Error::io(path, e))?;
+                return Ok(Self {
+                    path: path.to_path_buf(),
+                    rename: None,
+                    file,
+                });
+            }
+            Kind::Regular | Kind::Absent => {}
         }
-        Kind::Regular | Kind::Absent => {}
+        let target = resolved(path);
+        prepare_folder(path, &folder_of(&target))?;
+        let tmp = temp_path(&target, std::process::id(), next())?;
+        let file = OpenOptions::new()
+            .write(true)
+            .create_new(true)
+            .open(&tmp)
+            .map_err(|e| Error::io(path, e))?;
+        Ok(Self {
+            path: path.to_path_buf(),
+            rename: Some((tmp, target)),
+            file,
+        })
     }
-    let target = resolved(path);
-    let dir = folder_of(&target);
-    prepare_folder(path, &dir)?;
-    let tmp = temp_path(&target, std::process::id(), next())?;
-    let result = (|| {
-        let mut f = OpenOptions::new().write(true).create_new(true).open(&tmp)?;
-        f.write_all(bytes)?;
-        f.sync_all()?;
-        std::fs::rename(&tmp, &target)
-    })();
-    if let Err(e) = result {
-        let _ = std::fs::remove_file(&tmp);
-        return Err(Error::io(path, e));
+
+    /// The output as named.
+    pub fn path(&self) -> &Path {
+        &self.path
     }
-    Ok(())
+
+    /// Ends the write: the file is synced and renamed over the output (a device is flushed).
+    pub fn commit(mut self) -> Result<(), Error> {
+        let result = match &self.rename {
+            None => self.file.flush(),
+            Some((tmp, target)) => self
+                .file
+                .sync_all()
+                .and_then(|()| std::fs::rename(tmp, target)),
+        };
+        match result {
+            Ok(()) => {
+                self.rename = None;
+                Ok(())
+            }
+            Err(e) => Err(Error::io(&self.path, e)),
+        }
+    }
+}
+
+impl Write for Staged {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        self.file.write(buf)
+    }
+
+    fn flush(&mut self) -> std::io::Result<()> {
+        self.file.flush()
+    }
+}
+
+impl Drop for Staged {
+    fn drop(&mut self) {
+        if let Some((tmp, _)) = self.rename.take() {
+            let _ = std::fs::remove_file(tmp);
+        }
+    }
 }
 
 #[cfg(test)]

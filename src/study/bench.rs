@@ -7,8 +7,8 @@ use crate::experiment::config::Config;
 use crate::experiment::jobs::CellSpec;
 use crate::experiment::runner::run;
 use crate::experiment::trace::Trace;
-use crate::results::files::Output;
-use crate::results::{write_atomic, ResultsFile};
+use crate::results::files::{Output, Staged};
+use crate::results::ResultsFile;
 use crate::study::plan::{execute, Plan, Progress};
 
 /// A bench: one configuration (one cell) over its seeds.
@@ -45,7 +45,14 @@ pub fn bench(bench: Bench, progress: &dyn Progress) -> Result<ResultsFile, Error
         let mut plant = config.build_plant()?;
         // The first run again, observed step by step: runs are deterministic, so it is the run
         // the results file records.
-        let mut observer = Trace::new(plant.state_dim(), plant.control_dim(), config.steps);
+        // The rows go to the trace's temporary file as they come (bounded memory), renamed
+        // over the trace at the end.
+        let staged = Staged::create(trace.path())?;
+        let mut observer = Trace::new(
+            std::io::BufWriter::with_capacity(1 << 16, staged),
+            plant.state_names(),
+            plant.control_dim(),
+        );
         run(
             config,
             plant.as_mut(),
@@ -53,10 +60,13 @@ pub fn bench(bench: Bench, progress: &dyn Progress) -> Result<ResultsFile, Error
             bench.init.as_ref(),
             &mut observer,
         )?;
-        write_atomic(
-            trace.path(),
-            observer.to_csv(plant.state_names()).as_bytes(),
-        )?;
+        let io = |e| Error::io(trace.path(), e);
+        let staged = observer
+            .finish()
+            .map_err(io)?
+            .into_inner()
+            .map_err(|e| io(e.into_error()))?;
+        staged.commit()?;
     }
     let plan = Plan {
         kind: "bench",

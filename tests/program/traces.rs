@@ -1,6 +1,6 @@
 //! `--trace`: a CSV row per step, non-finite numbers spelt one way.
 
-use super::{bench, cell, edhdp, s, tmp};
+use super::{bench, cell, edhdp, json, s, tmp};
 
 #[test]
 fn trace_has_a_row_per_step() {
@@ -75,4 +75,65 @@ fn traces_spell_non_finite_numbers_one_way() {
         }
     }
     assert!(seen > 0);
+}
+
+// A trace is streamed to its file as the run goes, in bounded memory, with the same bytes as
+// the traces made when it was held in memory (tests/data/trace-*.csv, made by that code).
+#[test]
+fn traces_stream_in_bounded_memory_with_the_same_bytes() {
+    for (name, args) in [
+        (
+            "cartpole",
+            &[
+                "--plant", "cartpole", "--beta", "0.01", "--seeds", "1", "--steps", "120",
+            ][..],
+        ),
+        (
+            "linear",
+            &[
+                "--plant", "linear", "--beta", "0.001", "--seeds", "1", "--seed", "3", "--steps",
+                "80",
+            ][..],
+        ),
+    ] {
+        let (out, trace) = (
+            tmp(&format!("same-{name}.json")),
+            tmp(&format!("same-{name}.csv")),
+        );
+        let mut all = vec!["bench"];
+        all.extend(args);
+        all.extend(["--trace", s(&trace), "--out", s(&out)]);
+        let o = edhdp(&all);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let expected = std::fs::read(format!(
+            "{}/tests/data/trace-{name}.csv",
+            env!("CARGO_MANIFEST_DIR")
+        ))
+        .unwrap();
+        assert!(
+            std::fs::read(&trace).unwrap() == expected,
+            "{name}: the trace changed"
+        );
+    }
+    // Ten million steps' room was reserved up front (880 MB): under a 400 MB address space
+    // limit the run aborted before its first step.
+    let (out, trace) = (tmp("long-trace.json"), tmp("long-trace.csv"));
+    let o = std::process::Command::new("sh")
+        .arg("-c")
+        .arg(format!(
+            "ulimit -v 400000 && exec '{}' bench --plant cartpole --seeds 1 --steps 10000000 \
+             --max-trials 1 --trace '{}' --out '{}'",
+            env!("CARGO_BIN_EXE_edhdp"),
+            s(&trace),
+            s(&out)
+        ))
+        .env_remove("RUST_BACKTRACE")
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let rows = std::fs::read_to_string(&trace).unwrap().lines().count() - 1;
+    assert_eq!(
+        json(&out)["cells"][0]["runs"][0]["metrics"]["steps"],
+        rows as u64
+    );
 }
