@@ -143,12 +143,19 @@ fn remove_stale_temporaries(path: &Path) -> usize {
 pub struct OutputLock {
     /// The lock file and its open handle (none for a device, which cannot be lost).
     held: Option<(PathBuf, File)>,
+    /// A device's handle opened by [`prepare`], kept open to the end: closing it would end a
+    /// FIFO's reader (it reads end of file), and the real write would then wait forever for
+    /// another reader.
+    _device: Option<File>,
 }
 
 impl OutputLock {
     /// A lock that guards nothing (for outputs that are devices).
     pub fn none() -> Self {
-        Self { held: None }
+        Self {
+            held: None,
+            _device: None,
+        }
     }
 
     /// The lock file, when there is one.
@@ -203,6 +210,7 @@ impl OutputLock {
             if same_file(&file, &lock) {
                 return Ok(Some(Self {
                     held: Some((lock, file)),
+                    _device: None,
                 }));
             }
         }
@@ -240,7 +248,8 @@ fn unwritable(out: &Path, what: String) -> Error {
 
 /// Gets the output `out` ready before any work: refuses an existing file unless `overwrite`
 /// (exit 2), a folder, or a path under a file (exit 1); creates the missing folders; checks a
-/// device can be opened for writing; takes the output's lock (exit 2 if another run holds
+/// device can be opened for writing (and keeps it open: a FIFO waits for its reader here, before
+/// the work); takes the output's lock (exit 2 if another run holds
 /// it); and removes temporary files a killed writer of `out` left. Hold the lock until the
 /// last write.
 pub fn prepare(out: &Path, overwrite: bool) -> Result<OutputLock, Error> {
@@ -248,12 +257,17 @@ pub fn prepare(out: &Path, overwrite: bool) -> Result<OutputLock, Error> {
     match kind(out) {
         Kind::Folder => return Err(Error::input(out, "is a folder, not a file")),
         Kind::Special => {
-            // A device (`/dev/null`) or a FIFO is written in place; nothing can be lost.
-            OpenOptions::new()
+            // A device (`/dev/null`) or a FIFO is written in place; nothing can be lost. The
+            // handle stays open until the lock is dropped, after the last write (a FIFO's
+            // reader sees the end of the file only then).
+            let device = OpenOptions::new()
                 .write(true)
                 .open(out)
                 .map_err(|e| Error::io(out, e))?;
-            return Ok(OutputLock::none());
+            return Ok(OutputLock {
+                held: None,
+                _device: Some(device),
+            });
         }
         Kind::Regular if !overwrite => return Err(Error::Exists(out.to_path_buf())),
         Kind::Regular | Kind::Absent => {}

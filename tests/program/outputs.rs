@@ -338,3 +338,53 @@ fn help_into_a_closed_pipe_is_not_an_error() {
         String::from_utf8_lossy(&o.stderr)
     );
 }
+
+// A FIFO as an output is written to its reader: the check before the work keeps its handle
+// open (closing it ended the reader, and the real write then waited forever for another).
+#[test]
+fn a_fifo_output_reaches_its_reader() {
+    let dir = folder("fifo");
+    for (i, args) in [
+        &[
+            "bench", "--plant", "linear", "--seeds", "1", "--steps", "20",
+        ][..],
+        &[
+            "sweep", "--plant", "linear", "--betas", "0,0.01", "--seeds", "1", "--steps", "20",
+        ][..],
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let fifo = dir.join(format!("out-{i}.json"));
+        let made = Command::new("mkfifo").arg(&fifo).status().unwrap();
+        assert!(made.success());
+        let reader = {
+            let fifo = fifo.clone();
+            std::thread::spawn(move || std::fs::read_to_string(fifo).unwrap())
+        };
+        let mut child = Command::new(env!("CARGO_BIN_EXE_edhdp"))
+            .args(args)
+            .args(["--out", s(&fifo)])
+            .stdout(Stdio::null())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        let start = Instant::now();
+        while child.try_wait().unwrap().is_none() {
+            if start.elapsed() > Duration::from_secs(20) {
+                child.kill().unwrap();
+                let _ = child.wait();
+                // Unblock the reader, if it still waits, before failing.
+                let _ = std::fs::OpenOptions::new().write(true).open(&fifo);
+                panic!("{args:?}: writing the FIFO hangs");
+            }
+            std::thread::sleep(Duration::from_millis(20));
+        }
+        let o = child.wait_with_output().unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let text = reader.join().unwrap();
+        let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+        assert_eq!(v["kind"], args[0]);
+        assert!(!fifo.is_file(), "the FIFO was replaced by a file");
+    }
+}
