@@ -31,6 +31,20 @@ const MAX_LINE: usize = 65_536;
 struct Csv<W: Write> {
     out: W,
     closed: bool,
+    /// Flush after every row (a pipe or a terminal, whose reader may wait for each row before
+    /// it sends the next input).
+    each_row: bool,
+}
+
+/// Whether stdout is a regular file (written in blocks; anything else gets a flush per row).
+fn stdout_is_a_file() -> bool {
+    use std::os::fd::AsFd;
+    std::io::stdout()
+        .as_fd()
+        .try_clone_to_owned()
+        .map(std::fs::File::from)
+        .and_then(|f| f.metadata())
+        .is_ok_and(|m| m.is_file())
 }
 
 impl<W: Write> Csv<W> {
@@ -61,7 +75,11 @@ impl<W: Write> Csv<W> {
                     }
                 }
             }
-            writeln!(self.out, ",{}", u8::from(failed))
+            writeln!(self.out, ",{}", u8::from(failed))?;
+            if self.each_row {
+                self.out.flush()?;
+            }
+            Ok(())
         })();
         self.check(result)
     }
@@ -103,6 +121,7 @@ pub fn run(args: SimulateArgs) -> Result<(), Error> {
     let mut csv = Csv {
         out: BufWriter::new(std::io::stdout().lock()),
         closed: false,
+        each_row: !stdout_is_a_file(),
     };
     let mut header = String::from("k");
     for s in p.state_names() {
@@ -117,7 +136,14 @@ pub fn run(args: SimulateArgs) -> Result<(), Error> {
         });
     }
     header.push_str(",failed\n");
-    let r = csv.out.write_all(header.as_bytes());
+    let each_row = csv.each_row;
+    let r = csv.out.write_all(header.as_bytes()).and_then(|()| {
+        if each_row {
+            csv.out.flush()
+        } else {
+            Ok(())
+        }
+    });
     csv.check(r)?;
 
     let (mut line, mut number, mut k) = (String::new(), 0usize, 0usize);

@@ -118,3 +118,41 @@ fn simulate_streams_its_input_line_by_line() {
     let err = status(&o, 2, "line 20001");
     assert!(err.contains("late-bad.csv"), "{err}");
 }
+
+// On a pipe, each row arrives as soon as its input line was read: a caller can send the next
+// control after it has seen the state (a closed loop through a pipe).
+#[test]
+fn simulate_answers_each_line_on_a_pipe() {
+    use std::io::{BufRead, BufReader};
+    let mut child = Command::new(env!("CARGO_BIN_EXE_edhdp"))
+        .args(["simulate", "--plant", "linear", "--inputs", "-"])
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    let mut stdin = child.stdin.take().unwrap();
+    let stdout = child.stdout.take().unwrap();
+    let (tx, rx) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        for line in BufReader::new(stdout).lines() {
+            if tx.send(line.unwrap()).is_err() {
+                break;
+            }
+        }
+    });
+    let next = |what: &str| {
+        rx.recv_timeout(Duration::from_secs(3))
+            .unwrap_or_else(|_| panic!("no {what} within 3 s"))
+    };
+    assert!(next("header").starts_with("k,"));
+    for k in 0..3 {
+        writeln!(stdin, "0.5").unwrap();
+        stdin.flush().unwrap();
+        let row = next("row");
+        assert!(row.starts_with(&format!("{k},")), "{row}");
+    }
+    drop(stdin);
+    assert!(next("last row").starts_with("3,"));
+    assert!(child.wait().unwrap().success());
+}
