@@ -143,12 +143,19 @@ fn remove_stale_temporaries(path: &Path) -> usize {
 pub struct OutputLock {
     /// The lock file and its open handle (none for a device, which cannot be lost).
     held: Option<(PathBuf, File)>,
+    /// A device's handle opened by [`prepare`], kept open to the end: closing it would end a
+    /// FIFO's reader (it reads end of file), and the real write would then wait forever for
+    /// another reader.
+    _device: Option<File>,
 }
 
 impl OutputLock {
     /// A lock that guards nothing (for outputs that are devices).
     pub fn none() -> Self {
-        Self { held: None }
+        Self {
+            held: None,
+            _device: None,
+        }
     }
 
     /// The lock file, when there is one.
@@ -203,6 +210,7 @@ impl OutputLock {
             if same_file(&file, &lock) {
                 return Ok(Some(Self {
                     held: Some((lock, file)),
+                    _device: None,
                 }));
             }
         }
@@ -240,7 +248,8 @@ fn unwritable(out: &Path, what: String) -> Error {
 
 /// Gets the output `out` ready before any work: refuses an existing file unless `overwrite`
 /// (exit 2), a folder, or a path under a file (exit 1); creates the missing folders; checks a
-/// device can be opened for writing; takes the output's lock (exit 2 if another run holds
+/// device can be opened for writing (and keeps it open: a FIFO waits for its reader here, before
+/// the work); takes the output's lock (exit 2 if another run holds
 /// it); and removes temporary files a killed writer of `out` left. Hold the lock until the
 /// last write.
 pub fn prepare(out: &Path, overwrite: bool) -> Result<OutputLock, Error> {
@@ -248,12 +257,17 @@ pub fn prepare(out: &Path, overwrite: bool) -> Result<OutputLock, Error> {
     match kind(out) {
         Kind::Folder => return Err(Error::input(out, "is a folder, not a file")),
         Kind::Special => {
-            // A device (`/dev/null`) or a FIFO is written in place; nothing can be lost.
-            OpenOptions::new()
+            // A device (`/dev/null`) or a FIFO is written in place; nothing can be lost. The
+            // handle stays open until the lock is dropped, after the last write (a FIFO's
+            // reader sees the end of the file only then).
+            let device = OpenOptions::new()
                 .write(true)
                 .open(out)
                 .map_err(|e| Error::io(out, e))?;
-            return Ok(OutputLock::none());
+            return Ok(OutputLock {
+                held: None,
+                _device: Some(device),
+            });
         }
         Kind::Regular if !overwrite => return Err(Error::Exists(out.to_path_buf())),
         Kind::Regular | Kind::Absent => {}
@@ -368,39 +382,102 @@ fn next() -> u64 {
 }
 
 /// Writes `bytes` to `path` so that `path` is either untouched or complete: through a
-/// temporary file in the same folder and a rename. A device or FIFO (`/dev/null`) is written
-/// in place instead (a rename would replace it with a regular file); a symbolic link keeps
-/// pointing at the file it names, which is replaced. Creates missing parent folders.
+/// temporary file in the same folder and a rename ([`Staged`]). A device or FIFO (`/dev/null`)
+/// is written in place instead (a rename would replace it with a regular file); a symbolic
+/// link keeps pointing at the file it names, which is replaced. Creates missing parent folders.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), Error> {
-    match kind(path) {
-        Kind::Folder => return Err(Error::input(path, "is a folder, not a file")),
-        Kind::Special => {
-            let mut f = OpenOptions::new()
-                .write(true)
-                .open(path)
-                .map_err(|e| Error::io(path, e))?;
-            return f
-                .write_all(bytes)
-                .and_then(|()| f.flush())
-                .map_err(|e| Error::io(path, e));
+    let mut staged = Staged::create(path)?;
+    staged.write_all(bytes).map_err(|e| Error::io(path, e))?;
+    staged.commit()
+}
+
+/// A file being written to `path` piece by piece, which appears there complete or not at all:
+/// the bytes go to a temporary file in the same folder, renamed over `path` by
+/// [`Staged::commit`]; dropped without it, the temporary file is removed. A device or FIFO is
+/// written in place (nothing to rename); a symbolic link keeps pointing at the file it names.
+#[derive(Debug)]
+pub struct Staged {
+    /// The output as named (in errors).
+    path: PathBuf,
+    /// The temporary file and the file it replaces, for a regular output.
+    rename: Option<(PathBuf, PathBuf)>,
+    file: File,
+}
+
+impl Staged {
+    /// Starts writing `path`: creates its missing folders and its temporary file (or opens a
+    /// device in place).
+    pub fn create(path: &Path) -> Result<Self, Error> {
+        match kind(path) {
+            Kind::Folder => return Err(Error::input(path, "is a folder, not a file")),
+            Kind::Special => {
+                let file = OpenOptions::new()
+                    .write(true)
+                    .open(path)
+                    .map_err(|e| Error::io(path, e))?;
+                return Ok(Self {
+                    path: path.to_path_buf(),
+                    rename: None,
+                    file,
+                });
+            }
+            Kind::Regular | Kind::Absent => {}
         }
-        Kind::Regular | Kind::Absent => {}
+        let target = resolved(path);
+        prepare_folder(path, &folder_of(&target))?;
+        let tmp = temp_path(&target, std::process::id(), next())?;
+        let file = OpenOptions::new()
+            .write(true)
+            .create_new(true)
+            .open(&tmp)
+            .map_err(|e| Error::io(path, e))?;
+        Ok(Self {
+            path: path.to_path_buf(),
+            rename: Some((tmp, target)),
+            file,
+        })
     }
-    let target = resolved(path);
-    let dir = folder_of(&target);
-    prepare_folder(path, &dir)?;
-    let tmp = temp_path(&target, std::process::id(), next())?;
-    let result = (|| {
-        let mut f = OpenOptions::new().write(true).create_new(true).open(&tmp)?;
-        f.write_all(bytes)?;
-        f.sync_all()?;
-        std::fs::rename(&tmp, &target)
-    })();
-    if let Err(e) = result {
-        let _ = std::fs::remove_file(&tmp);
-        return Err(Error::io(path, e));
+
+    /// The output as named.
+    pub fn path(&self) -> &Path {
+        &self.path
     }
-    Ok(())
+
+    /// Ends the write: the file is synced and renamed over the output (a device is flushed).
+    pub fn commit(mut self) -> Result<(), Error> {
+        let result = match &self.rename {
+            None => self.file.flush(),
+            Some((tmp, target)) => self
+                .file
+                .sync_all()
+                .and_then(|()| std::fs::rename(tmp, target)),
+        };
+        match result {
+            Ok(()) => {
+                self.rename = None;
+                Ok(())
+            }
+            Err(e) => Err(Error::io(&self.path, e)),
+        }
+    }
+}
+
+impl Write for Staged {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        self.file.write(buf)
+    }
+
+    fn flush(&mut self) -> std::io::Result<()> {
+        self.file.flush()
+    }
+}
+
+impl Drop for Staged {
+    fn drop(&mut self) {
+        if let Some((tmp, _)) = self.rename.take() {
+            let _ = std::fs::remove_file(tmp);
+        }
+    }
 }
 
 #[cfg(test)]
