@@ -71,13 +71,7 @@ fn simulate_prints_the_states() {
 // line is still a clear error.
 #[test]
 fn simulate_streams_its_input_line_by_line() {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_edhdp"))
-        .args(["simulate", "--plant", "pendulum", "--inputs", "-"])
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::null())
-        .spawn()
-        .unwrap();
+    let mut child = simulate_on_a_pipe("pendulum");
     let mut stdin = child.stdin.take().unwrap();
     let mut stdout = child.stdout.take().unwrap();
     // Enough rows to fill the output buffer, with stdin left open.
@@ -85,9 +79,16 @@ fn simulate_streams_its_input_line_by_line() {
     stdin.flush().unwrap();
     let (tx, rx) = std::sync::mpsc::channel();
     std::thread::spawn(move || {
-        let mut buf = [0u8; 4096];
-        let n = stdout.read(&mut buf).unwrap_or(0);
-        let _ = tx.send(String::from_utf8_lossy(&buf[..n]).to_string());
+        // The header and the first row may come in separate reads (rows are flushed one by
+        // one on a pipe): read until both are in.
+        let (mut got, mut buf) = (Vec::new(), [0u8; 4096]);
+        while got.iter().filter(|b| **b == b'\n').count() < 2 {
+            match stdout.read(&mut buf) {
+                Ok(0) | Err(_) => break,
+                Ok(n) => got.extend_from_slice(&buf[..n]),
+            }
+        }
+        let _ = tx.send(String::from_utf8_lossy(&got).to_string());
     });
     let first = rx
         .recv_timeout(Duration::from_secs(30))
@@ -113,13 +114,7 @@ fn simulate_streams_its_input_line_by_line() {
 #[test]
 fn simulate_answers_each_line_on_a_pipe() {
     use std::io::{BufRead, BufReader};
-    let mut child = Command::new(env!("CARGO_BIN_EXE_edhdp"))
-        .args(["simulate", "--plant", "linear", "--inputs", "-"])
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::null())
-        .spawn()
-        .unwrap();
+    let mut child = simulate_on_a_pipe("linear");
     let mut stdin = child.stdin.take().unwrap();
     let stdout = child.stdout.take().unwrap();
     let (tx, rx) = std::sync::mpsc::channel();
@@ -144,4 +139,15 @@ fn simulate_answers_each_line_on_a_pipe() {
     drop(stdin);
     assert!(next("last row").starts_with("3,"));
     assert!(child.wait().unwrap().success());
+}
+
+/// `simulate --plant PLANT --inputs -` with its standard input and output piped.
+fn simulate_on_a_pipe(plant: &str) -> std::process::Child {
+    Command::new(env!("CARGO_BIN_EXE_edhdp"))
+        .args(["simulate", "--plant", plant, "--inputs", "-"])
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap()
 }
