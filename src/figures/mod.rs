@@ -2,6 +2,7 @@
 //! drift under noise) and of a Table II for event-driven dHDP, over seeds and in parallel.
 
 pub mod svg;
+mod verdict;
 
 use crate::algorithm::agent::{Agent, StepInfo};
 use crate::algorithm::networks::Weights;
@@ -476,6 +477,11 @@ pub struct FrontierPoint {
     pub cost_q25: f64,
     /// Third quartile of the cost.
     pub cost_q75: f64,
+    /// The cost J of every run that did not diverge, in seed order: kept on a plant that
+    /// cannot fail, whose frontier is judged by cost, for the test of its verdict (empty, and
+    /// not written, otherwise).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub costs: Vec<f64>,
 }
 
 /// One trigger rule's curve, parameters in the order given.
@@ -508,11 +514,12 @@ pub fn frontier_point(parameter: f64, runs: &[&RunMetrics]) -> FrontierPoint {
     let updates: u64 = runs.iter().map(|m| m.updates).sum();
     let steps: usize = runs.iter().map(|m| m.steps).sum();
     let successes = runs.iter().filter(|m| m.success).count();
-    let mut costs: Vec<f64> = runs
+    let in_order: Vec<f64> = runs
         .iter()
         .filter(|m| m.divergence.is_none())
         .map(|m| m.cost)
         .collect();
+    let mut costs = in_order.clone();
     costs.sort_by(f64::total_cmp);
     let q = |p: f64| {
         if costs.is_empty() {
@@ -535,6 +542,7 @@ pub fn frontier_point(parameter: f64, runs: &[&RunMetrics]) -> FrontierPoint {
         cost_median: q(0.5),
         cost_q25: q(0.25),
         cost_q75: q(0.75),
+        costs: in_order,
     }
 }
 
@@ -573,109 +581,17 @@ pub fn frontier_of(
             }),
         }
     }
+    if can_fail {
+        // Judged by success: the counts are enough, the costs are not kept.
+        for p in curves.iter_mut().flat_map(|c| c.points.iter_mut()) {
+            p.costs.clear();
+        }
+    }
     FrontierFigure {
         figure: "frontier".into(),
         plant: plant.into(),
         setting: setting.into(),
         metric: if can_fail { "success" } else { "cost" }.into(),
         curves,
-    }
-}
-
-impl FrontierFigure {
-    /// The verdict at matched budgets, as a markdown table: one row per point of the
-    /// `periodic` rule (the baseline), holding every other rule's point whose updates per step
-    /// are within ±10 % of it, and the best of them (highest success rate, or lowest median
-    /// cost), with its margin over periodic.
-    pub fn verdict_markdown(&self) -> String {
-        let success = self.metric == "success";
-        let Some(periodic) = self.curves.iter().find(|c| c.rule == "periodic") else {
-            return String::new();
-        };
-        let others: Vec<&FrontierCurve> = self
-            .curves
-            .iter()
-            .filter(|c| c.rule != "periodic")
-            .collect();
-        let score = |p: &FrontierPoint| {
-            if success {
-                p.successes as f64 / p.runs.max(1) as f64
-            } else {
-                -p.cost_median
-            }
-        };
-        let show = |rule: &str, p: &FrontierPoint| {
-            if success {
-                format!(
-                    "{rule}:{} {}/{} [{:.2}, {:.2}] at {:.3}",
-                    p.parameter,
-                    p.successes,
-                    p.runs,
-                    p.success_ci95[0],
-                    p.success_ci95[1],
-                    p.updates_per_step
-                )
-            } else {
-                let diverged = if p.diverged > 0 {
-                    format!(", {} of {} diverged", p.diverged, p.runs)
-                } else {
-                    String::new()
-                };
-                format!(
-                    "{rule}:{} J {:.0} [{:.0}, {:.0}] at {:.3}{diverged}",
-                    p.parameter, p.cost_median, p.cost_q25, p.cost_q75, p.updates_per_step
-                )
-            }
-        };
-        let mut s = String::new();
-        s.push_str("| budget (periodic) | periodic |");
-        for c in &others {
-            s.push_str(&format!(" {} |", c.rule));
-        }
-        s.push_str(
-            " best at this budget |
-|---|---|",
-        );
-        for _ in &others {
-            s.push_str("---|");
-        }
-        s.push_str(
-            "---|
-",
-        );
-        for base in &periodic.points {
-            let b = base.updates_per_step;
-            let mut best: (&str, &FrontierPoint) = ("periodic", base);
-            let mut row = format!("| {b:.3} | {} |", show("periodic", base));
-            for c in &others {
-                let near = c
-                    .points
-                    .iter()
-                    .filter(|p| (p.updates_per_step - b).abs() <= 0.1 * b)
-                    .filter(|p| success || p.diverged < p.runs)
-                    .max_by(|x, y| score(x).total_cmp(&score(y)));
-                match near {
-                    Some(p) => {
-                        row.push_str(&format!(" {} |", show(&c.rule, p)));
-                        if score(p) > score(best.1) {
-                            best = (&c.rule, p);
-                        }
-                    }
-                    None => row.push_str(" – |"),
-                }
-            }
-            if best.0 == "periodic" {
-                row.push_str(" periodic (the baseline) |\n");
-            } else {
-                let margin = if success {
-                    format!("{:+.2} success rate", score(best.1) - score(base))
-                } else {
-                    format!("{:+.0} median J", -(score(best.1) - score(base)))
-                };
-                row.push_str(&format!(" {} ({margin} vs periodic) |\n", best.0));
-            }
-            s.push_str(&row);
-        }
-        s
     }
 }
