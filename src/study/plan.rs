@@ -10,6 +10,7 @@ use crate::results::files::{kind, Kind, Output};
 use crate::results::meta::Meta;
 use crate::results::{self, Cell, PlantRecord, ResultsFile};
 use std::sync::Mutex;
+use std::time::{Duration, Instant};
 
 /// What a caller hears while a plan runs (a progress bar, a log); the runs call it from their
 /// worker threads. Every method does nothing by default.
@@ -68,7 +69,15 @@ struct Slot {
 struct Ledger {
     slots: Vec<Slot>,
     checkpoint_error: Option<Error>,
+    /// When the last checkpoint was written (none yet: the first finished cell writes one).
+    checkpointed: Option<Instant>,
 }
+
+/// The least time between two checkpoints of a sweep. A checkpoint rewrites the whole file,
+/// so one per finished cell made a sweep's time grow with the square of its cells (3000
+/// cells of the linear plant: more than 180 s); one per interval costs at most one rewrite
+/// per interval. A killed sweep loses at most this much of finished work.
+pub const CHECKPOINT_INTERVAL: Duration = Duration::from_secs(2);
 
 /// Why the results file `previous` cannot be resumed by `plan` (whose cell `i` runs the seeds
 /// `want[i]`): the first difference, in words; `None` when every cell of the file is one the
@@ -219,6 +228,7 @@ pub fn execute(plan: &Plan, progress: &dyn Progress) -> Result<ResultsFile, Erro
     let state = Mutex::new(Ledger {
         slots,
         checkpoint_error: None,
+        checkpointed: None,
     });
     // A finished cell, with its aggregate: computed once per cell.
     let build = |i: usize, slot: &Slot| -> Cell {
@@ -284,7 +294,11 @@ pub fn execute(plan: &Plan, progress: &dyn Progress) -> Result<ResultsFile, Erro
             .slots
             .iter()
             .all(|s| s.reused.is_some() || s.built.is_some());
-        if finished && !last && p.checkpoint_error.is_none() && checkpoints {
+        let due = p
+            .checkpointed
+            .is_none_or(|t| t.elapsed() >= CHECKPOINT_INTERVAL);
+        if finished && !last && due && p.checkpoint_error.is_none() && checkpoints {
+            p.checkpointed = Some(Instant::now());
             let (cells, complete) = assemble(&p);
             let mut file = ResultsFile::new(plan.kind, meta.clone(), plan.shard, cells);
             file.complete = complete && plan.shard.is_none();

@@ -135,3 +135,35 @@ fn bad_shards_are_refused() {
         assert!(err.contains("shard"), "{bad}: {err}");
     }
 }
+
+// Checkpoints are written by time (at most one per `CHECKPOINT_INTERVAL` after the first
+// finished cell), not after every cell: the time of a sweep grows with its cells, not with
+// their square. 2000 one-seed cells of the linear plant take about a second; with a
+// checkpoint per cell they took minutes (1000 cells: more than 60 s).
+#[test]
+fn a_sweep_of_many_cells_takes_linear_time() {
+    let out = tmp("many-cells.json");
+    let betas: Vec<String> = (0..2000)
+        .map(|i| format!("{}", f64::from(i) * 1e-5))
+        .collect();
+    let betas = betas.join(",");
+    let start = std::time::Instant::now();
+    let o = edhdp(&[
+        "sweep",
+        "--plant",
+        "linear",
+        "--seeds",
+        "1",
+        "--steps",
+        "20",
+        "--betas",
+        &betas,
+        "--out",
+        s(&out),
+    ]);
+    let took = start.elapsed();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(json(&out)["cells"].as_array().unwrap().len(), 2000);
+    assert_eq!(json(&out)["complete"], true);
+    assert!(took.as_secs() < 30, "2000 cells took {took:?}");
+}
