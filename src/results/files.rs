@@ -37,15 +37,23 @@ pub fn kind(path: &Path) -> Kind {
     }
 }
 
-/// The path a write to `path` replaces: the target of a symbolic link (so that the link
-/// stays), else `path` itself.
+/// The path a write to `path` replaces, and whose lock it takes: the file a symbolic link
+/// names, followed link by link (so that the link stays, also when it dangles: its target is
+/// created), else `path` itself. A relative target is taken from the link's folder.
 fn resolved(path: &Path) -> PathBuf {
-    match std::fs::symlink_metadata(path) {
-        Ok(m) if m.file_type().is_symlink() => {
-            std::fs::canonicalize(path).unwrap_or_else(|_| path.to_path_buf())
+    let mut p = path.to_path_buf();
+    // As many links as the system follows (Linux's MAXSYMLINKS); a loop stops there.
+    for _ in 0..40 {
+        match std::fs::symlink_metadata(&p) {
+            Ok(m) if m.file_type().is_symlink() => match std::fs::read_link(&p) {
+                Ok(target) if target.is_absolute() => p = target,
+                Ok(target) => p = folder_of(&p).join(target),
+                Err(_) => return p,
+            },
+            _ => return p,
         }
-        _ => path.to_path_buf(),
     }
+    p
 }
 
 /// The folder `path` lives in (`.` for a bare file name).

@@ -388,3 +388,42 @@ fn a_fifo_output_reaches_its_reader() {
         assert!(!fifo.is_file(), "the FIFO was replaced by a file");
     }
 }
+
+// A symbolic link as an output, also a dangling one, stays a link: the file it names is
+// written, and its lock is that file's, so writers through the link and to the file are
+// one writer.
+#[test]
+fn a_dangling_link_output_writes_the_file_it_names() {
+    use edhdp::results::files::lock_path;
+    let dir = folder("dangling");
+    let (link, real) = (dir.join("link.json"), dir.join("real.json"));
+    std::os::unix::fs::symlink("real.json", &link).unwrap();
+    assert_eq!(lock_path(&link).unwrap(), lock_path(&real).unwrap());
+    let mut args = vec!["bench", "--plant", "linear", "--out", s(&link)];
+    args.extend_from_slice(QUICK);
+    let o = edhdp(&args);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(std::fs::symlink_metadata(&link)
+        .unwrap()
+        .file_type()
+        .is_symlink());
+    assert_eq!(json(&real)["kind"], "bench");
+    // A link to a link to a file in a folder that does not exist yet.
+    let (second, far) = (dir.join("second.json"), dir.join("sub/far.json"));
+    std::os::unix::fs::symlink("sub/far.json", &second).unwrap();
+    let outer = dir.join("outer.json");
+    std::os::unix::fs::symlink(&second, &outer).unwrap();
+    let mut args = vec!["bench", "--plant", "linear", "--out", s(&outer)];
+    args.extend_from_slice(QUICK);
+    let o = edhdp(&args);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(std::fs::symlink_metadata(&outer)
+        .unwrap()
+        .file_type()
+        .is_symlink());
+    assert!(std::fs::symlink_metadata(&second)
+        .unwrap()
+        .file_type()
+        .is_symlink());
+    assert_eq!(json(&far)["kind"], "bench");
+}
