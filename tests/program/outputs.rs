@@ -427,3 +427,25 @@ fn a_dangling_link_output_writes_the_file_it_names() {
         .is_symlink());
     assert_eq!(json(&far)["kind"], "bench");
 }
+
+// A write past the file-size limit (`ulimit -f`) is an error like any other (exit 1, one
+// line naming the file), not a kill by SIGXFSZ (exit 153); nothing is left behind.
+#[test]
+fn a_file_size_limit_is_a_clean_error() {
+    let dir = folder("ulimit-f");
+    let out = dir.join("o.json");
+    let o = Command::new("sh")
+        .arg("-c")
+        .arg(format!(
+            "ulimit -f 20 && exec '{}' bench --plant linear --seeds 20 --out '{}'",
+            env!("CARGO_BIN_EXE_edhdp"),
+            s(&out)
+        ))
+        .env_remove("RUST_BACKTRACE")
+        .output()
+        .unwrap();
+    let err = status(&o, 1, "o.json");
+    assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+    assert!(!out.exists());
+    assert!(files_ending(&dir, ".tmp").is_empty());
+}
