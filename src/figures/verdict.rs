@@ -19,11 +19,11 @@ const SEED: u64 = 0xF0_0E_7E_57;
 impl FrontierFigure {
     /// The verdict at matched budgets, as a markdown table: one row per point of the
     /// `periodic` rule (the baseline), holding every other rule's best point whose updates per
-    /// step are within ±[`BUDGET_TOLERANCE`] of it, and the verdict. A rule beats periodic
+    /// step are within ±10 % of it, and the verdict. A rule beats periodic
     /// only when the difference is significant: success by Fisher's exact test on the counts,
     /// with Newcombe's interval of the difference; cost (a plant that cannot fail) by a
     /// permutation test of the runs' costs, with a bootstrap interval of the difference of
-    /// means; Holm's correction over the row's rules (family-wise level [`ALPHA`]). Otherwise
+    /// means; Holm's correction over the row's rules (family-wise level 0.05). Otherwise
     /// the row says `tie`, with the best rule's difference and its interval.
     pub fn verdict_markdown(&self) -> String {
         let success = self.metric == "success";
