@@ -93,13 +93,31 @@ impl Error {
     }
 }
 
+/// `path` for a one-line message: its control characters (a newline in a file name) escaped
+/// as `\n`, `\u{1b}`, …, everything else as `Path::display` shows it.
+pub fn shown(path: &Path) -> String {
+    let text = path.display().to_string();
+    if !text.chars().any(char::is_control) {
+        return text;
+    }
+    text.chars()
+        .map(|c| {
+            if c.is_control() {
+                c.escape_default().to_string()
+            } else {
+                c.to_string()
+            }
+        })
+        .collect()
+}
+
 impl fmt::Display for Error {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             Error::Invalid(msg) | Error::Runtime(msg) => write!(f, "{msg}"),
-            Error::Input { path, msg } => write!(f, "{}: {msg}", path.display()),
-            Error::Exists(path) => write!(f, "{} exists", path.display()),
-            Error::Io { path, source } => write!(f, "{}: {source}", path.display()),
+            Error::Input { path, msg } => write!(f, "{}: {msg}", shown(path)),
+            Error::Exists(path) => write!(f, "{} exists", shown(path)),
+            Error::Io { path, source } => write!(f, "{}: {source}", shown(path)),
         }
     }
 }

@@ -23,7 +23,7 @@ pub struct BenchArgs {
     pub plant: String,
     /// β >= 0, the scale of the event threshold (eq. 25); 0 is time-driven dHDP. Shorthand for
     /// --trigger paper:BETA. [default: 0]
-    #[arg(long, allow_negative_numbers = true, conflicts_with = "trigger")]
+    #[arg(long, allow_hyphen_values = true, conflicts_with = "trigger")]
     pub beta: Option<f64>,
     /// The trigger rule RULE:PARAMETER (the rules of the registry; docs/algorithm.md).
     #[arg(long, value_parser = clap::value_parser!(TriggerSpec),
@@ -38,7 +38,7 @@ pub struct BenchArgs {
     #[arg(long)]
     pub trace: Option<PathBuf>,
     /// Worker threads; 0 is one per core. Results do not depend on it.
-    #[arg(long, allow_negative_numbers = true, default_value_t = 0)]
+    #[arg(long, allow_hyphen_values = true, default_value_t = 0)]
     pub threads: usize,
     /// Overwrite the results file if it exists.
     #[arg(long)]

@@ -43,7 +43,7 @@ pub struct CompareArgs {
     pub format: Format,
     /// Report a cell's time per step only when it changed by more than this many percent
     /// (timings from different machines are not comparable).
-    #[arg(long, default_value_t = 50.0, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = 50.0, allow_hyphen_values = true)]
     pub time_threshold: f64,
     /// What exits 3: any change (the default), or only a significant regression.
     #[arg(long, value_enum, default_value = "change")]

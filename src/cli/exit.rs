@@ -2,7 +2,7 @@
 //! its flag (`--l-c` where the library says `l_c`), an existing output with the flag that
 //! overwrites it.
 
-use edhdp::error::{Error, ErrorKind};
+use edhdp::error::{shown, Error, ErrorKind};
 
 /// Exit status of a successful command.
 pub const EXIT_OK: u8 = 0;
@@ -27,8 +27,8 @@ pub fn code(e: &Error) -> u8 {
 pub fn message(e: &Error) -> String {
     match e {
         Error::Invalid(msg) | Error::Runtime(msg) => with_flag(msg),
-        Error::Input { path, msg } => format!("{}: {}", path.display(), with_flag(msg)),
-        Error::Exists(path) => format!("{} exists: pass --force to overwrite it", path.display()),
+        Error::Input { path, msg } => format!("{}: {}", shown(path), with_flag(msg)),
+        Error::Exists(path) => format!("{} exists: pass --force to overwrite it", shown(path)),
         other => other.to_string(),
     }
 }

@@ -19,19 +19,19 @@ pub struct RunArgs {
     #[arg(long)]
     pub protocol: Option<Protocol>,
     /// Number of independent runs, seeded SEED, SEED+1, … [default: 10]
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub seeds: Option<usize>,
     /// The first seed.
-    #[arg(long, allow_negative_numbers = true, default_value_t = 0)]
+    #[arg(long, allow_hyphen_values = true, default_value_t = 0)]
     pub seed: u64,
     /// Steps per run. [default: the protocol's]
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub steps: Option<usize>,
     /// On a plant that can fail: the most trials per run. [default: the protocol's]
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub max_trials: Option<usize>,
     /// On a plant that can fail: extra cost on the step that ends a trial. [default: the protocol's]
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub failure_cost: Option<f64>,
     /// Initial weights (a JSON object like a results file's `initial_weights`) for every run,
     /// instead of weights drawn from each seed.
@@ -50,28 +50,28 @@ pub struct RunArgs {
     #[arg(long, allow_hyphen_values = true)]
     pub r: Option<String>,
     /// Critic learning rate l_c (eq. 14). [default: the protocol's]
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub l_c: Option<f64>,
     /// Actor learning rate l_a (eq. 17). [default: the protocol's]
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub l_a: Option<f64>,
     /// Learning rates fall by this every --rate-every steps of a trial. [default: the protocol's]
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub rate_decrement: Option<f64>,
     /// Steps between learning-rate decrements. [default: the protocol's]
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub rate_every: Option<usize>,
     /// Learning rates never fall below this. [default: the protocol's]
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub rate_floor: Option<f64>,
     /// Discount α in the critic's TD error. [default: the protocol's]
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub alpha: Option<f64>,
     /// Critic hidden units N_hc. [default: the protocol's]
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub critic_hidden: Option<usize>,
     /// Actor hidden units N_ha. [default: the protocol's]
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub actor_hidden: Option<usize>,
     /// Feed the critic a constant bias input (beyond the paper). [default: the protocol's]
     #[arg(long)]
@@ -81,25 +81,25 @@ pub struct RunArgs {
     #[arg(long, allow_hyphen_values = true)]
     pub input_scale: Option<String>,
     /// Initial weights are uniform in [-R, R]. [default: the protocol's]
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub init_range: Option<f64>,
     /// Internal critic cycles N_c per update. [default: the protocol's]
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub critic_cycles: Option<usize>,
     /// Internal actor cycles N_a per update. [default: the protocol's]
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub actor_cycles: Option<usize>,
     /// Critic cycles stop once ½e_c² < T_c. [default: the protocol's]
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub critic_tolerance: Option<f64>,
     /// Actor cycles stop once ½V² < T_a. [default: the protocol's]
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub actor_tolerance: Option<f64>,
     /// Learn the input weights τ_c, τ_a too (Si & Wang 2001); eq. 25's L_a follows τ_a. [default: the protocol's]
     #[arg(long)]
     pub learn_input_weights: Option<bool>,
     /// Divide ω_c by its largest |entry| whenever that exceeds this (Si & Wang's guard); 0 is off. [default: the protocol's]
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub critic_rescale: Option<f64>,
     /// The actor's output through the bipolar sigmoid, u in (-1, 1) (Si & Wang 2001). [default: the protocol's]
     #[arg(long)]
@@ -108,10 +108,10 @@ pub struct RunArgs {
     #[arg(long)]
     pub critic_first: Option<bool>,
     /// A bang-bang actuator: the plant receives +B if u >= 0, else -B; 0 is off. [default: the protocol's]
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub bang_bang: Option<f64>,
     /// The state rules' dead band ε (plant units): eq. 25, relative and absolute fire only when also ‖e(k)‖ > ε; 0 is none, eq. 25 as the paper states it. [default: the protocol's]
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub dead_band: Option<f64>,
     /// Physical parameters of the plant, NAME=VALUE comma-separated (`edhdp plants` lists them), e.g. saturate=0. [default: the protocol's]
     #[arg(long, allow_hyphen_values = true)]
@@ -120,10 +120,10 @@ pub struct RunArgs {
     #[arg(long, allow_hyphen_values = true)]
     pub trial_spread: Option<String>,
     /// Draw all weights afresh after F failed trials whose lengths lie within W steps: F,W, or off (Si & Wang: 6,5). [default: the protocol's]
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub redraw: Option<String>,
     /// A run diverges when ‖x‖ or a weight norm exceeds this (a finite number > 0). [default: 1e6]
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub divergence_limit: Option<f64>,
 }
 

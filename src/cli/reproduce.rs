@@ -14,20 +14,20 @@ pub struct ReproduceArgs {
     #[arg(long, default_value = "results/paper")]
     pub out_dir: PathBuf,
     /// Seeds per β on the linear plant.
-    #[arg(long, allow_negative_numbers = true, default_value_t = 20)]
+    #[arg(long, allow_hyphen_values = true, default_value_t = 20)]
     pub seeds: usize,
     /// Seeds per β on the physics plants (each run learns over up to 1000 trials).
-    #[arg(long, allow_negative_numbers = true, default_value_t = 20)]
+    #[arg(long, allow_hyphen_values = true, default_value_t = 20)]
     pub physics_seeds: usize,
     /// Seeds per trigger rule and parameter in the physics plants' frontier (the linear plant's
     /// uses --seeds).
-    #[arg(long, allow_negative_numbers = true, default_value_t = 100)]
+    #[arg(long, allow_hyphen_values = true, default_value_t = 100)]
     pub frontier_seeds: usize,
     /// Seeds per row of Si & Wang's Table II reproduced with `--protocol si-wang` (cart-pole).
-    #[arg(long, allow_negative_numbers = true, default_value_t = 100)]
+    #[arg(long, allow_hyphen_values = true, default_value_t = 100)]
     pub si_wang_seeds: usize,
     /// Steps of a successful trial in that table (Si & Wang 2001: 600,000).
-    #[arg(long, allow_negative_numbers = true, default_value_t = 600_000)]
+    #[arg(long, allow_hyphen_values = true, default_value_t = 600_000)]
     pub si_wang_steps: usize,
     /// Plants, comma-separated, or all (every primary plant of the registry).
     #[arg(long, default_value = "all")]

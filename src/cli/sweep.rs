@@ -36,11 +36,11 @@ pub struct SweepArgs {
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Worker threads; 0 is one per core. Results do not depend on it.
-    #[arg(long, allow_negative_numbers = true, default_value_t = 0)]
+    #[arg(long, allow_hyphen_values = true, default_value_t = 0)]
     pub threads: usize,
     /// Run only shard I of N (1 <= I <= N): every N-th (cell, seed) job. Combine the shard
     /// files with `edhdp merge`.
-    #[arg(long, value_parser = clap::value_parser!(Shard))]
+    #[arg(long, allow_hyphen_values = true, value_parser = clap::value_parser!(Shard))]
     pub shard: Option<Shard>,
     /// Reuse the cells of an existing results file at --out that were run with the same
     /// configuration (e.g. after the sweep was killed); refuses a file made with other

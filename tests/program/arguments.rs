@@ -520,3 +520,42 @@ fn extreme_but_legal_input_never_panics() {
         .unwrap();
     assert_eq!(o.status.code(), Some(2));
 }
+
+/// Negative values in exponent form and `-inf` reach the flag's own range check (they used to
+/// get clap's "unexpected argument '-1' found", naming neither the flag nor the value), and a
+/// file name with a newline is one line in a message.
+#[test]
+fn negative_values_and_odd_names_get_the_flags_own_message() {
+    for (args, needle) in [
+        (
+            vec!["bench", "--beta", "-1e-3"],
+            "--beta: trigger paper:-0.001",
+        ),
+        (vec!["bench", "--l-c", "-inf"], "--l-c: l_c must be"),
+        (
+            vec!["bench", "--redraw", "-1,5"],
+            "--redraw: '-1,5' is not F,W",
+        ),
+        (vec!["bench", "--seeds", "-1"], "'--seeds <SEEDS>'"),
+        (vec!["sweep", "--shard", "-1/2"], "'--shard <SHARD>'"),
+        (
+            vec![
+                "compare",
+                "results/sweep.json",
+                "results/sweep.json",
+                "--time-threshold",
+                "-inf",
+            ],
+            "--time-threshold: must be a number of percent >= 0, got -inf",
+        ),
+    ] {
+        fails(&args, needle);
+    }
+    let odd = tmp("odd\nname.json");
+    std::fs::write(&odd, "{}").unwrap();
+    fails(&["bench", "--out", s(&odd)], "odd\\nname.json exists");
+    fails(
+        &["compare", s(&odd), "results/sweep.json"],
+        "odd\\nname.json: ",
+    );
+}
