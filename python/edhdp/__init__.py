@@ -59,6 +59,10 @@ def make(name: str, **params: Any) -> gymnasium.Env:
     ``params`` are the plant's physical parameters by name (``cart_friction=0.0``),
     ``failure_cost``, and ``gymnasium.make``'s own (``max_episode_steps=500``).
     """
+    if not isinstance(name, str):
+        raise TypeError(
+            f"name: expected a plant name or a Gymnasium id (a str), got {name!r}"
+        )
     if name in ENV_IDS:
         name = ENV_IDS[name]
     elif not name.startswith("edhdp/") and f"edhdp/{name}" in ENV_IDS.values():

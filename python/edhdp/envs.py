@@ -27,7 +27,11 @@ Episodes:
   less ``failure_cost`` (default 0) on a step that fails; ``terminated`` is the plant's failure
   after the step; ``truncated`` comes from the time limit (``max_episode_steps``, by default
   the steps a trial lasts to succeed under the plant's protocol: 5000 for the physics plants,
-  1000 for the linear plant); ``info`` is ``{"cost": x'Qx + u'Ru}``.
+  1000 for the linear plant); ``info`` is ``{"cost": x'Qx + u'Ru}``. A step whose cost is not
+  finite (an action or a state too large for it) raises ``RuntimeError``, as the suite's runner
+  calls it a divergence: reset the environment.
+* Arguments of the wrong type raise ``TypeError``, values out of range ``ValueError``, each
+  naming the argument and what it accepts (``action: expected a sequence of real numbers``).
 """
 
 from __future__ import annotations
@@ -66,6 +70,29 @@ def env_id(plant: str) -> str:
     return f"edhdp/{name}-{variant}-v0" if variant else f"edhdp/{name}-v0"
 
 
+def _real(name: str, value: Any) -> float:
+    """``value`` as a float, or a ``TypeError``/``ValueError`` that names ``name`` (text that is
+    not a number is a ``ValueError``, as ``float("x")`` is)."""
+    if isinstance(value, str):
+        raise ValueError(f"{name}: {value!r} is not a number")
+    if isinstance(value, (bool, np.bool_)) or not isinstance(
+        value, (int, float, np.integer, np.floating)
+    ):
+        raise TypeError(f"{name}: expected a real number, got {value!r}")
+    try:
+        return float(value)
+    except OverflowError:
+        raise ValueError(f"{name}: {value!r} is too large for a float") from None
+
+
+def _vector(name: str, value: Any) -> np.ndarray:
+    """``value`` as a flat float64 array of real numbers, or an error that names ``name``."""
+    if isinstance(value, (str, bytes, dict)) or value is None:
+        raise TypeError(f"{name}: expected a sequence of real numbers, got {value!r}")
+    items = np.asarray(value, dtype=object).reshape(-1)
+    return np.array([_real(name, v) for v in items], dtype=np.float64)
+
+
 class PlantEnv(gymnasium.Env):
     """A plant of the suite as a Gymnasium environment (see the module's documentation).
 
@@ -85,15 +112,12 @@ class PlantEnv(gymnasium.Env):
     ):
         if render_mode is not None:
             raise ValueError(f"render_mode: the plants do not render (got {render_mode!r})")
-        failure_cost = float(failure_cost)
+        failure_cost = _real("failure_cost", failure_cost)
         if not np.isfinite(failure_cost) or failure_cost < 0:
             raise ValueError(f"failure_cost: {failure_cost} must be a finite number >= 0")
         overrides = []
         for key, value in params.items():
-            try:
-                overrides.append((key, float(value)))
-            except (TypeError, ValueError):
-                raise ValueError(f"{key}: {value!r} is not a number") from None
+            overrides.append((key, _real(key, value)))
         self.plant = NativePlant(plant, overrides)
         self.failure_cost = failure_cost
         self.state_names = tuple(self.plant.state_names)
@@ -113,16 +137,22 @@ class PlantEnv(gymnasium.Env):
     def reset(
         self, *, seed: int | None = None, options: dict[str, Any] | None = None
     ) -> tuple[np.ndarray, dict[str, Any]]:
-        super().reset(seed=seed)
         if seed is not None:
+            if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)):
+                raise TypeError(f"seed: expected an integer in [0, 2**64), got {seed!r}")
             if not 0 <= seed < 2**64:
                 raise ValueError(f"seed: {seed} is not in [0, 2**64)")
+            seed = int(seed)
+        super().reset(seed=seed)
+        if seed is not None:
             self.plant.seed(int(seed))
             self._seeded = True
         elif not self._seeded:
             # An unseeded first reset: a stream drawn from Gymnasium's own generator.
             self.plant.seed(int(self.np_random.integers(2**63)))
             self._seeded = True
+        if options is not None and not isinstance(options, dict):
+            raise TypeError(f"options: expected a dict such as {{'state': [...]}}, got {options!r}")
         options = dict(options or {})
         state = options.pop("state", None)
         if options:
@@ -130,9 +160,12 @@ class PlantEnv(gymnasium.Env):
         if state is None:
             self.plant.reset(self.plant.sample_start())
         else:
-            x = np.asarray(state, dtype=np.float64)
+            if isinstance(state, (str, bytes, dict)):
+                raise TypeError(f"state: expected a sequence of real numbers, got {state!r}")
+            x = np.asarray(state, dtype=object)
             if x.ndim != 1:
                 raise ValueError(f"state: a flat sequence of numbers, got shape {x.shape}")
+            x = _vector("state", x)
             low, high = self.observation_space.low, self.observation_space.high
             if x.shape == low.shape and np.all(np.isfinite(x)):
                 outside = [
@@ -151,12 +184,18 @@ class PlantEnv(gymnasium.Env):
     def step(
         self, action: Any
     ) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
-        u = np.asarray(action, dtype=np.float64).reshape(-1).tolist()
+        u = _vector("action", action).tolist()
         x, cost, failed = self.plant.step(u)
+        if not np.isfinite(cost):
+            # As the suite's runner calls a non-finite cost a divergence: the episode cannot go on.
+            raise RuntimeError(
+                f"the cost of this step is not finite (x'Qx + u'Ru = {cost}, with u = {u}): "
+                "the state or the action is too large; reset the environment"
+            )
         reward = -cost - (self.failure_cost if failed else 0.0)
         return np.array(x, dtype=np.float64), reward, failed, False, {"cost": cost}
 
     def applied(self, action: Any) -> np.ndarray:
         """The control the actuator applies for the command ``action`` (after saturation)."""
-        u = np.asarray(action, dtype=np.float64).reshape(-1).tolist()
+        u = _vector("action", action).tolist()
         return np.array(self.plant.applied(u), dtype=np.float64)

@@ -197,9 +197,22 @@ impl NativePlant {
             .map_err(|e| PyValueError::new_err(format!("state: {e} (plant {})", self.name)))
     }
 
-    /// Restarts the trial-start stream as the suite's run seeded `seed` does.
-    fn seed(&self, seed: u64) {
+    /// Restarts the trial-start stream as the suite's run seeded `seed` does; `seed` is an
+    /// integer in `[0, 2**64)` (a `TypeError` or `ValueError` naming it otherwise).
+    fn seed(&self, seed: &Bound<'_, PyAny>) -> PyResult<()> {
+        if seed.is_instance_of::<pyo3::types::PyBool>()
+            || !seed.is_instance_of::<pyo3::types::PyInt>()
+        {
+            return Err(pyo3::exceptions::PyTypeError::new_err(format!(
+                "seed: expected an integer in [0, 2**64), got {}",
+                repr(seed)
+            )));
+        }
+        let seed: u64 = seed.extract().map_err(|_| {
+            PyValueError::new_err(format!("seed: {} is not in [0, 2**64)", repr(seed)))
+        })?;
         self.lock().resets = Xoshiro256PlusPlus::seed_from_u64(stream_seed(seed, Stream::Resets));
+        Ok(())
     }
 
     /// The next trial start of the stream: each component uniform in `[-h, h]` with `h` the

@@ -209,3 +209,52 @@ def test_python_rollout_equals_edhdp_simulate_bit_for_bit(plant, edhdp_bin):
         if k < len(applied):
             assert [float(c) for c in cells[1 + m : 1 + m + n]] == applied[k].tolist()
         assert cells[-1] == str(int(failed[k])), f"step {k}"
+
+
+@pytest.mark.parametrize(
+    "call, error, needle",
+    [
+        (lambda: edhdp.make(None), TypeError, "name: expected a plant name"),
+        (lambda: edhdp.make("cartpole", failure_cost="x"), ValueError, "failure_cost"),
+        (lambda: edhdp.make("cartpole", failure_cost=[1]), TypeError, "failure_cost"),
+        (lambda: edhdp.make("cartpole", gravity=10**400), ValueError, "gravity"),
+        (lambda: edhdp.make("cartpole", gravity="x"), ValueError, "gravity"),
+        (lambda: _stepped([object()]), TypeError, "action: expected a real number"),
+        (lambda: _stepped({"u": 1}), TypeError, "action: expected a sequence"),
+        (lambda: _stepped(1 + 2j), TypeError, "action: expected a real number"),
+        (lambda: _stepped("abc"), TypeError, "action: expected a sequence"),
+        (lambda: _stepped([10**400]), ValueError, "action"),
+        (lambda: _reset(options="state"), TypeError, "options: expected a dict"),
+        (lambda: _reset(options={"state": "abcd"}), TypeError, "state: expected a sequence"),
+        (lambda: _reset(seed=-1), ValueError, "seed"),
+        (lambda: _reset(seed=1.5), TypeError, "seed: expected an integer"),
+        (lambda: edhdp.NativePlant("cartpole").seed(-1), ValueError, "seed"),
+        (lambda: edhdp.NativePlant("cartpole").seed("1"), TypeError, "seed"),
+    ],
+)
+def test_wrongly_typed_input_is_named(call, error, needle):
+    with pytest.raises(error, match=needle) as e:
+        call()
+    assert "\n" not in str(e.value)
+
+
+def _stepped(action):
+    env = edhdp.make("cartpole")
+    env.reset(seed=0)
+    return env.step(action)
+
+
+def _reset(**kwargs):
+    return edhdp.make("cartpole").reset(**kwargs)
+
+
+@pytest.mark.parametrize(
+    "params, action",
+    [({}, [1e308]), ({"gravity": 1e300}, [1.0]), ({"pole_mass": 1e-300}, [10.0])],
+)
+def test_a_non_finite_cost_raises_instead_of_returning_inf(params, action):
+    env = edhdp.make("cartpole", **params).unwrapped
+    env.reset(seed=0)
+    with pytest.raises(RuntimeError, match="not finite"):
+        for _ in range(200):
+            env.step(action)
