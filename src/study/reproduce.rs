@@ -80,11 +80,7 @@ impl Parts {
     /// `all`, or a comma-separated list of [`Parts::NAMES`], each at most once.
     pub fn parse(text: &str) -> Result<Self, Error> {
         if text == "all" {
-            return Ok(Self {
-                figures: true,
-                frontier: true,
-                si_wang: true,
-            });
+            return Ok(Self::ALL);
         }
         let mut parts = Self {
             figures: false,
