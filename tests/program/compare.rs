@@ -120,7 +120,17 @@ fn compare_tells_another_sample_from_a_regression() {
     assert!(edhdp_line(grid, &["--out", sa]).status.success());
     let other = format!("{grid} --seed 100");
     assert!(edhdp_line(&other, &["--out", sb]).status.success());
-    let o = edhdp(&["compare", sa, sb, "--fail-on", "regression"]);
+    // Timings are not what this test is about: two sweeps on a loaded machine can differ by more
+    // than the default 50 %, which --fail-on regression counts as a slowdown.
+    let o = edhdp(&[
+        "compare",
+        sa,
+        sb,
+        "--fail-on",
+        "regression",
+        "--time-threshold",
+        "inf",
+    ]);
     let text = String::from_utf8_lossy(&o.stdout);
     assert_eq!(o.status.code(), Some(0), "{text}");
     assert!(
@@ -155,6 +165,8 @@ fn compare_tells_another_sample_from_a_regression() {
             worse.to_str().unwrap(),
             "--fail-on",
             "regression",
+            "--time-threshold",
+            "inf",
             "--format",
             format,
         ]);
