@@ -31,6 +31,24 @@ fn reproduce_writes_deterministic_figures() {
             6,
             "{text}"
         );
+        // Each part's wall time at the end, and in timing.json beside the plants' folders.
+        assert!(text.contains("time: linear figures "), "{text}");
+        assert!(text.contains("time: all "), "{text}");
+        let t: serde_json::Value = serde_json::from_str(&read(&dir.join("timing.json"))).unwrap();
+        let parts: Vec<(&str, &str)> = t["parts"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|p| (p["plant"].as_str().unwrap(), p["part"].as_str().unwrap()))
+            .collect();
+        assert_eq!(parts, [("linear", "figures"), ("linear", "frontier")]);
+        let seconds: f64 = t["parts"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|p| p["seconds"].as_f64().unwrap())
+            .sum();
+        assert!(seconds > 0.0 && seconds <= t["total_seconds"].as_f64().unwrap());
     }
     for name in ["fig2", "fig3", "fig4", "fig4-small-noise", "frontier"] {
         let (ja, sa) = (
