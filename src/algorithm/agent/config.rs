@@ -240,3 +240,17 @@ impl fmt::Display for AgentError {
 }
 
 impl std::error::Error for AgentError {}
+
+/// `1 / input_scale`, state then control (all 1 without a scale): what the networks multiply
+/// `[x; u]` by. An error names the scale's length against the plant's `m + n`.
+pub fn inverse_scale(input_scale: Option<&[f64]>, m: usize, n: usize) -> Result<Vec<f64>, String> {
+    match input_scale {
+        None => Ok(vec![1.0; m + n]),
+        Some(s) if s.len() == m + n => Ok(s.iter().map(|v| 1.0 / v).collect()),
+        Some(s) => Err(format!(
+            "input_scale has {} values, the plant needs {} (state, then control)",
+            s.len(),
+            m + n
+        )),
+    }
+}

@@ -36,11 +36,12 @@ mod shape;
 mod tests;
 mod workspace;
 
-pub use config::{AgentConfig, AgentError, RateSchedule};
+pub use config::{inverse_scale, AgentConfig, AgentError, RateSchedule};
 
 use self::actor::ActorPath;
 use self::shape::{FixedShape, Shape, ShapePath};
 use self::workspace::Workspace;
+use crate::algorithm::learner::held::bang_bang;
 use crate::algorithm::learner::{Counters, StepInfo};
 use crate::algorithm::math::{
     copy_short, dot, norm_sq, quad_form, spectral_norm_in, symmetric_eigen_range,
@@ -185,17 +186,8 @@ impl Agent {
         let (critic, actor) = weights
             .networks()
             .ok_or_else(|| AgentError::Weights("ragged weight rows".into()))?;
-        let inv_scale = match &config.input_scale {
-            None => vec![1.0; m + n],
-            Some(s) if s.len() == m + n => s.iter().map(|v| 1.0 / v).collect(),
-            Some(s) => {
-                return Err(AgentError::Config(format!(
-                    "input_scale has {} values, the plant needs {} (state, then control)",
-                    s.len(),
-                    m + n
-                )))
-            }
-        };
+        let inv_scale =
+            inverse_scale(config.input_scale.as_deref(), m, n).map_err(AgentError::Config)?;
         // L_a of eq. 25 is the Lipschitz constant of x ↦ φ(τ_a (x ⊘ s)) in the plant's units:
         // ½σ_max(τ_a S⁻¹), which is ½σ_max(τ_a) without an input scale.
         let lipschitz = match &config.input_scale {
@@ -288,12 +280,7 @@ impl Agent {
         if self.total < self.config.time_driven_steps {
             verdict.event = true;
         }
-        let mut info = StepInfo {
-            event: verdict.event,
-            updated: false,
-            threshold: verdict.threshold,
-            value: None,
-        };
+        let mut info = StepInfo::of(verdict);
         if verdict.event {
             if path == Path::FAST {
                 self.event(x, k, &mut info);
@@ -405,12 +392,7 @@ impl Agent {
         self.critic_norm_sq = norm_sq(&self.critic.output);
         self.counters.weight_variation += change;
         self.counters.updates += 1;
-        StepInfo {
-            event: false,
-            updated: true,
-            threshold: 0.0,
-            value: Some(v),
-        }
+        StepInfo::failure(true, Some(v))
     }
 
     /// What the plant receives for the control `u(k)`: `u(k)` itself, or `±bang_bang` by the
@@ -431,13 +413,7 @@ impl Agent {
     /// agent's own (`±B` by sign with a bang-bang actuator, else unchanged): for an action
     /// that noise has perturbed on its way to the actuator.
     pub fn actuate(&self, u: &mut [f64]) {
-        if self.actuates_as_is() {
-            return;
-        }
-        let b = self.config.bang_bang;
-        for o in u.iter_mut() {
-            *o = if *o >= 0.0 { b } else { -b };
-        }
+        bang_bang(self.config.bang_bang, u);
     }
 
     /// Replaces every weight with `weights` (Si & Wang's re-draw), keeping the counters; the

@@ -5,6 +5,7 @@
 //! `A`, `B` and cost `Q`, `R` ([`crate::algorithm::lqr`]).
 
 use super::frame::EventFrame;
+use super::held::HeldControl;
 use super::{Counters, Learner, LearnerRow, StepInfo};
 use crate::algorithm::lqr::Gain;
 use crate::algorithm::math::quad_form;
@@ -33,18 +34,13 @@ pub struct Lqr {
     /// `A`, `m × m`, and `B`, `m × n`, of the linear model (for [`Lqr::q_value`]).
     a: Vec<f64>,
     b: Vec<f64>,
-    /// `Q`, `R` of the cost (eq. 7).
-    q: Vec<f64>,
-    r: Vec<f64>,
     /// The trigger rule and the trial's memory.
     frame: EventFrame,
     /// `m`, `n`.
     m: usize,
     n: usize,
-    /// `u(k)`, held between events.
-    u: Vec<f64>,
-    /// `uᵀ R u` of the held control.
-    held_cost: f64,
+    /// `u(k)`, held between events, and the cost (eq. 7).
+    held: HeldControl,
     /// Scratch for `A x + B u` (length `m`).
     next: Vec<f64>,
     /// Scratch for a copy of `x(δ)` (length `m`).
@@ -86,13 +82,10 @@ impl Lqr {
             p: p.to_vec(),
             a: a.to_vec(),
             b: b.to_vec(),
-            q: cost.q.clone(),
-            r: cost.r.clone(),
             frame,
             m,
             n,
-            u: vec![0.0; n],
-            held_cost: 0.0,
+            held: HeldControl::new(cost, n, 0.0),
             next: vec![0.0; m],
             x_event: vec![0.0; m],
             counters: Counters::default(),
@@ -116,13 +109,13 @@ impl Lqr {
             *next = a.iter().zip(x).map(|(a, x)| a * x).sum::<f64>()
                 + b.iter().zip(u).map(|(b, u)| b * u).sum::<f64>();
         }
-        quad_form(&self.q, x) + control_cost + quad_form(&self.p, next)
+        self.held.state_cost(x) + control_cost + quad_form(&self.p, next)
     }
 
     /// [`Lqr::q_value`] of `x` under the held control, with the scratch taken out and put back.
     fn held_value(&mut self, x: &[f64]) -> f64 {
         let mut next = std::mem::take(&mut self.next);
-        let v = self.q_value(x, &self.u, self.held_cost, &mut next);
+        let v = self.q_value(x, self.held.u(), self.held.control_cost(), &mut next);
         self.next = next;
         v
     }
@@ -143,18 +136,15 @@ impl Learner for Lqr {
             (0.0, 0.0)
         };
         let verdict = self.frame.step(x, values);
-        let mut info = StepInfo {
-            event: verdict.event,
-            updated: false,
-            threshold: verdict.threshold,
-            value: None,
-        };
+        let mut info = StepInfo::of(verdict);
         if verdict.event {
-            for (i, u) in self.u.iter_mut().enumerate() {
-                let row = &self.gain[i * m..(i + 1) * m];
-                *u = -row.iter().zip(x).map(|(k, x)| k * x).sum::<f64>();
-            }
-            self.held_cost = quad_form(&self.r, &self.u);
+            let gain = &self.gain;
+            self.held.hold_with(|u| {
+                for (i, u) in u.iter_mut().enumerate() {
+                    let row = &gain[i * m..(i + 1) * m];
+                    *u = -row.iter().zip(x).map(|(k, x)| k * x).sum::<f64>();
+                }
+            });
             self.counters.events += 1;
             info.value = Some(self.held_value(x));
         }
@@ -162,12 +152,7 @@ impl Learner for Lqr {
     }
 
     fn fail(&mut self, _penalty: f64, _x_failed: &[f64]) -> StepInfo {
-        StepInfo {
-            event: false,
-            updated: false,
-            threshold: 0.0,
-            value: None,
-        }
+        StepInfo::failure(false, None)
     }
 
     fn new_trial(&mut self) {
@@ -175,11 +160,11 @@ impl Learner for Lqr {
     }
 
     fn control(&self) -> &[f64] {
-        &self.u
+        self.held.u()
     }
 
     fn cost_held(&self, x: &[f64]) -> f64 {
-        quad_form(&self.q, x) + self.held_cost
+        self.held.cost_held(x)
     }
 
     fn counters(&self) -> Counters {
@@ -188,6 +173,6 @@ impl Learner for Lqr {
 
     fn value(&self, x: &[f64], u: &[f64]) -> Option<f64> {
         let mut next = vec![0.0; self.m];
-        Some(self.q_value(x, u, quad_form(&self.r, u), &mut next))
+        Some(self.q_value(x, u, self.held.cost_of_control(u), &mut next))
     }
 }

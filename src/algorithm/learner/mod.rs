@@ -29,10 +29,11 @@
 pub mod dhdp;
 pub mod frame;
 pub mod grhdp;
+pub mod held;
 pub mod lqr;
 
 use crate::algorithm::networks::Weights;
-use crate::algorithm::trigger::{Internal, TriggerSpec};
+use crate::algorithm::trigger::{Internal, TriggerSpec, Verdict};
 use crate::error::Error;
 use rand::rngs::Xoshiro256PlusPlus;
 
@@ -47,6 +48,32 @@ pub struct StepInfo {
     pub threshold: f64,
     /// `V(k)` with the weights before this step's update, when the step was an event.
     pub value: Option<f64>,
+}
+
+impl StepInfo {
+    /// A step the trigger judged by `verdict`, before the learner's work: not updated, no
+    /// value yet.
+    #[inline]
+    pub fn of(verdict: Verdict) -> Self {
+        Self {
+            event: verdict.event,
+            updated: false,
+            threshold: verdict.threshold,
+            value: None,
+        }
+    }
+
+    /// A failure's step ([`Learner::fail`]): no event, updated or not, with the value `V(k)`
+    /// the update used if any.
+    #[inline]
+    pub fn failure(updated: bool, value: Option<f64>) -> Self {
+        Self {
+            event: false,
+            updated,
+            threshold: 0.0,
+            value,
+        }
+    }
 }
 
 /// Running counts kept by a learner over a run (trials do not reset them).

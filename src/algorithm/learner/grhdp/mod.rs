@@ -51,9 +51,10 @@ mod nets;
 pub use nets::{descend, GrhdpDims, GrhdpWeights, Pass};
 
 use super::frame::EventFrame;
+use super::held::HeldControl;
 use super::{Counters, Learner, LearnerRow, StepInfo};
-use crate::algorithm::agent::AgentConfig;
-use crate::algorithm::math::{copy_short, dist_sq, norm_sq, quad_form};
+use crate::algorithm::agent::{inverse_scale, AgentConfig};
+use crate::algorithm::math::{copy_short, dist_sq, norm_sq};
 use crate::algorithm::trigger::Internal;
 use crate::error::Error;
 use edhdp_plants::Cost;
@@ -178,9 +179,6 @@ pub struct Grhdp {
     agent: AgentConfig,
     /// The goal network's configuration.
     goal: GrhdpConfig,
-    /// `Q`, `R` of the cost (eq. 7).
-    q: Vec<f64>,
-    r: Vec<f64>,
     /// `m`, `n`.
     m: usize,
     n: usize,
@@ -189,8 +187,8 @@ pub struct Grhdp {
     inv_u: Vec<f64>,
     /// The trigger rule and the trial's memory.
     frame: EventFrame,
-    /// `u(k)`, held between events.
-    u: Vec<f64>,
+    /// `u(k)`, held between events, the cost (eq. 7) and the actuator.
+    held: HeldControl,
     /// `x(k−1)`, `u(k−1)`: the last step's state and control.
     x_prev: Vec<f64>,
     u_prev: Vec<f64>,
@@ -198,8 +196,6 @@ pub struct Grhdp {
     x_event: Vec<f64>,
     /// `J(k−1)` with the weights step `k−1` held, when `k−1` was an event.
     j_prev: Option<f64>,
-    /// `uᵀ R u` of the held control.
-    held_cost: f64,
     /// The running counts.
     counters: Counters,
     /// Goal-network cycles run in updates (beside [`Counters::critic_cycles`] and
@@ -240,17 +236,7 @@ impl Grhdp {
                 "q, r: the cost must be {m}x{m} and {n}x{n}"
             )));
         }
-        let inv: Vec<f64> = match &agent.input_scale {
-            None => vec![1.0; m + n],
-            Some(s) if s.len() == m + n => s.iter().map(|v| 1.0 / v).collect(),
-            Some(s) => {
-                return Err(Error::invalid(format!(
-                    "input_scale has {} values, the plant needs {} (state, then control)",
-                    s.len(),
-                    m + n
-                )))
-            }
-        };
+        let inv = inverse_scale(agent.input_scale.as_deref(), m, n).map_err(Error::invalid)?;
         let frame = EventFrame::new(&agent.trigger, cost, m, agent.dead_band)?;
         let w_out = |w: &GrhdpWeights| {
             [
@@ -268,19 +254,16 @@ impl Grhdp {
             dj_du: vec![0.0; n],
             agent: agent.clone(),
             goal: goal.clone(),
-            q: cost.q.clone(),
-            r: cost.r.clone(),
             m,
             n,
             inv_x: inv[..m].to_vec(),
             inv_u: inv[m..].to_vec(),
             frame,
-            u: vec![0.0; n],
+            held: HeldControl::new(cost, n, agent.bang_bang),
             x_prev: vec![0.0; m],
             u_prev: vec![0.0; n],
             x_event: vec![0.0; m],
             j_prev: None,
-            held_cost: 0.0,
             counters: Counters::default(),
             goal_cycles: 0,
         })
@@ -309,7 +292,7 @@ impl Grhdp {
     fn aside_value(&mut self, x_is_prev: bool, x: &[f64], u_held: bool) -> f64 {
         let (xs, us): (&[f64], &[f64]) = match (x_is_prev, u_held) {
             (true, _) => (&self.x_prev, &self.u_prev),
-            (false, true) => (x, &self.u),
+            (false, true) => (x, self.held.u()),
             (false, false) => (x, &self.u_prev),
         };
         load(&mut self.aside, xs, &self.inv_x, us, &self.inv_u);
@@ -325,18 +308,19 @@ impl Grhdp {
             *d = s * i;
         }
         self.pass.act(&self.w, bipolar);
-        copy_short(&mut self.u, &self.pass.u);
+        // r(k−1) under u(k−1), before u(k) is held.
+        let r_prev = self.held.cost_held(&self.x_prev);
+        self.held.hold(&self.pass.u);
         self.load_control();
         self.pass.value(&self.w);
         let j = self.pass.j;
         info.value = Some(j);
         if k > 0 {
-            self.update(k);
+            self.update(k, r_prev);
             info.updated = true;
         }
         self.j_prev = Some(j);
-        copy_short(&mut self.u_prev, &self.u);
-        self.held_cost = quad_form(&self.r, &self.u);
+        copy_short(&mut self.u_prev, self.held.u());
     }
 
     /// `input[m..m+n] = u ⊙ inv_u` of the event's pass, from the pass's own `u`.
@@ -347,8 +331,9 @@ impl Grhdp {
         }
     }
 
-    /// The update at an event `k > 0` (the module's steps 1-3), the event's pass loaded.
-    fn update(&mut self, k: usize) {
+    /// The update at an event `k > 0` (the module's steps 1-3), the event's pass loaded and
+    /// `r_prev = r(k−1)`, the cost of the last step.
+    fn update(&mut self, k: usize, r_prev: f64) {
         let sched = self.agent.rate_schedule;
         let (l_c, l_a, l_g) = (
             sched.rate(self.agent.l_c, k),
@@ -362,7 +347,6 @@ impl Grhdp {
             // k−1 was not an event: the weights are those it held.
             None => self.aside_value(true, &[], false),
         };
-        let r_prev = quad_form(&self.q, &self.x_prev) + self.held_cost;
         if l_c * norm_sq(&self.pass.critic_hidden) >= 1.0
             || l_a * norm_sq(&self.pass.action_hidden) >= 1.0
             || l_g * norm_sq(&self.pass.goal_hidden) >= 1.0
@@ -456,7 +440,13 @@ impl Learner for Grhdp {
             let now = self.aside_value(false, x, true);
             let mut x_event = std::mem::take(&mut self.x_event);
             x_event.copy_from_slice(self.frame.x_event());
-            load(&mut self.aside, &x_event, &self.inv_x, &self.u, &self.inv_u);
+            load(
+                &mut self.aside,
+                &x_event,
+                &self.inv_x,
+                self.held.u(),
+                &self.inv_u,
+            );
             self.x_event = x_event;
             self.aside.value(&self.w);
             (now, self.aside.j)
@@ -465,12 +455,7 @@ impl Learner for Grhdp {
         };
         let verdict = self.frame.step(x, values);
         let k = self.frame.k() - 1;
-        let mut info = StepInfo {
-            event: verdict.event,
-            updated: false,
-            threshold: verdict.threshold,
-            value: None,
-        };
+        let mut info = StepInfo::of(verdict);
         if verdict.event {
             self.event(x, k, &mut info);
         } else {
@@ -492,7 +477,7 @@ impl Learner for Grhdp {
             self.counters.lr_violations += 1;
         }
         // The goal network: e_f = r(k) + penalty − J(k), descending ½ e_f² through J(k).
-        let r = quad_form(&self.q, &self.x_prev) + self.held_cost;
+        let r = self.held.cost_held(&self.x_prev);
         let e_f = r + penalty - j;
         let js = self.aside.value_slope_s(&self.w);
         self.aside.goal_gradient(&self.w, js, &mut self.grad);
@@ -515,12 +500,7 @@ impl Learner for Grhdp {
         self.counters.weight_variation += dist_sq(&self.w.critic_output, &self.before[0])
             + dist_sq(&self.w.goal_output, &self.before[1]);
         self.counters.updates += 1;
-        StepInfo {
-            event: false,
-            updated: true,
-            threshold: 0.0,
-            value: Some(j),
-        }
+        StepInfo::failure(true, Some(j))
     }
 
     fn new_trial(&mut self) {
@@ -529,24 +509,19 @@ impl Learner for Grhdp {
     }
 
     fn control(&self) -> &[f64] {
-        &self.u
+        self.held.u()
     }
 
     fn actuates_as_is(&self) -> bool {
-        self.agent.bang_bang <= 0.0
+        self.held.actuates_as_is()
     }
 
     fn actuate(&self, u: &mut [f64]) {
-        let b = self.agent.bang_bang;
-        if b > 0.0 {
-            for o in u.iter_mut() {
-                *o = if *o >= 0.0 { b } else { -b };
-            }
-        }
+        self.held.actuate(u);
     }
 
     fn cost_held(&self, x: &[f64]) -> f64 {
-        quad_form(&self.q, x) + self.held_cost
+        self.held.cost_held(x)
     }
 
     fn counters(&self) -> Counters {
