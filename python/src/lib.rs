@@ -156,6 +156,20 @@ impl NativePlant {
         Config::for_plant(self.lock().plant.as_ref()).steps
     }
 
+    /// The rapier plant this plant is an analytic twin of (the registry's `twin_of`), or
+    /// `None` for a plant that is no twin.
+    #[getter]
+    fn twin_of(&self) -> Option<&'static str> {
+        plants::row(self.name).and_then(|r| r.twin_of)
+    }
+
+    /// The time one step covers, s, or `None` for a plant defined in discrete time (the
+    /// linear plant).
+    #[getter]
+    fn dt(&self) -> Option<f64> {
+        self.lock().plant.dt()
+    }
+
     /// The physical parameters as `(name, value, unit)`.
     #[getter]
     fn parameters(&self) -> Vec<(&'static str, f64, &'static str)> {
