@@ -32,6 +32,22 @@ Episodes:
   calls it a divergence: reset the environment.
 * Arguments of the wrong type raise ``TypeError``, values out of range ``ValueError``, each
   naming the argument and what it accepts (``action: expected a sequence of real numbers``).
+
+Rendering (``render_mode``, ``metadata["render_modes"]``):
+
+* ``None`` (the default): nothing is drawn, ``render()`` warns and returns ``None``.
+* ``"rgb_array"``: ``render()`` returns the current state as a new ``(400, 600, 3)``
+  ``uint8`` frame, drawn in NumPy from the plant's parameters (:mod:`edhdp.render`: the
+  cart and its pole(s), the pendulum, the linear plant's state plane with the episode's
+  trace); the same episode gives the same frames. ``gymnasium.make(...,
+  render_mode="rgb_array_list")`` collects them (Gymnasium's ``RenderCollection``).
+* ``"human"``: each ``reset`` and ``step`` shows the frame in a pygame window at
+  ``metadata["render_fps"]`` frames per second, ``round(1 / dt)`` (50 for the cart-pole and
+  the pendulum, 100 for the double-pole cart, 50 for the linear plant, which has no ``dt``),
+  and ``render()`` returns ``None``; it needs pygame (``pip install edhdp[render]``), without
+  which the constructor raises ``gymnasium.error.DependencyNotInstalled``. ``close()`` closes
+  the window.
+* Any other mode raises ``ValueError`` naming ``render_mode`` and the modes above.
 """
 
 from __future__ import annotations
@@ -42,9 +58,13 @@ import gymnasium
 import numpy as np
 from gymnasium import spaces
 
+from . import render
 from ._edhdp import NativePlant
 
 __all__ = ["PlantEnv", "env_id"]
+
+#: The render modes of every plant.
+RENDER_MODES = ("rgb_array", "human")
 
 # Readable words of family names; other words are capitalised as they are.
 _WORDS = {"cartpole": "CartPole"}
@@ -96,12 +116,13 @@ def _vector(name: str, value: Any) -> np.ndarray:
 class PlantEnv(gymnasium.Env):
     """A plant of the suite as a Gymnasium environment (see the module's documentation).
 
-    ``PlantEnv(plant, failure_cost=0.0, **params)``: ``plant`` is a registered plant name
-    (``edhdp.plant_names()``), ``params`` its physical parameters by name (``edhdp plants``
-    lists them; e.g. ``cart_friction=0.0``), which keep their defaults otherwise.
+    ``PlantEnv(plant, failure_cost=0.0, render_mode=None, **params)``: ``plant`` is a
+    registered plant name (``edhdp.plant_names()``), ``params`` its physical parameters by name
+    (``edhdp plants`` lists them; e.g. ``cart_friction=0.0``), which keep their defaults
+    otherwise; ``render_mode`` is ``None``, ``"rgb_array"`` or ``"human"``.
     """
 
-    metadata = {"render_modes": []}
+    metadata: dict[str, Any] = {"render_modes": list(RENDER_MODES)}
 
     def __init__(
         self,
@@ -110,8 +131,16 @@ class PlantEnv(gymnasium.Env):
         render_mode: str | None = None,
         **params: float,
     ):
-        if render_mode is not None:
-            raise ValueError(f"render_mode: the plants do not render (got {render_mode!r})")
+        if render_mode is not None and not isinstance(render_mode, str):
+            raise TypeError(
+                f"render_mode: expected None or one of {list(RENDER_MODES)}, got {render_mode!r}"
+            )
+        if render_mode is not None and render_mode not in RENDER_MODES:
+            raise ValueError(
+                f"render_mode: unknown mode {render_mode!r} (known: None, "
+                + ", ".join(repr(m) for m in RENDER_MODES)
+                + ")"
+            )
         failure_cost = _real("failure_cost", failure_cost)
         if not np.isfinite(failure_cost) or failure_cost < 0:
             raise ValueError(f"failure_cost: {failure_cost} must be a finite number >= 0")
@@ -121,7 +150,14 @@ class PlantEnv(gymnasium.Env):
         self.plant = NativePlant(plant, overrides)
         self.failure_cost = failure_cost
         self.state_names = tuple(self.plant.state_names)
-        self.render_mode = None
+        self.render_mode = render_mode
+        self.metadata = {**type(self).metadata, "render_fps": render.fps(self.plant)}
+        self._renderer: render.Renderer | None = None
+        self._window: render.Window | None = None
+        if render_mode is not None:
+            if render_mode == "human":
+                self._window = render.Window(self.metadata["render_fps"])
+            self._renderer = render.Renderer(self.plant)
         self._n = self.plant.control_dim
         high = 2.0 * np.array(self.plant.failure_bounds, dtype=np.float64)
         self.observation_space = spaces.Box(-high, high, dtype=np.float64)
@@ -179,7 +215,12 @@ class PlantEnv(gymnasium.Env):
                     )
             # The length and finiteness are the plant's to check (ValueError).
             self.plant.reset(x.tolist())
-        return np.array(self.plant.state(), dtype=np.float64), {}
+        obs = np.array(self.plant.state(), dtype=np.float64)
+        if self._renderer is not None:
+            self._renderer.reset(obs)
+            if self._window is not None:
+                self.render()
+        return obs, {}
 
     def step(
         self, action: Any
@@ -193,9 +234,37 @@ class PlantEnv(gymnasium.Env):
                 "the state or the action is too large; reset the environment"
             )
         reward = -cost - (self.failure_cost if failed else 0.0)
-        return np.array(x, dtype=np.float64), reward, failed, False, {"cost": cost}
+        obs = np.array(x, dtype=np.float64)
+        if self._renderer is not None:
+            self._renderer.step(obs)
+            if self._window is not None:
+                self.render()
+        return obs, reward, failed, False, {"cost": cost}
+
+    def render(self) -> np.ndarray | None:
+        """The current state as an ``(H, W, 3)`` ``uint8`` frame under ``render_mode=
+        "rgb_array"``; under ``"human"`` shows it in the window and returns ``None``; without a
+        render mode warns and returns ``None``."""
+        if self._renderer is None:
+            gymnasium.logger.warn(
+                "render(): the environment has no render_mode; make it with "
+                'render_mode="rgb_array" or "human"'
+            )
+            return None
+        frame = self._renderer.frame()
+        if self._window is not None:
+            self._window.show(frame)
+            return None
+        return frame
+
+    def close(self) -> None:
+        """Closes the ``"human"`` window, if one is open."""
+        if self._window is not None:
+            self._window.close()
+        super().close()
 
     def applied(self, action: Any) -> np.ndarray:
         """The control the actuator applies for the command ``action`` (after saturation)."""
         u = _vector("action", action).tolist()
         return np.array(self.plant.applied(u), dtype=np.float64)
+

@@ -1,4 +1,5 @@
-"""Shared fixtures: the `edhdp` command-line binary the rollouts are compared with."""
+"""Shared fixtures: the `edhdp` command-line binary the rollouts are compared with; pygame's
+headless video driver."""
 
 import os
 import pathlib
@@ -6,6 +7,10 @@ import pathlib
 import pytest
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
+
+# render_mode="human" (Gymnasium's check_env opens every mode of the metadata) draws into a
+# window without a display.
+os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
 
 
 @pytest.fixture(scope="session")
