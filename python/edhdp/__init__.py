@@ -9,8 +9,9 @@
 2
 
 Every plant of the Rust registry (``plant_names()``) is registered with Gymnasium at import,
-under the id :func:`env_id` gives; see :mod:`edhdp.envs` for the spaces, the reward and the
-resets. :func:`evaluate` runs your own learner under the suite's protocol; :func:`to_rliable` gives a results file's scores in rliable's layout. :func:`bench` and :func:`sweep` call the library's runs (what ``edhdp bench`` and
+under the id :func:`env_id` gives, its entry point the plant's own class
+(:func:`plant_class`, whose docstring documents the plant); see :mod:`edhdp.envs` for the
+spaces, the reward, the resets and rendering (``render_mode="rgb_array"`` or ``"human"``). :func:`evaluate` runs your own learner under the suite's protocol; :func:`to_rliable` gives a results file's scores in rliable's layout. :func:`bench` and :func:`sweep` call the library's runs (what ``edhdp bench`` and
 ``edhdp sweep`` call) in this process and return their results file as Python dicts (the schema of the files, docs/results-format.md).
 """
 
@@ -33,7 +34,7 @@ from ._edhdp import (
     write_results,
 )
 from ._edhdp import __version__
-from .envs import PlantEnv, env_id
+from .envs import PlantEnv, env_id, plant_class
 from .rliable import to_rliable
 
 __all__ = [
@@ -45,6 +46,7 @@ __all__ = [
     "evaluate",
     "lqr_gain",
     "make",
+    "plant_class",
     "plant_names",
     "sweep",
     "to_rliable",
@@ -58,8 +60,7 @@ for _plant in plant_names():
     ENV_IDS[_plant] = env_id(_plant)
     gymnasium.register(
         id=ENV_IDS[_plant],
-        entry_point="edhdp.envs:PlantEnv",
-        kwargs={"plant": _plant},
+        entry_point=f"edhdp.envs:{plant_class(_plant).__name__}",
         max_episode_steps=NativePlant(_plant).default_steps,
     )
 del _plant

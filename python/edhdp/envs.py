@@ -1,7 +1,13 @@
 """The suite's plants as Gymnasium environments.
 
-One class, :class:`PlantEnv`, serves every plant of the Rust registry; ``edhdp`` registers one
-environment id per plant at import (``edhdp/CartPole-rapier-v0``, ...), see :func:`env_id`.
+:class:`PlantEnv` serves every plant of the Rust registry; each plant also has its own
+subclass, generated at import from the registry (``PendulumRapierEnv`` for ``pendulum``, see
+:func:`plant_class`), whose docstring is the plant's documentation in Gymnasium's sections
+(Description, Action Space, Observation Space, Rewards, Starting State, Episode End,
+Arguments, Version History; ``help(edhdp.make("pendulum").unwrapped)``) written from the
+plant's own data (:mod:`edhdp.plant_docs`). ``edhdp`` registers one environment id per plant
+at import (``edhdp/CartPole-rapier-v0``, ...; see :func:`env_id`), its entry point the plant's
+class.
 
 Spaces, float64 (the plants are double precision):
 
@@ -58,18 +64,32 @@ import gymnasium
 import numpy as np
 from gymnasium import spaces
 
-from . import render
-from ._edhdp import NativePlant
+from . import plant_docs, render
+from ._edhdp import NativePlant, plant_names
 
-__all__ = ["PlantEnv", "env_id"]
+__all__ = ["PlantEnv", "env_id", "plant_class"]
 
 #: The render modes of every plant.
 RENDER_MODES = ("rgb_array", "human")
 
 # Readable words of family names; other words are capitalised as they are.
 _WORDS = {"cartpole": "CartPole"}
-# The suffixes of the analytic twins of a rapier plant.
-_TWINS = ("analytic", "rk4")
+# The registry's twins of each plant that has some, filled on first use.
+_TWINS: dict[str, list[str]] = {}
+
+
+def twins(plant: str) -> list[str]:
+    """The registered plants that are analytic twins of ``plant`` (``NativePlant.twin_of``),
+    in registry order; empty for a plant that has none (a twin, the linear plant)."""
+    if not _TWINS:
+        for name in plant_names():
+            _TWINS.setdefault(name, [])
+            root = NativePlant(name).twin_of
+            if root is not None:
+                _TWINS.setdefault(root, []).append(name)
+    if plant not in _TWINS:
+        NativePlant(plant)  # The registry's ValueError for an unknown name.
+    return list(_TWINS[plant])
 
 
 def env_id(plant: str) -> str:
@@ -77,16 +97,19 @@ def env_id(plant: str) -> str:
     ``cartpole-analytic`` -> ``edhdp/CartPole-analytic-v0``, ``linear`` -> ``edhdp/Linear-v0``,
     ``double-cartpole`` -> ``edhdp/DoubleCartPole-rapier-v0``.
 
-    A plant simulated by rapier2d has the suffix ``rapier``, a twin its own (``analytic``,
-    ``rk4``).
+    From the registry's twin relation (``NativePlant.twin_of``): a plant that has analytic
+    twins is the one rapier2d simulates and has the suffix ``rapier``; a twin is named after
+    its rapier plant, which gives the id's name, and the rest of its name is its suffix
+    (``analytic``, ``rk4``); a plant that is neither has none.
     """
-    family, variant = plant, ""
-    head, _, tail = plant.rpartition("-")
-    if head and tail in _TWINS:
-        family, variant = head, tail
+    root = NativePlant(plant).twin_of
+    if root is not None:
+        family = root
+        variant = plant[len(root) + 1 :] if plant.startswith(root + "-") else plant
+    else:
+        family = plant
+        variant = "rapier" if twins(plant) else ""
     name = "".join(_WORDS.get(w, w.capitalize()) for w in family.split("-"))
-    if not variant and "rapier" in NativePlant(plant).description:
-        variant = "rapier"
     return f"edhdp/{name}-{variant}-v0" if variant else f"edhdp/{name}-v0"
 
 
@@ -119,7 +142,8 @@ class PlantEnv(gymnasium.Env):
     ``PlantEnv(plant, failure_cost=0.0, render_mode=None, **params)``: ``plant`` is a
     registered plant name (``edhdp.plant_names()``), ``params`` its physical parameters by name
     (``edhdp plants`` lists them; e.g. ``cart_friction=0.0``), which keep their defaults
-    otherwise; ``render_mode`` is ``None``, ``"rgb_array"`` or ``"human"``.
+    otherwise; ``render_mode`` is ``None``, ``"rgb_array"`` or ``"human"``. Each plant's own
+    subclass (:func:`plant_class`) documents the plant.
     """
 
     metadata: dict[str, Any] = {"render_modes": list(RENDER_MODES)}
@@ -268,3 +292,60 @@ class PlantEnv(gymnasium.Env):
         u = _vector("action", action).tolist()
         return np.array(self.plant.applied(u), dtype=np.float64)
 
+
+def _class_name(plant: str) -> str:
+    """``PendulumRapierEnv`` for ``pendulum`` (``edhdp/Pendulum-rapier-v0``)."""
+    words = env_id(plant).split("/", 1)[1].rsplit("-v", 1)[0].split("-")
+    return "".join(w[:1].upper() + w[1:] for w in words) + "Env"
+
+
+_CLASSES: dict[str, type[PlantEnv]] = {}
+
+
+def plant_class(plant: str) -> type[PlantEnv]:
+    """The environment class of one registered plant: a subclass of :class:`PlantEnv` that
+    builds that plant, ``Class(failure_cost=0.0, render_mode=None, **params)``, with the plant's
+    documentation in Gymnasium's sections as its docstring and ``render_fps`` in its
+    ``metadata``. The classes are this module's attributes (``edhdp.envs.PendulumRapierEnv``)
+    and the entry points of the registered ids."""
+    if plant in _CLASSES:
+        return _CLASSES[plant]
+    native = NativePlant(plant)
+    name = _class_name(plant)
+    named = twins(plant) + ([native.twin_of] if native.twin_of is not None else [])
+    related = {other: env_id(other) for other in named}
+
+    def __init__(
+        self: PlantEnv,
+        failure_cost: float = 0.0,
+        render_mode: str | None = None,
+        **params: float,
+    ) -> None:
+        """The plant with ``params`` for its physical parameters (see the class)."""
+        if "plant" in params:
+            raise TypeError(
+                f"plant: {name} is the plant {plant!r}; PlantEnv(plant) builds any other"
+            )
+        PlantEnv.__init__(self, plant, failure_cost, render_mode, **params)
+
+    __init__.__qualname__ = f"{name}.__init__"
+    cls = type(
+        name,
+        (PlantEnv,),
+        {
+            "__init__": __init__,
+            "__doc__": plant_docs.docstring(native, env_id(plant), twins(plant), related),
+            "__module__": __name__,
+            "metadata": {"render_modes": list(RENDER_MODES), "render_fps": render.fps(native)},
+            "plant_name": plant,
+        },
+    )
+    _CLASSES[plant] = cls
+    globals()[name] = cls
+    __all__.append(name)
+    return cls
+
+
+for _plant in plant_names():
+    plant_class(_plant)
+del _plant

@@ -152,12 +152,14 @@ def test_metadata_declares_the_modes_and_the_plants_frame_rate(plant):
     assert env.metadata["render_modes"] == ["rgb_array", "human"]
     assert isinstance(fps, int)
     assert fps == (round(1 / dt) if dt is not None else render.DISCRETE_FPS)
+    assert type(env).metadata == env.metadata
     assert {"pendulum": 50, "double-cartpole": 100, "linear": 50}.get(plant, fps) == fps
 
 
 def test_the_frame_rate_follows_the_instances_dt():
     env = edhdp.make("pendulum", dt=0.04, render_mode="rgb_array").unwrapped
     assert env.metadata["render_fps"] == 25
+    assert type(env).metadata["render_fps"] == 50
 
 
 def test_render_collection_captures_an_episode():
