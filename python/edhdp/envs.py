@@ -67,7 +67,7 @@ from gymnasium import spaces
 from . import plant_docs, render
 from ._edhdp import NativePlant, plant_names
 
-__all__ = ["PlantEnv", "env_id", "plant_class"]
+__all__ = ["PlantEnv", "env_id", "plant_class", "twins"]
 
 #: The render modes of every plant.
 RENDER_MODES = ("rgb_array", "human")

@@ -165,7 +165,9 @@ def test_the_frame_rate_follows_the_instances_dt():
 def test_render_collection_captures_an_episode():
     steps = 60
     env = RenderCollection(
-        gymnasium.make("edhdp/Pendulum-rapier-v0", render_mode="rgb_array", max_episode_steps=steps)
+        gymnasium.make(
+            "edhdp/Pendulum-rapier-v0", render_mode="rgb_array", max_episode_steps=steps
+        )
     )
     env.reset(seed=1)
     truncated = terminated = False
