@@ -1,7 +1,13 @@
 """The suite's plants as Gymnasium environments.
 
-One class, :class:`PlantEnv`, serves every plant of the Rust registry; ``edhdp`` registers one
-environment id per plant at import (``edhdp/CartPole-rapier-v0``, ...), see :func:`env_id`.
+:class:`PlantEnv` serves every plant of the Rust registry; each plant also has its own
+subclass, generated at import from the registry (``PendulumRapierEnv`` for ``pendulum``, see
+:func:`plant_class`), whose docstring is the plant's documentation in Gymnasium's sections
+(Description, Action Space, Observation Space, Rewards, Starting State, Episode End,
+Arguments, Version History; ``help(edhdp.make("pendulum").unwrapped)``) written from the
+plant's own data (:mod:`edhdp.plant_docs`). ``edhdp`` registers one environment id per plant
+at import (``edhdp/CartPole-rapier-v0``, ...; see :func:`env_id`), its entry point the plant's
+class.
 
 Spaces, float64 (the plants are double precision):
 
@@ -32,6 +38,22 @@ Episodes:
   calls it a divergence: reset the environment.
 * Arguments of the wrong type raise ``TypeError``, values out of range ``ValueError``, each
   naming the argument and what it accepts (``action: expected a sequence of real numbers``).
+
+Rendering (``render_mode``, ``metadata["render_modes"]``):
+
+* ``None`` (the default): nothing is drawn, ``render()`` warns and returns ``None``.
+* ``"rgb_array"``: ``render()`` returns the current state as a new ``(400, 600, 3)``
+  ``uint8`` frame, drawn in NumPy from the plant's parameters (:mod:`edhdp.render`: the
+  cart and its pole(s), the pendulum, the linear plant's state plane with the episode's
+  trace); the same episode gives the same frames. ``gymnasium.make(...,
+  render_mode="rgb_array_list")`` collects them (Gymnasium's ``RenderCollection``).
+* ``"human"``: each ``reset`` and ``step`` shows the frame in a pygame window at
+  ``metadata["render_fps"]`` frames per second, ``round(1 / dt)`` (50 for the cart-pole and
+  the pendulum, 100 for the double-pole cart, 50 for the linear plant, which has no ``dt``),
+  and ``render()`` returns ``None``; it needs pygame (``pip install edhdp[render]``), without
+  which the constructor raises ``gymnasium.error.DependencyNotInstalled``. ``close()`` closes
+  the window.
+* Any other mode raises ``ValueError`` naming ``render_mode`` and the modes above.
 """
 
 from __future__ import annotations
@@ -42,14 +64,32 @@ import gymnasium
 import numpy as np
 from gymnasium import spaces
 
-from ._edhdp import NativePlant
+from . import plant_docs, render
+from ._edhdp import NativePlant, plant_names
 
-__all__ = ["PlantEnv", "env_id"]
+__all__ = ["PlantEnv", "env_id", "plant_class", "twins"]
+
+#: The render modes of every plant.
+RENDER_MODES = ("rgb_array", "human")
 
 # Readable words of family names; other words are capitalised as they are.
 _WORDS = {"cartpole": "CartPole"}
-# The suffixes of the analytic twins of a rapier plant.
-_TWINS = ("analytic", "rk4")
+# The registry's twins of each plant that has some, filled on first use.
+_TWINS: dict[str, list[str]] = {}
+
+
+def twins(plant: str) -> list[str]:
+    """The registered plants that are analytic twins of ``plant`` (``NativePlant.twin_of``),
+    in registry order; empty for a plant that has none (a twin, the linear plant)."""
+    if not _TWINS:
+        for name in plant_names():
+            _TWINS.setdefault(name, [])
+            root = NativePlant(name).twin_of
+            if root is not None:
+                _TWINS.setdefault(root, []).append(name)
+    if plant not in _TWINS:
+        NativePlant(plant)  # The registry's ValueError for an unknown name.
+    return list(_TWINS[plant])
 
 
 def env_id(plant: str) -> str:
@@ -57,16 +97,19 @@ def env_id(plant: str) -> str:
     ``cartpole-analytic`` -> ``edhdp/CartPole-analytic-v0``, ``linear`` -> ``edhdp/Linear-v0``,
     ``double-cartpole`` -> ``edhdp/DoubleCartPole-rapier-v0``.
 
-    A plant simulated by rapier2d has the suffix ``rapier``, a twin its own (``analytic``,
-    ``rk4``).
+    From the registry's twin relation (``NativePlant.twin_of``): a plant that has analytic
+    twins is the one rapier2d simulates and has the suffix ``rapier``; a twin is named after
+    its rapier plant, which gives the id's name, and the rest of its name is its suffix
+    (``analytic``, ``rk4``); a plant that is neither has none.
     """
-    family, variant = plant, ""
-    head, _, tail = plant.rpartition("-")
-    if head and tail in _TWINS:
-        family, variant = head, tail
+    root = NativePlant(plant).twin_of
+    if root is not None:
+        family = root
+        variant = plant[len(root) + 1 :] if plant.startswith(root + "-") else plant
+    else:
+        family = plant
+        variant = "rapier" if twins(plant) else ""
     name = "".join(_WORDS.get(w, w.capitalize()) for w in family.split("-"))
-    if not variant and "rapier" in NativePlant(plant).description:
-        variant = "rapier"
     return f"edhdp/{name}-{variant}-v0" if variant else f"edhdp/{name}-v0"
 
 
@@ -96,12 +139,14 @@ def _vector(name: str, value: Any) -> np.ndarray:
 class PlantEnv(gymnasium.Env):
     """A plant of the suite as a Gymnasium environment (see the module's documentation).
 
-    ``PlantEnv(plant, failure_cost=0.0, **params)``: ``plant`` is a registered plant name
-    (``edhdp.plant_names()``), ``params`` its physical parameters by name (``edhdp plants``
-    lists them; e.g. ``cart_friction=0.0``), which keep their defaults otherwise.
+    ``PlantEnv(plant, failure_cost=0.0, render_mode=None, **params)``: ``plant`` is a
+    registered plant name (``edhdp.plant_names()``), ``params`` its physical parameters by name
+    (``edhdp plants`` lists them; e.g. ``cart_friction=0.0``), which keep their defaults
+    otherwise; ``render_mode`` is ``None``, ``"rgb_array"`` or ``"human"``. Each plant's own
+    subclass (:func:`plant_class`) documents the plant.
     """
 
-    metadata = {"render_modes": []}
+    metadata: dict[str, Any] = {"render_modes": list(RENDER_MODES)}
 
     def __init__(
         self,
@@ -110,8 +155,16 @@ class PlantEnv(gymnasium.Env):
         render_mode: str | None = None,
         **params: float,
     ):
-        if render_mode is not None:
-            raise ValueError(f"render_mode: the plants do not render (got {render_mode!r})")
+        if render_mode is not None and not isinstance(render_mode, str):
+            raise TypeError(
+                f"render_mode: expected None or one of {list(RENDER_MODES)}, got {render_mode!r}"
+            )
+        if render_mode is not None and render_mode not in RENDER_MODES:
+            raise ValueError(
+                f"render_mode: unknown mode {render_mode!r} (known: None, "
+                + ", ".join(repr(m) for m in RENDER_MODES)
+                + ")"
+            )
         failure_cost = _real("failure_cost", failure_cost)
         if not np.isfinite(failure_cost) or failure_cost < 0:
             raise ValueError(f"failure_cost: {failure_cost} must be a finite number >= 0")
@@ -121,7 +174,14 @@ class PlantEnv(gymnasium.Env):
         self.plant = NativePlant(plant, overrides)
         self.failure_cost = failure_cost
         self.state_names = tuple(self.plant.state_names)
-        self.render_mode = None
+        self.render_mode = render_mode
+        self.metadata = {**type(self).metadata, "render_fps": render.fps(self.plant)}
+        self._renderer: render.Renderer | None = None
+        self._window: render.Window | None = None
+        if render_mode is not None:
+            if render_mode == "human":
+                self._window = render.Window(self.metadata["render_fps"])
+            self._renderer = render.Renderer(self.plant)
         self._n = self.plant.control_dim
         high = 2.0 * np.array(self.plant.failure_bounds, dtype=np.float64)
         self.observation_space = spaces.Box(-high, high, dtype=np.float64)
@@ -179,7 +239,12 @@ class PlantEnv(gymnasium.Env):
                     )
             # The length and finiteness are the plant's to check (ValueError).
             self.plant.reset(x.tolist())
-        return np.array(self.plant.state(), dtype=np.float64), {}
+        obs = np.array(self.plant.state(), dtype=np.float64)
+        if self._renderer is not None:
+            self._renderer.reset(obs)
+            if self._window is not None:
+                self.render()
+        return obs, {}
 
     def step(
         self, action: Any
@@ -193,9 +258,94 @@ class PlantEnv(gymnasium.Env):
                 "the state or the action is too large; reset the environment"
             )
         reward = -cost - (self.failure_cost if failed else 0.0)
-        return np.array(x, dtype=np.float64), reward, failed, False, {"cost": cost}
+        obs = np.array(x, dtype=np.float64)
+        if self._renderer is not None:
+            self._renderer.step(obs)
+            if self._window is not None:
+                self.render()
+        return obs, reward, failed, False, {"cost": cost}
+
+    def render(self) -> np.ndarray | None:
+        """The current state as an ``(H, W, 3)`` ``uint8`` frame under ``render_mode=
+        "rgb_array"``; under ``"human"`` shows it in the window and returns ``None``; without a
+        render mode warns and returns ``None``."""
+        if self._renderer is None:
+            gymnasium.logger.warn(
+                "render(): the environment has no render_mode; make it with "
+                'render_mode="rgb_array" or "human"'
+            )
+            return None
+        frame = self._renderer.frame()
+        if self._window is not None:
+            self._window.show(frame)
+            return None
+        return frame
+
+    def close(self) -> None:
+        """Closes the ``"human"`` window, if one is open."""
+        if self._window is not None:
+            self._window.close()
+        super().close()
 
     def applied(self, action: Any) -> np.ndarray:
         """The control the actuator applies for the command ``action`` (after saturation)."""
         u = _vector("action", action).tolist()
         return np.array(self.plant.applied(u), dtype=np.float64)
+
+
+def _class_name(plant: str) -> str:
+    """``PendulumRapierEnv`` for ``pendulum`` (``edhdp/Pendulum-rapier-v0``)."""
+    words = env_id(plant).split("/", 1)[1].rsplit("-v", 1)[0].split("-")
+    return "".join(w[:1].upper() + w[1:] for w in words) + "Env"
+
+
+_CLASSES: dict[str, type[PlantEnv]] = {}
+
+
+def plant_class(plant: str) -> type[PlantEnv]:
+    """The environment class of one registered plant: a subclass of :class:`PlantEnv` that
+    builds that plant, ``Class(failure_cost=0.0, render_mode=None, **params)``, with the plant's
+    documentation in Gymnasium's sections as its docstring and ``render_fps`` in its
+    ``metadata``. The classes are this module's attributes (``edhdp.envs.PendulumRapierEnv``)
+    and the entry points of the registered ids."""
+    if plant in _CLASSES:
+        return _CLASSES[plant]
+    native = NativePlant(plant)
+    name = _class_name(plant)
+    named = twins(plant) + ([native.twin_of] if native.twin_of is not None else [])
+    related = {other: env_id(other) for other in named}
+
+    def __init__(
+        self: PlantEnv,
+        failure_cost: float = 0.0,
+        render_mode: str | None = None,
+        **params: float,
+    ) -> None:
+        """The plant with ``params`` for its physical parameters (see the class)."""
+        if "plant" in params:
+            raise TypeError(
+                f"plant: {name} is the plant {plant!r}; PlantEnv(plant) builds any other"
+            )
+        PlantEnv.__init__(self, plant, failure_cost, render_mode, **params)
+
+    __init__.__qualname__ = f"{name}.__init__"
+    cls = type(
+        name,
+        (PlantEnv,),
+        {
+            "__init__": __init__,
+            "__doc__": plant_docs.docstring(native, env_id(plant), twins(plant), related),
+            "__module__": __name__,
+            "metadata": {"render_modes": list(RENDER_MODES), "render_fps": render.fps(native)},
+            "plant_name": plant,
+        },
+    )
+    _CLASSES[plant] = cls
+    globals()[name] = cls
+    __all__.append(name)
+    return cls
+
+
+for _plant in plant_names():
+    plant_class(_plant)
+del _plant
