@@ -10,7 +10,8 @@
 
 Every plant of the Rust registry (``plant_names()``) is registered with Gymnasium at import,
 under the id :func:`env_id` gives; see :mod:`edhdp.envs` for the spaces, the reward and the
-resets. :func:`evaluate` runs your own learner under the suite's protocol; :func:`to_rliable` gives a results file's scores in rliable's layout. :func:`bench` and :func:`sweep` call the library's runs (what ``edhdp bench`` and
+resets, and :mod:`edhdp.vector` for the native vector environment ``gymnasium.make_vec`` builds.
+:func:`evaluate` runs your own learner under the suite's protocol; :func:`to_rliable` gives a results file's scores in rliable's layout. :func:`bench` and :func:`sweep` call the library's runs (what ``edhdp bench`` and
 ``edhdp sweep`` call) in this process and return their results file as Python dicts (the schema of the files, docs/results-format.md).
 """
 
@@ -35,11 +36,13 @@ from ._edhdp import (
 from ._edhdp import __version__
 from .envs import PlantEnv, env_id
 from .rliable import to_rliable
+from .vector import PlantVectorEnv
 
 __all__ = [
     "ENV_IDS",
     "NativePlant",
     "PlantEnv",
+    "PlantVectorEnv",
     "bench",
     "env_id",
     "evaluate",
@@ -59,6 +62,7 @@ for _plant in plant_names():
     gymnasium.register(
         id=ENV_IDS[_plant],
         entry_point="edhdp.envs:PlantEnv",
+        vector_entry_point="edhdp.vector:PlantVectorEnv",
         kwargs={"plant": _plant},
         max_episode_steps=NativePlant(_plant).default_steps,
     )

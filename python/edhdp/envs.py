@@ -93,6 +93,28 @@ def _vector(name: str, value: Any) -> np.ndarray:
     return np.array([_real(name, v) for v in items], dtype=np.float64)
 
 
+def _start_state(state: Any, space: spaces.Box, names: tuple[str, ...]) -> list[float]:
+    """``reset(options={"state": state})``'s state as a list of floats, or an error that names
+    ``state``: a flat sequence of real numbers inside the observation space ``space`` (its
+    length and finiteness are the plant's to check, a ``ValueError`` from ``reset``)."""
+    if isinstance(state, (str, bytes, dict)):
+        raise TypeError(f"state: expected a sequence of real numbers, got {state!r}")
+    x = np.asarray(state, dtype=object)
+    if x.ndim != 1:
+        raise ValueError(f"state: a flat sequence of numbers, got shape {x.shape}")
+    x = _vector("state", x)
+    low, high = space.low, space.high
+    if x.shape == low.shape and np.all(np.isfinite(x)):
+        outside = [
+            f"{names[i]} = {x[i]} (bound {high[i]})"
+            for i in range(len(x))
+            if not low[i] <= x[i] <= high[i]
+        ]
+        if outside:
+            raise ValueError("state: outside the observation space: " + ", ".join(outside))
+    return x.tolist()
+
+
 class PlantEnv(gymnasium.Env):
     """A plant of the suite as a Gymnasium environment (see the module's documentation).
 
@@ -160,25 +182,7 @@ class PlantEnv(gymnasium.Env):
         if state is None:
             self.plant.reset(self.plant.sample_start())
         else:
-            if isinstance(state, (str, bytes, dict)):
-                raise TypeError(f"state: expected a sequence of real numbers, got {state!r}")
-            x = np.asarray(state, dtype=object)
-            if x.ndim != 1:
-                raise ValueError(f"state: a flat sequence of numbers, got shape {x.shape}")
-            x = _vector("state", x)
-            low, high = self.observation_space.low, self.observation_space.high
-            if x.shape == low.shape and np.all(np.isfinite(x)):
-                outside = [
-                    f"{self.state_names[i]} = {x[i]} (bound {high[i]})"
-                    for i in range(len(x))
-                    if not low[i] <= x[i] <= high[i]
-                ]
-                if outside:
-                    raise ValueError(
-                        "state: outside the observation space: " + ", ".join(outside)
-                    )
-            # The length and finiteness are the plant's to check (ValueError).
-            self.plant.reset(x.tolist())
+            self.plant.reset(_start_state(state, self.observation_space, self.state_names))
         return np.array(self.plant.state(), dtype=np.float64), {}
 
     def step(

@@ -9,6 +9,7 @@
 #![warn(missing_docs)]
 
 mod evaluate;
+mod vector;
 
 use edhdp::algorithm::math::quad_form;
 use edhdp::algorithm::trigger::{parse_groups, TriggerSpec};
@@ -746,6 +747,7 @@ fn write_results(py: Python<'_>, text: String, path: PathBuf, force: bool) -> Py
 #[pymodule]
 fn _edhdp(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<NativePlant>()?;
+    m.add_class::<vector::NativeVectorPlant>()?;
     m.add_function(wrap_pyfunction!(plant_names, m)?)?;
     m.add_function(wrap_pyfunction!(run_bench, m)?)?;
     m.add_function(wrap_pyfunction!(run_sweep, m)?)?;

@@ -1,0 +1,235 @@
+"""The suite's plants as native Gymnasium vector environments.
+
+:class:`PlantVectorEnv` steps ``num_envs`` copies of one plant in a single call into Rust
+(``NativeVectorPlant``, with the GIL released), and is what
+``gymnasium.make_vec(id, num_envs=N)`` builds for every ``edhdp/...`` id (its
+``vector_entry_point``). It gives, bit for bit, what
+``gymnasium.make_vec(id, num_envs=N, vectorization_mode="sync")`` gives: N
+:class:`~edhdp.envs.PlantEnv` each under ``gymnasium.make``'s time limit, with Gymnasium's
+next-step autoreset.
+
+* Spaces: ``single_observation_space`` and ``single_action_space`` are a ``PlantEnv``'s;
+  ``observation_space`` is ``(N, m)`` and ``action_space`` ``(N, n)``, float64.
+* ``reset(seed=s)`` seeds sub-environment ``i`` with ``s + i`` (a list gives one seed per
+  sub-environment, ``None`` entries left as they are), each drawing its starts from the suite's
+  trial-start stream as a ``PlantEnv`` seeded so draws them. ``options={"state": x}`` starts
+  every sub-environment at ``x``, ``options={"state": X}`` with ``X`` of shape ``(N, m)``
+  sub-environment ``i`` at ``X[i]``; ``options={"reset_mask": mask}`` (a bool array of shape
+  ``(N,)``) resets only the sub-environments it marks, as ``SyncVectorEnv`` does.
+* ``step(actions)`` takes an array of shape ``(N, n)`` (or ``(N,)`` when ``n`` is 1) and
+  returns observations ``(N, m)``, rewards ``(N,)`` (float64), terminated and truncated
+  ``(N,)`` (bool) and ``infos`` in Gymnasium's vector layout: ``infos["cost"]`` the cost
+  ``x'Qx + u'Ru`` of each sub-environment's step and ``infos["_cost"]`` the mask of those that
+  stepped (both absent when none did). Reward and termination are a ``PlantEnv``'s; an episode
+  is truncated after ``max_episode_steps`` steps. The step after a sub-environment terminates
+  or truncates resets it instead (its action is ignored): reward 0, not terminated, not
+  truncated, no cost. Every call returns new arrays.
+* Errors: arguments of the wrong type raise ``TypeError``, values out of range ``ValueError``,
+  each naming the argument; a row of ``actions`` that is not finite raises ``ValueError``
+  before any sub-environment moves; a step whose state or cost is not finite raises
+  ``RuntimeError`` (the sub-environments before it have stepped): reset the environment.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+from gymnasium.error import ResetNeeded
+from gymnasium.vector import AutoresetMode, VectorEnv
+from gymnasium.vector.utils import batch_space
+
+from ._edhdp import NativeVectorPlant
+from .envs import PlantEnv, _real, _start_state
+
+__all__ = ["PlantVectorEnv"]
+
+
+def _integer(name: str, value: Any) -> int:
+    """``value`` as an int, or a ``TypeError`` naming ``name`` (``bool`` is not an integer)."""
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)):
+        raise TypeError(f"{name}: expected an integer, got {value!r}")
+    return int(value)
+
+
+def _seed(value: Any) -> int:
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)):
+        raise TypeError(f"seed: expected an integer in [0, 2**64), got {value!r}")
+    if not 0 <= value < 2**64:
+        raise ValueError(f"seed: {value} is not in [0, 2**64)")
+    return int(value)
+
+
+class PlantVectorEnv(VectorEnv):
+    """``num_envs`` copies of a plant of the suite as one Gymnasium vector environment (see
+    the module's documentation).
+
+    ``PlantVectorEnv(num_envs, plant="cartpole", failure_cost=0.0, max_episode_steps=None,
+    **params)``: ``plant``, ``failure_cost`` and ``params`` (the physical parameters by name)
+    as :class:`~edhdp.envs.PlantEnv` takes them; ``max_episode_steps`` as ``gymnasium.make``
+    takes it: ``None`` for the plant's registered limit (``NativePlant(plant).default_steps``),
+    a positive integer, or ``-1`` for no limit.
+    """
+
+    metadata = {"render_modes": [], "autoreset_mode": AutoresetMode.NEXT_STEP}
+
+    def __init__(
+        self,
+        num_envs: int = 1,
+        plant: str = "cartpole",
+        failure_cost: float = 0.0,
+        max_episode_steps: int | None = None,
+        render_mode: str | None = None,
+        **params: float,
+    ):
+        num_envs = _integer("num_envs", num_envs)
+        if num_envs < 1:
+            raise ValueError(f"num_envs: {num_envs} must be >= 1")
+        # One PlantEnv checks the arguments as a single environment does and gives the spaces.
+        single = PlantEnv(plant, failure_cost=failure_cost, render_mode=render_mode, **params)
+        if max_episode_steps is None:
+            limit: int | None = single.plant.default_steps
+        else:
+            limit = _integer("max_episode_steps", max_episode_steps)
+            if limit == -1:
+                limit = None
+            elif limit < 1:
+                raise ValueError(
+                    f"max_episode_steps: {limit} must be >= 1 (or -1 for no limit)"
+                )
+        overrides = [(key, _real(key, value)) for key, value in params.items()]
+        self.native = NativeVectorPlant(
+            plant, num_envs, overrides, limit, single.failure_cost
+        )
+        self.num_envs = num_envs
+        self.max_episode_steps = limit
+        self.failure_cost = single.failure_cost
+        self.state_names = single.state_names
+        self.render_mode = None
+        self._parameters = single.parameters
+        self.single_observation_space = single.observation_space
+        self.single_action_space = single.action_space
+        self.observation_space = batch_space(self.single_observation_space, num_envs)
+        self.action_space = batch_space(self.single_action_space, num_envs)
+        self._m = self.native.state_dim
+        self._n = self.native.control_dim
+        self._shapes = {(num_envs, self._n)} | ({(num_envs,)} if self._n == 1 else set())
+        self._seeded = [False] * num_envs
+        self._started = False
+
+    @property
+    def parameters(self) -> dict[str, float]:
+        """The plant's physical parameters, by name (SI units, as ``edhdp plants`` lists them)."""
+        return dict(self._parameters)
+
+    def _seeds(self, seed: Any) -> list[int | None]:
+        n = self.num_envs
+        if seed is None:
+            return [None] * n
+        if isinstance(seed, (list, tuple)):
+            if len(seed) != n:
+                raise ValueError(
+                    f"seed: a list of {n} seeds (one per sub-environment), got {len(seed)}"
+                )
+            return [None if s is None else _seed(s) for s in seed]
+        if isinstance(seed, (bool, np.bool_)) or not isinstance(seed, (int, np.integer)):
+            raise TypeError(
+                f"seed: expected an integer, a list of {n} integers or None, got {seed!r}"
+            )
+        if not 0 <= seed <= 2**64 - n:
+            raise ValueError(
+                f"seed: {seed} gives the sub-environments seeds {seed}..{seed + n - 1}, "
+                "which must lie in [0, 2**64)"
+            )
+        return [int(seed) + i for i in range(n)]
+
+    def _mask(self, mask: Any) -> np.ndarray:
+        n = self.num_envs
+        if not isinstance(mask, np.ndarray) or mask.dtype != np.bool_:
+            raise TypeError(f"reset_mask: expected a numpy bool array of shape ({n},), got {mask!r}")
+        if mask.shape != (n,):
+            raise ValueError(f"reset_mask: expected shape ({n},), got {mask.shape}")
+        if not mask.any():
+            raise ValueError("reset_mask: marks no sub-environment")
+        return np.flatnonzero(mask)
+
+    def _start(self, state: Any) -> list[float]:
+        x = _start_state(state, self.single_observation_space, self.state_names)
+        if len(x) != self._m:
+            raise ValueError(f"state has {len(x)} components, the plant takes {self._m}")
+        if not np.all(np.isfinite(x)):
+            raise ValueError("state is not finite")
+        return x
+
+    def _starts(self, state: Any) -> list[list[float] | None]:
+        n = self.num_envs
+        if state is None:
+            return [None] * n
+        if not isinstance(state, (str, bytes, dict)):
+            rows = np.asarray(state, dtype=object)
+            if rows.ndim == 2:
+                if rows.shape[0] != n:
+                    raise ValueError(
+                        f"state: one state per sub-environment ({n}, {self._m}), "
+                        f"got shape {rows.shape}"
+                    )
+                return [self._start(row) for row in rows]
+            if rows.ndim > 2:
+                raise ValueError(
+                    f"state: a state ({self._m},) or one per sub-environment "
+                    f"({n}, {self._m}), got shape {rows.shape}"
+                )
+        return [self._start(state)] * n
+
+    def reset(
+        self, *, seed: Any = None, options: dict[str, Any] | None = None
+    ) -> tuple[np.ndarray, dict[str, Any]]:
+        seeds = self._seeds(seed)
+        if options is not None and not isinstance(options, dict):
+            raise TypeError(
+                f"options: expected a dict such as {{'state': [...]}}, got {options!r}"
+            )
+        options = dict(options or {})
+        mask = options.pop("reset_mask", None)
+        which = range(self.num_envs) if mask is None else self._mask(mask)
+        starts = self._starts(options.pop("state", None))
+        if options:
+            raise ValueError(
+                f"options: unknown key(s) {sorted(options)} (known: 'state', 'reset_mask')"
+            )
+        if isinstance(seed, (int, np.integer)):
+            super().reset(seed=int(seed))
+        for i in which:
+            if seeds[i] is not None:
+                self.native.seed(int(i), seeds[i])
+            elif not self._seeded[i]:
+                # An unseeded first reset: a stream drawn from the vector env's own generator.
+                self.native.seed(int(i), int(self.np_random.integers(2**63)))
+            self._seeded[i] = True
+            self.native.reset(int(i), starts[i])
+        self._started = True
+        obs = np.frombuffer(self.native.states(), dtype=np.float64)
+        return obs.reshape(self.num_envs, self._m), {}
+
+    def step(
+        self, actions: Any
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict[str, Any]]:
+        if not self._started:
+            raise ResetNeeded("Cannot call env.step() before calling env.reset()")
+        a = actions if isinstance(actions, np.ndarray) else np.asarray(actions)
+        if a.dtype.kind not in "iuf":
+            raise TypeError(
+                f"actions: expected real numbers of shape {self.action_space.shape}, "
+                f"got {a.dtype} values"
+            )
+        if a.shape not in self._shapes:
+            raise ValueError(
+                f"actions: expected shape {self.action_space.shape}, got {a.shape}"
+            )
+        floats, flags = self.native.step(a.astype(np.float64, copy=False).tobytes())
+        n, k = self.num_envs, self.num_envs * self._m
+        f = np.frombuffer(floats, dtype=np.float64)
+        b = np.frombuffer(flags, dtype=np.bool_)
+        stepped = b[2 * n :]
+        infos = {"cost": f[k + n :], "_cost": stepped} if stepped.any() else {}
+        return f[:k].reshape(n, self._m), f[k : k + n], b[:n], b[n : 2 * n], infos
