@@ -226,10 +226,9 @@ class PlantVectorEnv(VectorEnv):
             raise ValueError(
                 f"actions: expected shape {self.action_space.shape}, got {a.shape}"
             )
-        floats, flags = self.native.step(a.astype(np.float64, copy=False).tobytes())
+        floats, flags, stepped = self.native.step(a.astype(np.float64, copy=False).tobytes())
         n, k = self.num_envs, self.num_envs * self._m
         f = np.frombuffer(floats, dtype=np.float64)
         b = np.frombuffer(flags, dtype=np.bool_)
-        stepped = b[2 * n :]
-        infos = {"cost": f[k + n :], "_cost": stepped} if stepped.any() else {}
+        infos = {"cost": f[k + n :], "_cost": b[2 * n :]} if stepped else {}
         return f[:k].reshape(n, self._m), f[k : k + n], b[:n], b[n : 2 * n], infos

@@ -301,15 +301,16 @@ impl NativeVectorPlant {
     /// One step of every sub-environment, with the GIL released. `actions` is N × n
     /// native-endian float64 (row-major); the row of a sub-environment whose last step ended
     /// its episode is ignored, and that sub-environment is reset instead (next-step
-    /// autoreset). Returns two `bytearray`s: float64 `[observations (N × m) | rewards (N) |
-    /// costs (N)]` and bytes 0/1 `[terminated (N) | truncated (N) | stepped (N)]`. A row that
-    /// is not finite (of a sub-environment that steps) raises `ValueError` before anything
-    /// moves; a state or cost that is not finite after a step raises `RuntimeError`.
+    /// autoreset). Returns two `bytearray`s, float64 `[observations (N × m) | rewards (N) |
+    /// costs (N)]` and bytes 0/1 `[terminated (N) | truncated (N) | stepped (N)]`, and
+    /// whether any sub-environment stepped. A row that is not finite (of a sub-environment
+    /// that steps) raises `ValueError` before anything moves; a state or cost that is not
+    /// finite after a step raises `RuntimeError`.
     fn step<'py>(
         &self,
         py: Python<'py>,
         actions: &Bound<'py, PyBytes>,
-    ) -> PyResult<(Bound<'py, PyByteArray>, Bound<'py, PyByteArray>)> {
+    ) -> PyResult<(Bound<'py, PyByteArray>, Bound<'py, PyByteArray>, bool)> {
         let bytes = actions.as_bytes();
         let want = self.num_envs * self.control_dim;
         if bytes.len() != want * 8 {
@@ -331,6 +332,7 @@ impl NativeVectorPlant {
             }
             Ok(())
         })?;
-        Ok((floats, PyByteArray::new(py, &flags)))
+        let any_stepped = flags[2 * self.num_envs..].contains(&1);
+        Ok((floats, PyByteArray::new(py, &flags), any_stepped))
     }
 }
