@@ -16,7 +16,8 @@ one N take turns, one timing each per round, so that a change of load falls on t
 * sync: ``gymnasium.make_vec(id, num_envs=N, vectorization_mode="sync")``, N PlantEnv in a
   SyncVectorEnv (the same results, bit for bit);
 * CartPoleVectorEnv: ``gymnasium.make_vec("CartPole-v1", num_envs=N,
-  vectorization_mode="vector_entry_point")``, Gymnasium's NumPy cart-pole (Euler, float32 observations).
+  vectorization_mode="vector_entry_point")``, Gymnasium's NumPy cart-pole (Euler, float32
+  observations).
 
 The last column is a row's rate over CartPoleVectorEnv's at the same N. The load average is
 printed before and after: the timings mean little on a busy machine.

@@ -10,12 +10,13 @@ next-step autoreset.
 
 * Spaces: ``single_observation_space`` and ``single_action_space`` are a ``PlantEnv``'s;
   ``observation_space`` is ``(N, m)`` and ``action_space`` ``(N, n)``, float64.
-* ``reset(seed=s)`` seeds sub-environment ``i`` with ``s + i`` (a list gives one seed per
-  sub-environment, ``None`` entries left as they are), each drawing its starts from the suite's
-  trial-start stream as a ``PlantEnv`` seeded so draws them. ``options={"state": x}`` starts
-  every sub-environment at ``x``, ``options={"state": X}`` with ``X`` of shape ``(N, m)``
-  sub-environment ``i`` at ``X[i]``; ``options={"reset_mask": mask}`` (a bool array of shape
-  ``(N,)``) resets only the sub-environments it marks, as ``SyncVectorEnv`` does.
+* ``reset(seed=s)`` seeds sub-environment ``i`` with ``s + i`` (a list or an array gives one
+  seed per sub-environment, ``None`` entries left as they are), each drawing its starts from
+  the suite's trial-start stream as a ``PlantEnv`` seeded so draws them.
+  ``options={"state": x}`` starts every sub-environment at ``x``, ``options={"state": X}``
+  with ``X`` of shape ``(N, m)`` sub-environment ``i`` at ``X[i]``;
+  ``options={"reset_mask": mask}`` (a bool array of shape ``(N,)``) resets only the
+  sub-environments it marks, as ``SyncVectorEnv`` does.
 * ``step(actions)`` takes an array of shape ``(N, n)`` (or ``(N,)`` when ``n`` is 1) and
   returns observations ``(N, m)``, rewards ``(N,)`` (float64), terminated and truncated
   ``(N,)`` (bool) and ``infos`` in Gymnasium's vector layout: ``infos["cost"]`` the cost
@@ -126,12 +127,12 @@ class PlantVectorEnv(VectorEnv):
         n = self.num_envs
         if seed is None:
             return [None] * n
-        if isinstance(seed, (list, tuple)):
+        if isinstance(seed, (list, tuple, np.ndarray)):
             if len(seed) != n:
                 raise ValueError(
                     f"seed: a list of {n} seeds (one per sub-environment), got {len(seed)}"
                 )
-            return [None if s is None else _seed(s) for s in seed]
+            return [None if s is None else _seed(s) for s in list(seed)]
         if isinstance(seed, (bool, np.bool_)) or not isinstance(seed, (int, np.integer)):
             raise TypeError(
                 f"seed: expected an integer, a list of {n} integers or None, got {seed!r}"
@@ -146,7 +147,9 @@ class PlantVectorEnv(VectorEnv):
     def _mask(self, mask: Any) -> np.ndarray:
         n = self.num_envs
         if not isinstance(mask, np.ndarray) or mask.dtype != np.bool_:
-            raise TypeError(f"reset_mask: expected a numpy bool array of shape ({n},), got {mask!r}")
+            raise TypeError(
+                f"reset_mask: expected a numpy bool array of shape ({n},), got {mask!r}"
+            )
         if mask.shape != (n,):
             raise ValueError(f"reset_mask: expected shape ({n},), got {mask.shape}")
         if not mask.any():

@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 from gymnasium.error import ResetNeeded
 from gymnasium.vector import AutoresetMode, SyncVectorEnv
+from gymnasium.wrappers.vector import RecordEpisodeStatistics
 
 import edhdp
 from edhdp import PlantEnv, PlantVectorEnv
@@ -280,3 +281,26 @@ def test_a_non_finite_action_of_an_autoresetting_sub_env_is_ignored_as_sync_does
     out = native.step(nan)
     assert_identical(out, sync.step(nan), "autoreset step")
     assert out[4] == {}  # no sub-environment stepped: no cost
+
+
+def test_gymnasium_vector_wrappers_see_the_same_episodes():
+    """RecordEpisodeStatistics (which reads the autoreset mode and the flags) reports the same
+    episodes, returns and lengths on the native env as on the sync one."""
+    native, sync = (
+        RecordEpisodeStatistics(make_vec("cartpole-analytic", 3, mode, max_episode_steps=50))
+        for mode in ("vector_entry_point", "sync")
+    )
+    native.reset(seed=np.array([8, 9, 10]))
+    sync.reset(seed=[8, 9, 10])
+    rng = np.random.default_rng(5)
+    episodes = 0
+    for t in range(200):
+        actions = random_actions(native, rng)
+        info_native, info_sync = native.step(actions)[4], sync.step(actions)[4]
+        assert ("episode" in info_native) == ("episode" in info_sync), t
+        if "episode" in info_native:
+            episodes += int(info_native["_episode"].sum())
+            for key in ("r", "l"):
+                assert_identical(info_native["episode"][key], info_sync["episode"][key], key)
+            assert_identical(info_native["_episode"], info_sync["_episode"], "_episode")
+    assert episodes > 3
