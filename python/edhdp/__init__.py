@@ -11,7 +11,9 @@
 Every plant of the Rust registry (``plant_names()``) is registered with Gymnasium at import,
 under the id :func:`env_id` gives, its entry point the plant's own class
 (:func:`plant_class`, whose docstring documents the plant); see :mod:`edhdp.envs` for the
-spaces, the reward, the resets and rendering (``render_mode="rgb_array"`` or ``"human"``). :func:`evaluate` runs your own learner under the suite's protocol; :func:`to_rliable` gives a results file's scores in rliable's layout. :func:`bench` and :func:`sweep` call the library's runs (what ``edhdp bench`` and
+spaces, the reward, the resets and rendering (``render_mode="rgb_array"`` or ``"human"``),
+and :mod:`edhdp.vector` for the native vector environment ``gymnasium.make_vec`` builds.
+:func:`evaluate` runs your own learner under the suite's protocol; :func:`to_rliable` gives a results file's scores in rliable's layout. :func:`bench` and :func:`sweep` call the library's runs (what ``edhdp bench`` and
 ``edhdp sweep`` call) in this process and return their results file as Python dicts (the schema of the files, docs/results-format.md).
 """
 
@@ -36,11 +38,13 @@ from ._edhdp import (
 from ._edhdp import __version__
 from .envs import PlantEnv, env_id, plant_class
 from .rliable import to_rliable
+from .vector import PlantVectorEnv, vector_class
 
 __all__ = [
     "ENV_IDS",
     "NativePlant",
     "PlantEnv",
+    "PlantVectorEnv",
     "bench",
     "env_id",
     "evaluate",
@@ -61,6 +65,7 @@ for _plant in plant_names():
     gymnasium.register(
         id=ENV_IDS[_plant],
         entry_point=f"edhdp.envs:{plant_class(_plant).__name__}",
+        vector_entry_point=f"edhdp.vector:{vector_class(_plant).__name__}",
         max_episode_steps=NativePlant(_plant).default_steps,
     )
 del _plant
