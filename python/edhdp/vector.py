@@ -25,6 +25,9 @@ next-step autoreset.
   is truncated after ``max_episode_steps`` steps. The step after a sub-environment terminates
   or truncates resets it instead (its action is ignored): reward 0, not terminated, not
   truncated, no cost. Every call returns new arrays.
+* Rendering: ``render_mode="rgb_array"`` draws each sub-environment as its
+  :class:`~edhdp.envs.PlantEnv` does (:mod:`edhdp.render`); ``render()`` returns their frames
+  as a tuple, as ``SyncVectorEnv`` does. There is no ``"human"`` mode here (sync has it).
 * Errors: arguments of the wrong type raise ``TypeError``, values out of range ``ValueError``,
   each naming the argument; a row of ``actions`` that is not finite raises ``ValueError``
   before any sub-environment moves; a step whose state or cost is not finite raises
@@ -35,11 +38,13 @@ from __future__ import annotations
 
 from typing import Any
 
+import gymnasium
 import numpy as np
 from gymnasium.error import ResetNeeded
 from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
+from . import render
 from ._edhdp import NativeVectorPlant, plant_names
 from .envs import PlantEnv, _real, _start_state, plant_class
 
@@ -72,7 +77,10 @@ class PlantVectorEnv(VectorEnv):
     a positive integer, or ``-1`` for no limit.
     """
 
-    metadata = {"render_modes": [], "autoreset_mode": AutoresetMode.NEXT_STEP}
+    metadata: dict[str, Any] = {
+        "render_modes": ["rgb_array"],
+        "autoreset_mode": AutoresetMode.NEXT_STEP,
+    }
 
     def __init__(
         self,
@@ -83,17 +91,17 @@ class PlantVectorEnv(VectorEnv):
         render_mode: str | None = None,
         **params: float,
     ):
-        if render_mode is not None:
+        if render_mode not in (None, "rgb_array"):
             raise ValueError(
-                f"render_mode: the native vector environment does not render (got "
-                f"{render_mode!r}); make_vec(..., vectorization_mode=\"sync\") renders each "
-                "sub-environment"
+                f"render_mode: the native vector environment renders None or 'rgb_array', "
+                f"got {render_mode!r} (make_vec(..., vectorization_mode=\"sync\") shows "
+                "each sub-environment with 'human')"
             )
         num_envs = _integer("num_envs", num_envs)
         if num_envs < 1:
             raise ValueError(f"num_envs: {num_envs} must be >= 1")
         # One PlantEnv checks the arguments as a single environment does and gives the spaces.
-        single = PlantEnv(plant, failure_cost=failure_cost, render_mode=render_mode, **params)
+        single = PlantEnv(plant, failure_cost=failure_cost, **params)
         if max_episode_steps is None:
             limit: int | None = single.plant.default_steps
         else:
@@ -112,7 +120,14 @@ class PlantVectorEnv(VectorEnv):
         self.max_episode_steps = limit
         self.failure_cost = single.failure_cost
         self.state_names = single.state_names
-        self.render_mode = None
+        self.render_mode = render_mode
+        self.metadata = {**type(self).metadata, "render_fps": render.fps(single.plant)}
+        # One renderer per sub-environment under "rgb_array", fed each one's states.
+        self._renderers = (
+            [render.Renderer(single.plant) for _ in range(num_envs)]
+            if render_mode == "rgb_array"
+            else None
+        )
         self._parameters = single.parameters
         self.single_observation_space = single.observation_space
         self.single_action_space = single.action_space
@@ -218,7 +233,11 @@ class PlantVectorEnv(VectorEnv):
             self.native.reset(int(i), starts[i])
         self._started = True
         obs = np.frombuffer(self.native.states(), dtype=np.float64)
-        return obs.reshape(self.num_envs, self._m), {}
+        obs = obs.reshape(self.num_envs, self._m)
+        if self._renderers is not None:
+            for i in which:
+                self._renderers[i].reset(obs[i])
+        return obs, {}
 
     def step(
         self, actions: Any
@@ -240,7 +259,26 @@ class PlantVectorEnv(VectorEnv):
         f = np.frombuffer(floats, dtype=np.float64)
         b = np.frombuffer(flags, dtype=np.bool_)
         infos = {"cost": f[k + n :], "_cost": b[2 * n :]} if stepped else {}
-        return f[:k].reshape(n, self._m), f[k : k + n], b[:n], b[n : 2 * n], infos
+        obs = f[:k].reshape(n, self._m)
+        if self._renderers is not None:
+            # A sub-environment that did not step was reset (next-step autoreset).
+            for i, renderer in enumerate(self._renderers):
+                if b[2 * n + i]:
+                    renderer.step(obs[i])
+                else:
+                    renderer.reset(obs[i])
+        return obs, f[k : k + n], b[:n], b[n : 2 * n], infos
+
+    def render(self) -> tuple[np.ndarray, ...] | None:
+        """Under ``render_mode="rgb_array"``, each sub-environment's frame of its current state
+        (a tuple of ``(H, W, 3)`` ``uint8`` arrays, as ``SyncVectorEnv`` gives them); without
+        a render mode warns and returns ``None``."""
+        if self._renderers is None:
+            gymnasium.logger.warn(
+                'render(): the environment has no render_mode; make it with render_mode="rgb_array"'
+            )
+            return None
+        return tuple(r.frame() for r in self._renderers)
 
 
 _CLASSES: dict[str, type[PlantVectorEnv]] = {}

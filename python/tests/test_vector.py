@@ -55,7 +55,7 @@ def test_make_vec_builds_the_native_env(plant):
     single = PlantEnv(plant)
     for mode in ("vector_entry_point", None):
         env = make_vec(plant, 3, mode)
-        assert type(env) is PlantVectorEnv
+        assert type(env) is edhdp.vector.vector_class(plant) and isinstance(env, PlantVectorEnv)
         assert env.num_envs == 3
         assert env.max_episode_steps == edhdp.NativePlant(plant).default_steps
         assert env.single_observation_space == single.observation_space
@@ -72,7 +72,10 @@ def test_make_vec_builds_the_native_env(plant):
         assert env.spec.id == edhdp.ENV_IDS[plant]
     sync = make_vec(plant, 3, "sync")
     assert type(sync) is SyncVectorEnv
-    assert env.metadata == sync.metadata
+    # Sync's are the single environment's; the native one renders rgb_array only.
+    assert env.metadata["render_fps"] == sync.metadata["render_fps"]
+    assert env.metadata["autoreset_mode"] is sync.metadata["autoreset_mode"]
+    assert env.metadata["render_modes"] == ["rgb_array"]
     assert (env.observation_space, env.action_space) == (sync.observation_space, sync.action_space)
 
 
@@ -234,6 +237,7 @@ def test_bad_arguments_raise_one_line_errors_naming_them():
     err(TypeError, "max_episode_steps", PlantVectorEnv, 2, max_episode_steps=2.5)
     err(ValueError, "failure_cost", PlantVectorEnv, 2, failure_cost=-1.0)
     err(ValueError, "render_mode", PlantVectorEnv, 2, render_mode="human")
+    err(ValueError, "render_mode", PlantVectorEnv, 2, render_mode="rgb")
     err(ValueError, "no_such", PlantVectorEnv, 2, no_such=1.0)
     err(ValueError, "unknown plant", PlantVectorEnv, 2, plant="nope")
 
@@ -304,3 +308,28 @@ def test_gymnasium_vector_wrappers_see_the_same_episodes():
                 assert_identical(info_native["episode"][key], info_sync["episode"][key], key)
             assert_identical(info_native["_episode"], info_sync["_episode"], "_episode")
     assert episodes > 3
+
+
+@pytest.mark.parametrize("plant", ["cartpole-analytic", "linear", "double-cartpole"])
+def test_rgb_array_frames_equal_sync_frames(plant):
+    """Each sub-environment's frame equals the frame of the same sub-environment under sync,
+    through terminations, truncations and autoresets."""
+    native = gymnasium.make_vec(
+        edhdp.ENV_IDS[plant], num_envs=3, vectorization_mode="vector_entry_point",
+        render_mode="rgb_array", max_episode_steps=15,
+    )
+    sync = gymnasium.make_vec(
+        edhdp.ENV_IDS[plant], num_envs=3, vectorization_mode="sync",
+        render_mode="rgb_array", max_episode_steps=15,
+    )
+    rng = np.random.default_rng(3)
+    native.reset(seed=11)
+    sync.reset(seed=11)
+    for step in range(40):
+        for a, b in zip(native.render(), sync.render()):
+            assert a.dtype == np.uint8 and a.shape == b.shape and np.array_equal(a, b), step
+        actions = random_actions(native, rng)
+        native.step(actions)
+        sync.step(actions)
+    frames = native.render()
+    assert len(frames) == 3 and frames[0].ndim == 3
