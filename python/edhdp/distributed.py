@@ -6,8 +6,9 @@
 ...     results = edhdp.distributed.sweep(client, plant="linear", seeds=4, steps=200)
 
 :func:`sweep` takes the keyword arguments of :func:`edhdp.sweep`, checks them in this process
-before it submits anything (a bad one raises ``ValueError`` at once), cuts the sweep into
-shards (``edhdp sweep --shard I/N``), runs each on a worker with one thread, and merges them
+before it submits anything (a bad one raises :class:`edhdp.OptionError`, a ``ValueError``, at
+once), cuts the sweep into shards (``edhdp sweep --shard I/N``), runs each on a worker with
+one thread (writing no file unless ``out_dir`` is given), and merges them
 with the library's merge (``edhdp merge``): the cells and runs equal those of ``edhdp.sweep``
 with the same arguments, bit for bit; only ``meta`` and the timings differ. Any Dask cluster
 works: ``LocalCluster``, dask-jobqueue's ``SLURMCluster``, a Kubernetes cluster (dask-kubernetes,
@@ -21,11 +22,12 @@ from __future__ import annotations
 
 import json
 import os
-import tempfile
 import uuid
 from typing import Any, Callable, Optional
 
 from . import _edhdp
+from .errors import OptionError
+from .results import ResultsFile
 
 __all__ = ["sweep"]
 
@@ -33,13 +35,12 @@ _MANIFEST = "sweep-arguments.json"
 
 
 def _run_shard(options: dict[str, Any], shard: str, path: Optional[str]) -> str:
-    """On a worker: one shard of the sweep, into ``path`` (resuming its checkpoint) or a
-    temporary file; returns the shard's results file as JSON text."""
+    """On a worker: one shard of the sweep, into ``path`` (resuming its checkpoint), or into
+    no file; returns the shard's results file as JSON text."""
     options = dict(options, shard=shard)
     if path is not None:
         return _edhdp.run_sweep(dict(options, out=path, resume=True, force=True))
-    with tempfile.TemporaryDirectory(prefix="edhdp-shard-") as tmp:
-        return _edhdp.run_sweep(dict(options, out=os.path.join(tmp, "shard.json")))
+    return _edhdp.run_sweep(options)
 
 
 def _shard_file(out_dir: str, index: int) -> str:
@@ -76,12 +77,14 @@ def sweep(
     progress: Optional[Callable[[int, int], None]] = None,
     threads: int = 1,
     **sweep_args: Any,
-) -> dict[str, Any]:
+) -> ResultsFile:
     """``edhdp sweep`` over the workers of the ``dask.distributed.Client`` ``client``; returns
-    the merged results file as a dict (the schema of docs/results-format.md).
+    the merged results file (:class:`edhdp.results.ResultsFile`, the schema of
+    docs/results-format.md).
 
     ``sweep_args`` are :func:`edhdp.sweep`'s (``plant="linear", seeds=100, betas=[0, 0.01]``,
-    ...), checked before anything is submitted: a bad one raises ``ValueError`` naming it.
+    ...), checked before anything is submitted: a bad one raises :class:`edhdp.OptionError`
+    (a ``ValueError``) naming it.
     ``shards`` is the number of tasks (default: min(jobs, 4 × workers), so that each lasts
     seconds to minutes and a lost one costs little); each task is one ``--shard I/N`` of the
     sweep on ``threads`` threads (default 1: Dask's workers are the parallelism), retried
@@ -94,16 +97,19 @@ def sweep(
     (``done``: the shards already in ``out_dir``) and as each shard finishes.
     """
     if "shard" in sweep_args or "resume" in sweep_args:
-        raise ValueError("shard, resume: set by edhdp.distributed.sweep itself (see shards=, out_dir=)")
+        raise OptionError(
+            "shard, resume: set by edhdp.distributed.sweep itself (see shards=, out_dir=)",
+            "shard" if "shard" in sweep_args else "resume",
+        )
     options = dict(sweep_args, threads=threads)
     total_jobs = _edhdp.check_sweep(dict(options))
     if out is not None and os.path.exists(out) and not force:
-        raise ValueError(f"{out}: the file exists: pass force=True to overwrite it")
+        raise OptionError(f"{out}: the file exists: pass force=True to overwrite it", "out")
     if shards is None:
         workers = len(client.scheduler_info().get("workers", {})) or 1
         shards = max(1, min(total_jobs, 4 * workers))
     if not isinstance(shards, int) or isinstance(shards, bool) or shards < 1:
-        raise ValueError(f"shards: expected a positive integer, got {shards!r}")
+        raise OptionError(f"shards: expected a positive integer, got {shards!r}", "shards")
 
     from distributed import as_completed  # the optional dependency, needed from here on
 
@@ -116,9 +122,10 @@ def sweep(
             with open(manifest_path, encoding="utf-8") as f:
                 previous = json.load(f)
             if previous != json.loads(json.dumps(manifest)) and not force:
-                raise ValueError(
+                raise OptionError(
                     f"{out_dir}: holds the shards of another sweep ({manifest_path}); "
-                    "pass force=True to rerun them all"
+                    "pass force=True to rerun them all",
+                    "out_dir",
                 )
         tmp = f"{manifest_path}.{os.getpid()}.tmp"
         with open(tmp, "w", encoding="utf-8") as f:
@@ -148,7 +155,8 @@ def sweep(
     done = len(texts)
     if progress is not None:
         progress(done, shards)
-    for future in as_completed(list(futures)):
+    # distributed's as_completed has no annotations: the one call it is typed at.
+    for future in as_completed(list(futures)):  # type: ignore[no-untyped-call]
         texts[futures[future]] = future.result()
         done += 1
         if progress is not None:
@@ -156,4 +164,5 @@ def sweep(
     merged = _edhdp.merge([texts[i] for i in range(1, shards + 1)])
     if out is not None:
         _edhdp.write_results(merged, out, force)
-    return json.loads(merged)
+    results: ResultsFile = json.loads(merged)
+    return results

@@ -102,6 +102,8 @@ class PlantEnv(gymnasium.Env):
     """
 
     metadata = {"render_modes": []}
+    #: The state's box (see the module's documentation).
+    observation_space: spaces.Box
 
     def __init__(
         self,

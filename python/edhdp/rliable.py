@@ -47,7 +47,7 @@ def _score(metric: str, cell: Mapping[str, Any], metrics: Mapping[str, Any]) -> 
         budget = float(cell["config"]["max_trials"])
         if not success or budget <= 0:
             return 0.0
-        return min(1.0, max(0.0, (budget - metrics["trials"] + 1) / budget))
+        return min(1.0, max(0.0, (budget - float(metrics["trials"]) + 1) / budget))
     if metric == "trials":
         return float(metrics["trials"]) if success else float("inf")
     # cycles
@@ -78,10 +78,13 @@ def to_rliable(
     """
     if metric not in METRICS:
         raise ValueError(f"unknown metric {metric!r} (metrics: {', '.join(METRICS)})")
+    doc: Mapping[str, Any]
     if isinstance(results, (str, os.PathLike)):
         with open(results, encoding="utf-8") as f:
-            results = json.load(f)
-    cells = results["cells"]
+            doc = json.load(f)
+    else:
+        doc = results
+    cells = doc["cells"]
     plants: list[str] = []
     names: list[str] = []
     by_key: dict[tuple[str, str], Mapping[str, Any]] = {}
@@ -98,8 +101,9 @@ def to_rliable(
         by_key[(plant, name)] = cell
     out: dict[str, np.ndarray] = {}
     for name in names:
-        columns = [by_key.get((plant, name)) for plant in plants]
-        if any(c is None or not c["runs"] for c in columns):
+        found = [by_key.get((plant, name)) for plant in plants]
+        columns = [c for c in found if c is not None and c["runs"]]
+        if len(columns) < len(found):
             continue
         runs = {len(c["runs"]) for c in columns}
         if len(runs) != 1:

@@ -2,7 +2,9 @@
 //! (`edhdp::study::evaluate`), through [`PyLearner`], the adapter that makes a Python object a
 //! [`Learner`] of the library.
 
-use super::{bench_plant, bench_trigger, json, py_error, settings, Keywords};
+use crate::errors::{option_error, py_error};
+use crate::keywords::{settings, Keywords};
+use crate::runs::{bench_plant, bench_trigger, json};
 use edhdp::algorithm::learner::frame::EventFrame;
 use edhdp::algorithm::learner::{Counters, Learner, StepInfo, EXTERNAL_PREFIX};
 use edhdp::algorithm::math::quad_form;
@@ -202,34 +204,36 @@ pub(crate) fn run_evaluate(
     learner: Bound<'_, PyAny>,
     options: Bound<'_, PyDict>,
 ) -> PyResult<String> {
-    let kw = Keywords {
-        dict: options.copy()?,
-    };
+    let kw = Keywords::new(&options)?;
     let plant = bench_plant(&kw)?;
     let trigger = bench_trigger(&kw)?;
     let settings = settings(&kw)?;
     kw.finish()?;
     if settings.learner.is_some() {
-        return Err(PyValueError::new_err(
+        return Err(option_error(
+            Some("learner"),
             "learner: evaluate runs the learner object it is given; pass no learner= name",
         ));
     }
     if !learner.hasattr("act")? {
-        return Err(PyValueError::new_err(
+        return Err(option_error(
+            Some("learner"),
             "learner: expected an object with act(x) -> u (and optionally reset(seed), \
              learn(x, u, r, x_next, failed) -> bool)",
         ));
     }
-    let (mut config, _) = settings.config(plant.as_ref(), trigger).map_err(py_error)?;
+    let (mut config, _) = settings
+        .config(plant.as_ref(), trigger)
+        .map_err(|e| kw.error(e))?;
     config.learner = format!("{EXTERNAL_PREFIX}{}", qualified_name(&learner)?);
-    config.check(plant.as_ref()).map_err(py_error)?;
+    config.check(plant.as_ref()).map_err(|e| kw.error(e))?;
     let cost = config.cost();
     let (m, n) = (plant.state_dim(), plant.control_dim());
     let mut adapter = PyLearner {
         learns: learner.hasattr("learn")?,
         obj: learner,
         frame: EventFrame::new(&config.agent.trigger, &cost, m, config.agent.dead_band)
-            .map_err(py_error)?,
+            .map_err(|e| kw.error(e))?,
         q: cost.q.clone(),
         r: cost.r.clone(),
         u: vec![0.0; n],
@@ -243,7 +247,7 @@ pub(crate) fn run_evaluate(
     if let Some(e) = adapter.error.take() {
         return Err(e);
     }
-    json(&file.map_err(py_error)?)
+    json(&file.map_err(|e| kw.error(e))?)
 }
 
 /// A matrix as a list of its rows.
@@ -255,13 +259,16 @@ type Rows = Vec<Vec<f64>>;
 #[pyfunction]
 pub(crate) fn lqr_gain(plant: &str) -> PyResult<(Rows, Rows)> {
     let p = plants::by_name(plant).ok_or_else(|| {
-        PyValueError::new_err(format!(
-            "plant: unknown plant '{plant}' (known: {})",
-            plants::NAMES.join(", ")
-        ))
+        option_error(
+            Some("plant"),
+            format!(
+                "plant: unknown plant '{plant}' (known: {})",
+                plants::NAMES.join(", ")
+            ),
+        )
     })?;
-    let model =
-        plants::linearise(p.as_ref()).map_err(|e| PyValueError::new_err(format!("plant: {e}")))?;
+    let model = plants::linearise(p.as_ref())
+        .map_err(|e| option_error(Some("plant"), format!("plant: {e}")))?;
     let cost = p.default_cost();
     let gain = edhdp::algorithm::lqr::solve_dare(&model, &cost.q, &cost.r).map_err(py_error)?;
     let rows = |v: &[f64], cols: usize| v.chunks(cols).map(<[f64]>::to_vec).collect();

@@ -97,7 +97,7 @@ pub fn run(args: BenchArgs) -> Result<(), Error> {
             config,
             init,
             threads: args.threads,
-            out,
+            out: Some(out),
             trace,
         },
         &Bar::runs(),

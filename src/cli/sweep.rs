@@ -103,7 +103,7 @@ pub fn run(args: SweepArgs) -> Result<(), Error> {
         cells,
         shard: args.shard,
         threads: args.threads,
-        out,
+        out: Some(out),
         resume: args.resume,
         force: args.force,
     };

@@ -20,14 +20,14 @@ pub struct Bench {
     pub init: Option<Weights>,
     /// Worker threads; 0 is one per core. Results do not depend on it.
     pub threads: usize,
-    /// The results file.
-    pub out: Output,
+    /// The results file; `None` writes none (the file is only returned).
+    pub out: Option<Output>,
     /// Where to write the per-step CSV of the first run (k, state, u, event, V, threshold,
     /// weight norms), if anywhere.
     pub trace: Option<Output>,
 }
 
-/// Runs `bench` and writes its results file (and its trace); returns the file.
+/// Runs `bench` and writes its results file (when it has one) and its trace; returns the file.
 pub fn bench(bench: Bench, progress: &dyn Progress) -> Result<ResultsFile, Error> {
     let config = &bench.config;
     if let Some(trace) = &bench.trace {
@@ -38,7 +38,11 @@ pub fn bench(bench: Bench, progress: &dyn Progress) -> Result<ResultsFile, Error
             (Ok(a), Ok(b)) => a == b,
             _ => a == b,
         };
-        if same(trace.path(), bench.out.path()) {
+        if bench
+            .out
+            .as_ref()
+            .is_some_and(|out| same(trace.path(), out.path()))
+        {
             return Err(Error::invalid("trace: the same file as out"));
         }
         // The plant with the configuration's parameters (checked by `Settings::config`).

@@ -30,7 +30,7 @@
 //! let plant = edhdp::plants::by_name("linear").unwrap();
 //! let (config, init) = settings.config(plant.as_ref(), TriggerSpec::paper(0.01))?;
 //! let out = Output::prepare(std::path::Path::new("bench.json"), true)?;
-//! let file = bench(Bench { config, init, threads: 0, out, trace: None }, &Quiet)?;
+//! let file = bench(Bench { config, init, threads: 0, out: Some(out), trace: None }, &Quiet)?;
 //! println!("{} of 2 runs succeed", file.cells[0].aggregate.successes);
 //! # assert_eq!(file.cells[0].runs.len(), 2);
 //! # Ok(())

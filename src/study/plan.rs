@@ -41,8 +41,10 @@ pub struct Plan {
     pub shard: Option<Shard>,
     /// Worker threads; 0 is one per core.
     pub threads: usize,
-    /// The results file, checked and locked; rewritten after every finished cell.
-    pub out: Output,
+    /// The results file, checked and locked; rewritten after every finished cell. `None`
+    /// writes nothing: the results are only returned (what `edhdp.bench` from Python does
+    /// without `out`).
+    pub out: Option<Output>,
     /// Reuse the finished cells of an existing `out`.
     pub resume: bool,
     /// With `resume`: discard the cells of `out` that were run with other arguments, instead
@@ -137,7 +139,8 @@ fn resume_mismatch(plan: &Plan, previous: &ResultsFile, want: &[Vec<u64>]) -> Op
     None
 }
 
-/// Runs `plan` and writes its results file; returns it. `progress` hears of every run.
+/// Runs `plan` and writes its results file (when it has one); returns it. `progress` hears of
+/// every run.
 pub fn execute(plan: &Plan, progress: &dyn Progress) -> Result<ResultsFile, Error> {
     if plan.threads > MAX_THREADS {
         return Err(Error::invalid(format!(
@@ -175,8 +178,13 @@ pub fn execute(plan: &Plan, progress: &dyn Progress) -> Result<ResultsFile, Erro
     for job in &all_jobs {
         slots[job.cell].expected.push(job.seed_index);
     }
-    let out = plan.out.path();
-    if plan.resume && kind(out) == Kind::Regular {
+    let out = plan.out.as_ref().map(Output::path);
+    if plan.resume && plan.out.is_none() {
+        return Err(Error::invalid(
+            "resume: needs out, the results file to resume",
+        ));
+    }
+    if let Some(out) = out.filter(|out| plan.resume && kind(out) == Kind::Regular) {
         let previous = results::read(out)?;
         let want: Vec<Vec<u64>> = slots
             .iter()
@@ -273,7 +281,7 @@ pub fn execute(plan: &Plan, progress: &dyn Progress) -> Result<ResultsFile, Erro
         (cells, complete)
     };
     // A device (`--out /dev/stdout`) gets the final file only, not one per finished cell.
-    let checkpoints = kind(out) != Kind::Special;
+    let checkpoints = out.filter(|out| kind(out) != Kind::Special);
     let on_done = |f: &Finished| {
         progress.run_done();
         let mut p = state.lock().unwrap_or_else(|e| e.into_inner());
@@ -297,7 +305,8 @@ pub fn execute(plan: &Plan, progress: &dyn Progress) -> Result<ResultsFile, Erro
         let due = p
             .checkpointed
             .is_none_or(|t| t.elapsed() >= CHECKPOINT_INTERVAL);
-        if finished && !last && due && p.checkpoint_error.is_none() && checkpoints {
+        let wanted = finished && !last && due && p.checkpoint_error.is_none();
+        if let Some(out) = checkpoints.filter(|_| wanted) {
             p.checkpointed = Some(Instant::now());
             let (cells, complete) = assemble(&p);
             let mut file = ResultsFile::new(plan.kind, meta.clone(), plan.shard, cells);
@@ -317,6 +326,8 @@ pub fn execute(plan: &Plan, progress: &dyn Progress) -> Result<ResultsFile, Erro
     let (cells, complete) = assemble(&p);
     let mut file = ResultsFile::new(plan.kind, meta, plan.shard, cells);
     file.complete = complete && plan.shard.is_none();
-    results::write_json(out, &file)?;
+    if let Some(out) = out {
+        results::write_json(out, &file)?;
+    }
     Ok(file)
 }

@@ -203,8 +203,8 @@ fn results_files_of_unknown_kind_or_inconsistent_are_refused() {
 }
 
 /// The library's run API (what the program and the Python bindings call) writes the file
-/// it returns, and that file's runs are the program's, bit for bit; its errors name the
-/// parameter as the library spells it.
+/// it returns (or, without an output, only returns it), and that file's runs are the
+/// program's, bit for bit; its errors name the parameter as the library spells it.
 #[test]
 fn the_library_bench_is_the_programs() {
     use edhdp::algorithm::trigger::TriggerSpec;
@@ -228,7 +228,7 @@ fn the_library_bench_is_the_programs() {
             config,
             init,
             threads: 1,
-            out: Output::prepare(&out, false).unwrap(),
+            out: Some(Output::prepare(&out, false).unwrap()),
             trace: None,
         },
         &Quiet,
@@ -243,6 +243,26 @@ fn the_library_bench_is_the_programs() {
     );
     assert!(o.status.success());
     assert_eq!(cell(&out)["runs"], cell(&program)["runs"]);
+
+    // Without an output the same file is only returned: nothing is written.
+    let (config, init) = settings
+        .config(plant.as_ref(), TriggerSpec::paper(0.01))
+        .unwrap();
+    let unwritten = bench(
+        Bench {
+            config,
+            init,
+            threads: 1,
+            out: None,
+            trace: None,
+        },
+        &Quiet,
+    )
+    .unwrap();
+    assert_eq!(
+        serde_json::to_value(&unwritten.cells[0].runs).unwrap(),
+        cell(&out)["runs"]
+    );
 
     let bad = Settings {
         l_c: Some(-1.0),

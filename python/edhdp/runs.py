@@ -1,0 +1,261 @@
+"""The suite's runs from Python: :func:`bench`, :func:`sweep` and :func:`evaluate`, typed.
+
+Each function takes the options of its command (``edhdp bench --help``, ``edhdp sweep
+--help``, with ``_`` for ``-``) as keyword arguments, each with its type and default: a
+default of ``None`` is the protocol's value (or the plant's), as on the command line. They go
+as they are to the native module, which builds the library's configuration from them (the
+``Settings`` of ``edhdp::experiment::settings``), checks it, runs it with the GIL released
+and returns the results file as JSON text, parsed here into a :class:`~edhdp.results.
+ResultsFile`. The file is written only to ``out``, when given; without it nothing is
+written, not even a temporary file.
+
+Errors (:mod:`edhdp.errors`): a bad or unknown option raises :class:`~edhdp.errors.
+OptionError` (a ``ValueError``), a value of the wrong type :class:`~edhdp.errors.
+OptionTypeError` (an ``OptionError`` and a ``TypeError``), each with ``argument`` naming it;
+an ``out`` that exists without ``force`` is an ``OptionError`` of ``out``; an output that
+cannot be written raises ``OSError``. An unknown keyword is also a type checker's error: the
+catch-all ``**unknown`` is typed ``NoReturn``, which no value is.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from collections.abc import Mapping, Sequence
+from typing import Any, Callable, NoReturn, Optional, Protocol, Tuple, Union
+
+from ._edhdp import run_bench, run_evaluate, run_sweep, write_results
+from .results import ResultsFile
+
+__all__ = ["Learner", "Numbers", "Path", "PlantParams", "RedrawRule", "bench", "evaluate", "sweep"]
+
+#: A file's path.
+Path = Union[str, "os.PathLike[str]"]
+#: Numbers: a sequence (``[0.1, 0.0]``) or comma-separated text (``"0.1,0"``).
+Numbers = Union[Sequence[float], str]
+#: Plant parameters by name: ``{"saturate": 0.0}``, ``[("saturate", 0.0)]`` or
+#: ``"saturate=0"``.
+PlantParams = Union[Mapping[str, float], Sequence[Tuple[str, float]], str]
+#: Si & Wang's re-draw: ``(failures, within)``, ``"F,W"``, or ``"off"``.
+RedrawRule = Union[Tuple[int, int], str]
+
+
+class Learner(Protocol):
+    """What :func:`evaluate` runs: an object with ``act(x) -> u``.
+
+    ``u`` is a sequence of the plant's control dimension, or a number. Two methods are
+    optional, called when the object has them: ``reset(seed: int) -> None`` before each run,
+    and ``learn(x, u, r, x_next, failed) -> bool`` (lists of floats, the cost ``r`` a float,
+    ``failed`` a bool; true when it updated).
+    """
+
+    def act(self, x: list[float]) -> Union[Sequence[float], float]: ...
+
+
+def _run(native: Callable[[dict[str, Any]], str], arguments: dict[str, Any]) -> ResultsFile:
+    """``native`` of the keyword arguments of a call (its ``locals()``), unknown ones too: the
+    native side names them. Returns the results file it gives."""
+    options = dict(arguments)
+    options.update(options.pop("unknown"))
+    results: ResultsFile = json.loads(native(options))
+    return results
+
+
+def bench(
+    plant: str = "linear",
+    *,
+    beta: Optional[float] = None,
+    trigger: Optional[str] = None,
+    out: Optional[Path] = None,
+    trace: Optional[Path] = None,
+    threads: int = 0,
+    force: bool = False,
+    protocol: Optional[str] = None,
+    learner: Optional[str] = None,
+    seeds: int = 10,
+    seed: int = 0,
+    steps: Optional[int] = None,
+    max_trials: Optional[int] = None,
+    failure_cost: Optional[float] = None,
+    init: Optional[Path] = None,
+    noise: Sequence[str] = (),
+    x0: Optional[Numbers] = None,
+    q: Optional[Numbers] = None,
+    r: Optional[Numbers] = None,
+    l_c: Optional[float] = None,
+    l_a: Optional[float] = None,
+    rate_decrement: Optional[float] = None,
+    rate_every: Optional[int] = None,
+    rate_floor: Optional[float] = None,
+    alpha: Optional[float] = None,
+    critic_hidden: Optional[int] = None,
+    actor_hidden: Optional[int] = None,
+    critic_bias: Optional[bool] = None,
+    input_scale: Optional[Numbers] = None,
+    init_range: Optional[float] = None,
+    critic_cycles: Optional[int] = None,
+    actor_cycles: Optional[int] = None,
+    critic_tolerance: Optional[float] = None,
+    actor_tolerance: Optional[float] = None,
+    learn_input_weights: Optional[bool] = None,
+    critic_rescale: Optional[float] = None,
+    bipolar_output: Optional[bool] = None,
+    critic_first: Optional[bool] = None,
+    bang_bang: Optional[float] = None,
+    dead_band: Optional[float] = None,
+    plant_param: Optional[PlantParams] = None,
+    trial_spread: Optional[Numbers] = None,
+    redraw: Optional[RedrawRule] = None,
+    divergence_limit: float = 1e6,
+    **unknown: NoReturn,
+) -> ResultsFile:
+    """``edhdp bench``: one configuration over ``seeds`` seeds; returns its results file.
+
+    ``plant`` is a plant's name (``edhdp.plant_names()``); the trigger is ``trigger``
+    (``"RULE:P"``: ``paper:β``, ``periodic:h``, ``relative:σ``, ...) or ``beta`` (the paper's
+    rule, ``paper:β``), at most one; neither is ``paper:0``, time-driven. ``out`` writes the
+    file (refusing an existing one unless ``force``), ``trace`` the per-step CSV of the first
+    run. The runs use ``threads`` worker threads (0: one per core; the results do not depend
+    on it) with the GIL released; an interrupt (Ctrl-C) is seen once they have finished. Every
+    other option is the command's flag of that name, e.g. ``noise=["sensor:gauss:0,0.01"]``
+    (one spec or several), ``x0=[0.1, 0.0]``, ``plant_param={"saturate": 0.0}``,
+    ``redraw=(6, 5)`` or ``"off"``. Errors: see :mod:`edhdp.runs`.
+    """
+    return _run(run_bench, locals())
+
+
+def sweep(
+    plant: Union[str, Sequence[str]] = "all",
+    *,
+    betas: Optional[Numbers] = None,
+    triggers: Optional[Sequence[str]] = None,
+    out: Optional[Path] = None,
+    shard: Optional[str] = None,
+    resume: bool = False,
+    force: bool = False,
+    threads: int = 0,
+    protocol: Optional[str] = None,
+    learner: Optional[str] = None,
+    seeds: int = 10,
+    seed: int = 0,
+    steps: Optional[int] = None,
+    max_trials: Optional[int] = None,
+    failure_cost: Optional[float] = None,
+    init: Optional[Path] = None,
+    noise: Sequence[str] = (),
+    x0: Optional[Numbers] = None,
+    q: Optional[Numbers] = None,
+    r: Optional[Numbers] = None,
+    l_c: Optional[float] = None,
+    l_a: Optional[float] = None,
+    rate_decrement: Optional[float] = None,
+    rate_every: Optional[int] = None,
+    rate_floor: Optional[float] = None,
+    alpha: Optional[float] = None,
+    critic_hidden: Optional[int] = None,
+    actor_hidden: Optional[int] = None,
+    critic_bias: Optional[bool] = None,
+    input_scale: Optional[Numbers] = None,
+    init_range: Optional[float] = None,
+    critic_cycles: Optional[int] = None,
+    actor_cycles: Optional[int] = None,
+    critic_tolerance: Optional[float] = None,
+    actor_tolerance: Optional[float] = None,
+    learn_input_weights: Optional[bool] = None,
+    critic_rescale: Optional[float] = None,
+    bipolar_output: Optional[bool] = None,
+    critic_first: Optional[bool] = None,
+    bang_bang: Optional[float] = None,
+    dead_band: Optional[float] = None,
+    plant_param: Optional[PlantParams] = None,
+    trial_spread: Optional[Numbers] = None,
+    redraw: Optional[RedrawRule] = None,
+    divergence_limit: float = 1e6,
+    **unknown: NoReturn,
+) -> ResultsFile:
+    """``edhdp sweep``: every (plant, trigger) cell over the same seeds; returns its results
+    file.
+
+    ``plant`` is a name, several (a list, or comma-separated) or ``"all"`` (every primary
+    plant). The cells' rules are ``betas`` (the paper's rule at each β) or ``triggers``
+    (``"paper:0,1e-4 periodic:2,4"``: space-separated ``RULE:P1,P2,...`` groups, as one string
+    or a list), at most one; neither is each plant's own grid under its protocol. ``out``
+    writes the file, with a checkpoint after finished cells; ``resume`` reuses the cells of an
+    existing ``out`` run with the same configuration (it needs ``out``; ``force`` then discards
+    the cells that differ instead of refusing); ``shard="I/N"`` runs every N-th (cell, seed)
+    job. Otherwise as :func:`bench`.
+    """
+    return _run(run_sweep, locals())
+
+
+def evaluate(
+    learner: Learner,
+    plant: str = "linear",
+    *,
+    beta: Optional[float] = None,
+    trigger: Optional[str] = None,
+    out: Optional[Path] = None,
+    force: bool = False,
+    protocol: Optional[str] = None,
+    seeds: int = 10,
+    seed: int = 0,
+    steps: Optional[int] = None,
+    max_trials: Optional[int] = None,
+    failure_cost: Optional[float] = None,
+    init: Optional[Path] = None,
+    noise: Sequence[str] = (),
+    x0: Optional[Numbers] = None,
+    q: Optional[Numbers] = None,
+    r: Optional[Numbers] = None,
+    l_c: Optional[float] = None,
+    l_a: Optional[float] = None,
+    rate_decrement: Optional[float] = None,
+    rate_every: Optional[int] = None,
+    rate_floor: Optional[float] = None,
+    alpha: Optional[float] = None,
+    critic_hidden: Optional[int] = None,
+    actor_hidden: Optional[int] = None,
+    critic_bias: Optional[bool] = None,
+    input_scale: Optional[Numbers] = None,
+    init_range: Optional[float] = None,
+    critic_cycles: Optional[int] = None,
+    actor_cycles: Optional[int] = None,
+    critic_tolerance: Optional[float] = None,
+    actor_tolerance: Optional[float] = None,
+    learn_input_weights: Optional[bool] = None,
+    critic_rescale: Optional[float] = None,
+    bipolar_output: Optional[bool] = None,
+    critic_first: Optional[bool] = None,
+    bang_bang: Optional[float] = None,
+    dead_band: Optional[float] = None,
+    plant_param: Optional[PlantParams] = None,
+    trial_spread: Optional[Numbers] = None,
+    redraw: Optional[RedrawRule] = None,
+    divergence_limit: float = 1e6,
+    **unknown: NoReturn,
+) -> ResultsFile:
+    """Your own learner under the suite's protocol; returns a results file (a bench).
+
+    ``learner`` is a :class:`Learner`: ``act(x) -> u``, and optionally ``reset(seed)``,
+    called before each run, and ``learn(x, u, r, x_next, failed) -> bool``, true when it
+    updated. The suite runs the same trials as ``edhdp bench`` (the same seeded starts,
+    failure rules, trial limits, success definition, noise and metrics) with the trigger rule
+    ``trigger`` (a rule that needs only the state: ``periodic``, ``relative``, ``absolute``,
+    ``etdhp``, or any at its time-driven parameter) or ``beta``; neither is ``paper:0``, every
+    step. At an event it calls ``learn`` with the last step's transition (from ``x(k-1)``
+    under ``u(k-1)``, its cost ``r = x'Qx + u'Ru``, to ``x(k)``) and then ``act(x(k))``; the
+    control is held between events; at a failure it calls ``learn(..., failed=True)`` with
+    the failure cost added. The options are :func:`bench`'s but ``learner`` (a name),
+    ``trace`` and ``threads``: the runs go one after the other in this thread. ``out`` (with
+    ``force``) writes the file. The file's learner is ``python:<module.Class>``; each run
+    carries the LQR yardstick's cost, so ``edhdp compare`` and ``edhdp plot`` read it beside
+    a Rust run. An exception the learner raises is raised again, as it was.
+    """
+    options = dict(locals())
+    del options["learner"], options["out"], options["force"]
+    options.update(options.pop("unknown"))
+    text = run_evaluate(learner, options)
+    if out is not None:
+        write_results(text, os.fspath(out), force)
+    results: ResultsFile = json.loads(text)
+    return results

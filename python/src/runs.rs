@@ -1,0 +1,280 @@
+//! The library's `bench` and `sweep` (`edhdp::study`) as functions of keyword arguments that
+//! return their results file as JSON text, writing it only to the `out` they are given; the
+//! check of a sweep's arguments, and results files read, merged and written.
+
+use crate::errors::{library_error, option_error};
+use crate::keywords::{settings, Keywords};
+use edhdp::algorithm::trigger::{parse_groups, TriggerSpec};
+use edhdp::error::Error;
+use edhdp::experiment::jobs::{jobs, Shard};
+use edhdp::plants::{self, Plant};
+use edhdp::results::files::Output;
+use edhdp::results::meta::Meta;
+use edhdp::results::{self, ResultsFile};
+use edhdp::study::{bench, execute, sweep_cells, Bench, Plan, Quiet};
+use pyo3::exceptions::PyRuntimeError;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use std::path::PathBuf;
+
+/// The results file as JSON text.
+pub(crate) fn json(file: &ResultsFile) -> PyResult<String> {
+    serde_json::to_value(file)
+        .and_then(|v| serde_json::to_string(&v))
+        .map_err(|e| PyRuntimeError::new_err(e.to_string()))
+}
+
+/// The plant of a bench's keyword arguments (`plant`, default `linear`), built.
+pub(crate) fn bench_plant(kw: &Keywords<'_>) -> PyResult<Box<dyn Plant>> {
+    let name: String = kw
+        .get("plant", "a plant name")?
+        .unwrap_or_else(|| "linear".into());
+    plants::by_name(&name).ok_or_else(|| {
+        kw.bad(
+            "plant",
+            format!(
+                "unknown plant '{name}' (known: {})",
+                plants::NAMES.join(", ")
+            ),
+        )
+    })
+}
+
+/// The trigger of a bench's keyword arguments: `trigger` (`RULE:P`) or `beta` (the paper's
+/// rule), at most one; `paper:0` without either.
+pub(crate) fn bench_trigger(kw: &Keywords<'_>) -> PyResult<TriggerSpec> {
+    let beta = kw.f64("beta")?;
+    let trigger = kw.parsed("trigger", |s| s.parse::<TriggerSpec>())?;
+    Ok(match (beta, trigger) {
+        (Some(_), Some(_)) => {
+            return Err(option_error(
+                Some("trigger"),
+                "beta and trigger: give one of them",
+            ))
+        }
+        (_, Some(t)) => t,
+        (b, None) => {
+            let t = TriggerSpec::paper(b.unwrap_or(0.0) + 0.0);
+            t.check().map_err(|e| kw.bad("beta", e))?;
+            t
+        }
+    })
+}
+
+/// `edhdp.bench`: one configuration over several seeds (the library's `study::bench`), with
+/// the GIL released; returns the results file as JSON text, and writes it to `out` only when
+/// `out` is given. `options` are the keyword arguments (`plant`, `beta` or `trigger`, `out`,
+/// `trace`, `force`, `threads`, and every run setting).
+#[pyfunction]
+pub(crate) fn run_bench(py: Python<'_>, options: Bound<'_, PyDict>) -> PyResult<String> {
+    let kw = Keywords::new(&options)?;
+    let plant = bench_plant(&kw)?;
+    let trigger = bench_trigger(&kw)?;
+    let out = kw.path("out")?;
+    let trace = kw.path("trace")?;
+    let force = kw.bool("force")?.unwrap_or(false);
+    let threads = kw.usize("threads")?.unwrap_or(0);
+    let settings = settings(&kw)?;
+    kw.finish()?;
+    let (config, init) = settings
+        .config(plant.as_ref(), trigger)
+        .map_err(|e| kw.error(e))?;
+    let file = py.detach(|| -> Result<ResultsFile, Error> {
+        let out = out.map(|o| Output::prepare(&o, force)).transpose()?;
+        let trace = trace.map(|t| Output::prepare(&t, force)).transpose()?;
+        bench(
+            Bench {
+                config,
+                init,
+                threads,
+                out,
+                trace,
+            },
+            &Quiet,
+        )
+    });
+    json(&file.map_err(|e| kw.error(e))?)
+}
+
+/// The plants and the trigger rules of a sweep's keyword arguments (`plant`, `betas` or
+/// `triggers`), taken from `kw`.
+fn sweep_choice(kw: &Keywords<'_>) -> PyResult<(Vec<String>, Option<Vec<TriggerSpec>>)> {
+    let names: Vec<String> = kw
+        .texts("plant")?
+        .iter()
+        .flat_map(|s| s.split(',').map(str::to_string).collect::<Vec<_>>())
+        .collect();
+    let names = if names.is_empty() {
+        vec!["all".to_string()]
+    } else {
+        names
+    };
+    let plants = edhdp::study::plant_names(&names).map_err(|e| kw.error(e))?;
+    let betas = kw.list("betas")?;
+    let triggers = kw.texts("triggers")?;
+    let given = match (betas, triggers.is_empty()) {
+        (Some(_), false) => {
+            return Err(option_error(
+                Some("triggers"),
+                "betas and triggers: give one of them",
+            ))
+        }
+        (Some(betas), true) => {
+            let mut out: Vec<TriggerSpec> = Vec::new();
+            for b in betas {
+                let t = TriggerSpec::paper(b + 0.0);
+                t.check().map_err(|e| kw.bad("betas", e))?;
+                if out.contains(&t) {
+                    return Err(kw.bad(
+                        "betas",
+                        format!("{b} is given twice (a sweep runs each cell once)"),
+                    ));
+                }
+                out.push(t);
+            }
+            Some(out)
+        }
+        (None, false) => {
+            let t = parse_groups(&triggers.join(" ")).map_err(|e| kw.bad("triggers", e))?;
+            if t.is_empty() {
+                return Err(kw.bad("triggers", "no rule given"));
+            }
+            Some(t)
+        }
+        (None, true) => None,
+    };
+    Ok((plants, given))
+}
+
+/// A sweep's output arguments (`out`, `shard`, `resume`, `force`, `threads`), taken from `kw`;
+/// `resume` needs `out`.
+struct SweepOutput {
+    out: Option<PathBuf>,
+    shard: Option<Shard>,
+    resume: bool,
+    force: bool,
+    threads: usize,
+}
+
+fn sweep_output(kw: &Keywords<'_>) -> PyResult<SweepOutput> {
+    let out = kw.path("out")?;
+    let shard = kw.parsed("shard", |s| s.parse::<Shard>())?;
+    let resume = kw.bool("resume")?.unwrap_or(false);
+    if resume && out.is_none() {
+        return Err(kw.bad("resume", "needs out, the results file to resume"));
+    }
+    Ok(SweepOutput {
+        out,
+        shard,
+        resume,
+        force: kw.bool("force")?.unwrap_or(false),
+        threads: kw.usize("threads")?.unwrap_or(0),
+    })
+}
+
+/// `edhdp.sweep`: every (plant, trigger) cell over the same seeds (the library's
+/// `study::execute` of `study::sweep_cells`), with the GIL released; returns the results file
+/// as JSON text, and writes it to `out` (with a checkpoint after finished cells) only when
+/// `out` is given. `options` are the keyword arguments (`plant`, `betas` or `triggers`,
+/// `out`, `shard`, `resume`, `force`, `threads`, and every run setting).
+#[pyfunction]
+pub(crate) fn run_sweep(py: Python<'_>, options: Bound<'_, PyDict>) -> PyResult<String> {
+    let kw = Keywords::new(&options)?;
+    let (plants, given) = sweep_choice(&kw)?;
+    let o = sweep_output(&kw)?;
+    let settings = settings(&kw)?;
+    kw.finish()?;
+    let file = py.detach(|| -> Result<ResultsFile, Error> {
+        let cells = sweep_cells(&plants, given.as_deref(), &settings)?;
+        let out = o
+            .out
+            .map(|out| Output::prepare(&out, o.force || o.resume))
+            .transpose()?;
+        execute(
+            &Plan {
+                kind: "sweep",
+                cells,
+                shard: o.shard,
+                threads: o.threads,
+                out,
+                resume: o.resume,
+                force: o.force,
+            },
+            &Quiet,
+        )
+    });
+    json(&file.map_err(|e| kw.error(e))?)
+}
+
+/// `edhdp.distributed`'s check of a sweep's keyword arguments before anything is submitted:
+/// the same checks as `run_sweep` (every keyword known and valid, every cell's configuration
+/// valid), without running anything. Returns the number of (cell, seed) jobs of the sweep (of
+/// its `shard` when one is given); raises `OptionError` naming a bad argument. `out`,
+/// `resume`, `force` and `threads` are checked and ignored.
+#[pyfunction]
+pub(crate) fn check_sweep(options: Bound<'_, PyDict>) -> PyResult<usize> {
+    let kw = Keywords::new(&options)?;
+    let (plants, given) = sweep_choice(&kw)?;
+    let o = sweep_output(&kw)?;
+    let settings = settings(&kw)?;
+    kw.finish()?;
+    let cells = sweep_cells(&plants, given.as_deref(), &settings).map_err(|e| kw.error(e))?;
+    Ok(jobs(&cells, o.shard).len())
+}
+
+/// A results file given as JSON text, parsed and checked as the library reads a file
+/// (`results::parse`); `name` names it in errors, `argument` is the argument that gave it.
+fn parse_results(name: &str, text: &str, argument: &str) -> PyResult<ResultsFile> {
+    results::parse(std::path::Path::new(name), text.as_bytes())
+        .map_err(|e| library_error(e, Some(argument)))
+}
+
+/// `edhdp merge` of results files given as JSON texts (shard files from `run_sweep` with
+/// `shard`): the library's `results::merge::merge`, refusing a missing or unfinished shard by
+/// name. Returns the merged file as JSON text.
+#[pyfunction]
+pub(crate) fn merge(py: Python<'_>, texts: Vec<String>) -> PyResult<String> {
+    let merged = py.detach(|| -> PyResult<ResultsFile> {
+        let files = texts
+            .iter()
+            .enumerate()
+            .map(|(i, text)| {
+                let name = format!("results #{}", i + 1);
+                Ok((name.clone(), parse_results(&name, text, "texts")?))
+            })
+            .collect::<PyResult<Vec<_>>>()?;
+        let threads = files.iter().map(|(_, f)| f.meta.threads).max().unwrap_or(1);
+        edhdp::results::merge::merge(&files, Meta::now(threads))
+            .map_err(|e| library_error(e, Some("texts")))
+    })?;
+    json(&merged)
+}
+
+/// Reads and checks the results file at `path` (schema, consistency) as the library does;
+/// returns it as JSON text. Raises `OptionError` (`argument` `"path"`) naming the file when it
+/// is unusable.
+#[pyfunction]
+pub(crate) fn read_results(py: Python<'_>, path: PathBuf) -> PyResult<String> {
+    let file = py
+        .detach(|| results::read(&path))
+        .map_err(|e| library_error(e, Some("path")))?;
+    json(&file)
+}
+
+/// Writes a results file given as JSON text to `path`, checked, locked and atomically (the
+/// library's output files); refuses an existing file unless `force`.
+#[pyfunction]
+#[pyo3(signature = (text, path, force = false))]
+pub(crate) fn write_results(
+    py: Python<'_>,
+    text: String,
+    path: PathBuf,
+    force: bool,
+) -> PyResult<()> {
+    let file = parse_results(&path.display().to_string(), &text, "text")?;
+    py.detach(|| -> Result<(), Error> {
+        let _lock = edhdp::results::files::prepare(&path, force)?;
+        results::write_json(&path, &file)
+    })
+    .map_err(|e| library_error(e, Some("path")))
+}
