@@ -174,9 +174,10 @@ impl<'py> Keywords<'py> {
 
     /// The library error `e` as its Python exception, its `argument` the keyword it is about:
     /// for a file's error, the keyword whose path it is (`out`, `trace`, `init`); for a bad
-    /// parameter, the keyword of this call that the message is led by, as the library leads
-    /// its messages with the parameter's name (`edhdp::error::Error::Invalid`; a sweep's cell
-    /// before it: `cartpole, paper:0.1: l_c: …`). `None` when neither is found.
+    /// parameter, the keyword of this call whose name leads the message, as the library leads
+    /// its messages with the parameter's name (`edhdp::error::Error::Invalid`: `x0 must be
+    /// …`, `l_c: …`; in a sweep after the cell, `cartpole, paper:0.1: l_c: …`). `None` when
+    /// neither is found.
     pub(crate) fn error(&self, e: Error) -> PyErr {
         let taken = self.taken.borrow();
         let by_path = |path: &Path| {
@@ -192,7 +193,13 @@ impl<'py> Keywords<'py> {
             Error::Invalid(msg) => msg
                 .split(": ")
                 .take(2)
-                .find_map(|lead| taken.iter().find(|(k, _)| k == lead.trim()))
+                .find_map(|part| {
+                    let lead = part
+                        .trim_start()
+                        .split(|c: char| !(c.is_ascii_alphanumeric() || c == '_'))
+                        .next()?;
+                    taken.iter().find(|(k, _)| k == lead)
+                })
                 .map(|(k, _)| k.clone()),
             Error::Runtime(_) => None,
         };
