@@ -4,10 +4,13 @@
   refusal of the package's own (not an :class:`OSError` of the file system, nor an exception
   your learner raised, which :func:`edhdp.evaluate` raises again as it was).
 * :class:`OptionError` (an :class:`EdhdpError` and a :class:`ValueError`): a bad or unknown
-  option or argument of :func:`edhdp.bench`, :func:`edhdp.sweep`, :func:`edhdp.evaluate`,
-  :func:`edhdp.make` and of the native functions under them; a value the configuration's
-  check refuses; an ``out`` that exists without ``force``; an unusable results file.
-  :attr:`OptionError.argument` names the argument at fault.
+  option of :func:`edhdp.bench`, :func:`edhdp.sweep`, :func:`edhdp.evaluate` (and of the
+  native functions under them, :func:`edhdp.distributed.sweep` and ``lqr_gain``); a value
+  the configuration's check refuses; an ``out`` that exists without ``force``; an unusable
+  results file or ``init`` file; an unknown ``name`` of :func:`edhdp.make`.
+  :attr:`OptionError.argument` names the argument at fault. (The environments' own
+  arguments, a state, an action, a physical parameter, raise ``ValueError`` and
+  ``TypeError`` as :mod:`edhdp.envs` describes.)
 * :class:`OptionTypeError` (an :class:`OptionError` and a :class:`TypeError`): a value of
   the wrong type (``seeds="ten"``, ``x0=3``, ``beta=True``). It is also a ``ValueError``, so
   that code written for the ``ValueError`` these functions raised before keeps working.
