@@ -155,7 +155,7 @@ def _start_state(state: Any, space: spaces.Box, names: tuple[str, ...]) -> list[
         ]
         if outside:
             raise ValueError("state: outside the observation space: " + ", ".join(outside))
-    return x.tolist()
+    return [float(v) for v in x]
 
 
 class PlantEnv(gymnasium.Env):
@@ -169,6 +169,8 @@ class PlantEnv(gymnasium.Env):
     """
 
     metadata: dict[str, Any] = {"render_modes": list(RENDER_MODES)}
+    #: The state's box (see the module's documentation).
+    observation_space: spaces.Box
 
     def __init__(
         self,

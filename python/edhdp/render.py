@@ -53,7 +53,7 @@ def fps(plant: Any) -> int:
     dt = plant.dt
     if dt is None:
         return DISCRETE_FPS
-    return max(1, round(1.0 / dt))
+    return max(1, round(1.0 / float(dt)))
 
 
 class Canvas:
@@ -256,13 +256,13 @@ class Renderer:
         self._x = np.array(plant.state(), dtype=np.float64)
         self.reset(self._x)
 
-    def reset(self, x: Sequence[float]) -> None:
+    def reset(self, x: Sequence[float] | np.ndarray) -> None:
         """A new episode starting at ``x`` (the trace of the state plane starts afresh)."""
         self._x = np.array(x, dtype=np.float64)
         if self._history:
             self._scene.reset(self._x)
 
-    def step(self, x: Sequence[float]) -> None:
+    def step(self, x: Sequence[float] | np.ndarray) -> None:
         """The state after the next step."""
         self._x = np.array(x, dtype=np.float64)
         if self._history:

@@ -101,7 +101,7 @@ class PlantVectorEnv(VectorEnv):
         if num_envs < 1:
             raise ValueError(f"num_envs: {num_envs} must be >= 1")
         # One PlantEnv checks the arguments as a single environment does and gives the spaces.
-        single = PlantEnv(plant, failure_cost=failure_cost, **params)
+        single = PlantEnv(plant, failure_cost, None, **params)
         if max_episode_steps is None:
             limit: int | None = single.plant.default_steps
         else:
@@ -130,6 +130,7 @@ class PlantVectorEnv(VectorEnv):
         )
         self._parameters = single.parameters
         self.single_observation_space = single.observation_space
+        self._box = single.observation_space
         self.single_action_space = single.action_space
         self.observation_space = batch_space(self.single_observation_space, num_envs)
         self.action_space = batch_space(self.single_action_space, num_envs)
@@ -178,7 +179,7 @@ class PlantVectorEnv(VectorEnv):
         return np.flatnonzero(mask)
 
     def _start(self, state: Any) -> list[float]:
-        x = _start_state(state, self.single_observation_space, self.state_names)
+        x = _start_state(state, self._box, self.state_names)
         if len(x) != self._m:
             raise ValueError(f"state has {len(x)} components, the plant takes {self._m}")
         if not np.all(np.isfinite(x)):
@@ -224,8 +225,9 @@ class PlantVectorEnv(VectorEnv):
         if isinstance(seed, (int, np.integer)):
             super().reset(seed=int(seed))
         for i in which:
-            if seeds[i] is not None:
-                self.native.seed(int(i), seeds[i])
+            s = seeds[i]
+            if s is not None:
+                self.native.seed(int(i), s)
             elif not self._seeded[i]:
                 # An unseeded first reset: a stream drawn from the vector env's own generator.
                 self.native.seed(int(i), int(self.np_random.integers(2**63)))
