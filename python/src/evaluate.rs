@@ -6,8 +6,8 @@ use crate::errors::{option_error, py_error};
 use crate::keywords::{settings, Keywords};
 use crate::runs::{bench_plant, bench_trigger, json};
 use edhdp::algorithm::learner::frame::EventFrame;
+use edhdp::algorithm::learner::held::HeldControl;
 use edhdp::algorithm::learner::{Counters, Learner, StepInfo, EXTERNAL_PREFIX};
-use edhdp::algorithm::math::quad_form;
 use edhdp::error::Error;
 use edhdp::plants;
 use edhdp::study::{evaluate, External};
@@ -27,12 +27,8 @@ struct PyLearner<'py> {
     learns: bool,
     /// The trigger rule and the trial's memory.
     frame: EventFrame,
-    /// `Q`, `R` of the cost (eq. 7).
-    q: Vec<f64>,
-    r: Vec<f64>,
-    /// `u(k)`, held between events, and its `uᵀ R u`.
-    u: Vec<f64>,
-    held_cost: f64,
+    /// `u(k)`, held between events, and the cost (eq. 7).
+    held: HeldControl,
     /// `x(k-1)` and `u(k-1)`: the last step's state and control.
     x_prev: Vec<f64>,
     u_prev: Vec<f64>,
@@ -72,7 +68,7 @@ impl<'py> PyLearner<'py> {
     /// is not finite) leaves the control NaN, so that the run stops as diverged, and the error
     /// is kept for the caller.
     fn act(&mut self, x: &[f64]) {
-        let n = self.u.len();
+        let n = self.held.u().len();
         let got = if self.error.is_some() {
             Err(None)
         } else {
@@ -86,8 +82,7 @@ impl<'py> PyLearner<'py> {
         };
         match got {
             Ok(u) if u.len() == n && u.iter().all(|v| v.is_finite()) => {
-                self.u.copy_from_slice(&u);
-                self.held_cost = quad_form(&self.r, &self.u);
+                self.held.hold(&u);
                 return;
             }
             Ok(u) => {
@@ -98,8 +93,7 @@ impl<'py> PyLearner<'py> {
             Err(Some(e)) => self.error = Some(e),
             Err(None) => {}
         }
-        self.u.fill(f64::NAN);
-        self.held_cost = f64::NAN;
+        self.held.hold_nan();
     }
 }
 
@@ -107,15 +101,10 @@ impl Learner for PyLearner<'_> {
     fn step(&mut self, x: &[f64]) -> StepInfo {
         let first = self.frame.k() == 0;
         let verdict = self.frame.step(x, (0.0, 0.0));
-        let mut info = StepInfo {
-            event: verdict.event,
-            updated: false,
-            threshold: verdict.threshold,
-            value: None,
-        };
+        let mut info = StepInfo::of(verdict);
         if verdict.event {
             if !first {
-                let r = quad_form(&self.q, &self.x_prev) + quad_form(&self.r, &self.u_prev);
+                let r = self.held.cost(&self.x_prev, &self.u_prev);
                 info.updated = self.learn(r, x, false);
                 if info.updated {
                     self.counters.updates += 1;
@@ -125,22 +114,17 @@ impl Learner for PyLearner<'_> {
             self.counters.events += 1;
         }
         self.x_prev.copy_from_slice(x);
-        self.u_prev.copy_from_slice(&self.u);
+        self.u_prev.copy_from_slice(self.held.u());
         info
     }
 
     fn fail(&mut self, penalty: f64, x_failed: &[f64]) -> StepInfo {
-        let r = quad_form(&self.q, &self.x_prev) + quad_form(&self.r, &self.u_prev) + penalty;
+        let r = self.held.cost(&self.x_prev, &self.u_prev) + penalty;
         let updated = self.learn(r, x_failed, true);
         if updated {
             self.counters.updates += 1;
         }
-        StepInfo {
-            event: false,
-            updated,
-            threshold: 0.0,
-            value: None,
-        }
+        StepInfo::failure(updated, None)
     }
 
     fn new_trial(&mut self) {
@@ -148,11 +132,11 @@ impl Learner for PyLearner<'_> {
     }
 
     fn control(&self) -> &[f64] {
-        &self.u
+        self.held.u()
     }
 
     fn cost_held(&self, x: &[f64]) -> f64 {
-        quad_form(&self.q, x) + self.held_cost
+        self.held.cost_held(x)
     }
 
     fn counters(&self) -> Counters {
@@ -234,10 +218,7 @@ pub(crate) fn run_evaluate(
         obj: learner,
         frame: EventFrame::new(&config.agent.trigger, &cost, m, config.agent.dead_band)
             .map_err(|e| kw.error(e))?,
-        q: cost.q.clone(),
-        r: cost.r.clone(),
-        u: vec![0.0; n],
-        held_cost: 0.0,
+        held: HeldControl::new(&cost, n, 0.0),
         x_prev: vec![0.0; m],
         u_prev: vec![0.0; n],
         counters: Counters::default(),
