@@ -42,6 +42,7 @@ mod evaluate;
 mod plan;
 mod reproduce;
 mod sweep;
+mod timing;
 
 pub use bench::{bench, Bench};
 pub use evaluate::{evaluate, External};
