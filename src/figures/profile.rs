@@ -4,7 +4,7 @@
 
 use crate::error::Error;
 use crate::figures::aggregates::ProfileFigure;
-use crate::figures::svg::{colour, err, legend, tick, PlotResult, WIDTH};
+use crate::figures::svg::{colour, err, legend, tick, titled, PlotResult};
 use plotters::prelude::*;
 
 /// The performance profile `fig` as SVG text, under `title`. Refuses a figure without a curve
@@ -52,10 +52,7 @@ fn draw(
         hi = hi.max(t);
     }
     let (x_lo, x_hi) = (lo / 1.5, hi * 1.5);
-    let root = SVGBackend::with_string(svg, (WIDTH, 480)).into_drawing_area();
-    root.fill(&WHITE).map_err(err)?;
-    let (top, body) = root.split_vertically(40);
-    top.titled(title, ("sans-serif", 18)).map_err(err)?;
+    let body = titled(svg, 480, title)?;
     let mut chart = ChartBuilder::on(&body)
         .margin(8)
         .x_label_area_size(36)
@@ -98,7 +95,7 @@ fn draw(
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], col.stroke_width(2)));
     }
     legend(&mut chart, SeriesLabelPosition::LowerRight)?;
-    root.present().map_err(err)?;
+    body.present().map_err(err)?;
     Ok(())
 }
 

@@ -121,10 +121,7 @@ fn draw_small_multiples(
     let n = fig.curves.len().max(1);
     let rows = n.div_ceil(2);
     let height = 60 + 210 * rows as u32;
-    let root = SVGBackend::with_string(svg, (WIDTH, height)).into_drawing_area();
-    root.fill(&WHITE).map_err(err)?;
-    let (top, body) = root.split_vertically(40);
-    top.titled(title, ("sans-serif", 18)).map_err(err)?;
+    let body = titled(svg, height, title)?;
     let areas = body.split_evenly((rows, 2));
     let scale = dt.unwrap_or(1.0);
     let x_label = if dt.is_some() { "time (s)" } else { "step k" };
@@ -221,7 +218,7 @@ fn draw_small_multiples(
             );
         }
     }
-    root.present().map_err(err)
+    body.present().map_err(err)
 }
 
 fn draw_curves(
@@ -234,10 +231,7 @@ fn draw_curves(
 ) -> PlotResult {
     let panels = fig.curves.first().map_or(1, |c| c.bands.len()).max(1);
     let height = 80 + 260 * panels as u32;
-    let root = SVGBackend::with_string(svg, (WIDTH, height)).into_drawing_area();
-    root.fill(&WHITE).map_err(err)?;
-    let (top, body) = root.split_vertically(40);
-    top.titled(title, ("sans-serif", 18)).map_err(err)?;
+    let body = titled(svg, height, title)?;
     // The legend has a column of its own, so that it never hides a curve.
     let (body, key) = body.split_horizontally(WIDTH - LEGEND_WIDTH);
     curve_legend(&key, fig)?;
@@ -278,7 +272,7 @@ fn draw_curves(
             panel(&mut chart, fig, p, scale, Some(hi - lo), x_label, y_label)?;
         }
     }
-    root.present().map_err(err)
+    body.present().map_err(err)
 }
 
 /// The mesh and the bands of panel `p`, on a chart of either y scale: `y_span` is the span
@@ -437,6 +431,20 @@ where
         .map_err(err)
 }
 
+/// A white figure `WIDTH × height` drawn into `svg` with `title` across its top 40 pixels;
+/// returns the area below the title.
+pub(super) fn titled<'a>(
+    svg: &'a mut String,
+    height: u32,
+    title: &str,
+) -> Result<DrawingArea<SVGBackend<'a>, plotters::coord::Shift>, String> {
+    let root = SVGBackend::with_string(svg, (WIDTH, height)).into_drawing_area();
+    root.fill(&WHITE).map_err(err)?;
+    let (top, body) = root.split_vertically(40);
+    top.titled(title, ("sans-serif", 18)).map_err(err)?;
+    Ok(body)
+}
+
 /// Learning events versus β (log axis; β = 0 drawn as a dashed line), median and
 /// interquartile range over seeds; a second panel with the success rate and its Wilson
 /// interval.
@@ -447,10 +455,7 @@ pub fn events(fig: &EventsFigure, title: &str) -> Result<String, Error> {
 }
 
 fn draw_events(svg: &mut String, fig: &EventsFigure, title: &str) -> PlotResult {
-    let root = SVGBackend::with_string(svg, (WIDTH, 640)).into_drawing_area();
-    root.fill(&WHITE).map_err(err)?;
-    let (top, body) = root.split_vertically(40);
-    top.titled(title, ("sans-serif", 18)).map_err(err)?;
+    let body = titled(svg, 640, title)?;
     let (upper, lower) = body.split_vertically(360);
     let positive: Vec<_> = fig.points.iter().filter(|p| p.beta > 0.0).collect();
     let zero = fig.points.iter().find(|p| p.beta == 0.0);
@@ -555,7 +560,7 @@ fn draw_events(svg: &mut String, fig: &EventsFigure, title: &str) -> PlotResult 
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], black));
     }
     legend(&mut chart, SeriesLabelPosition::LowerLeft)?;
-    root.present().map_err(err)
+    body.present().map_err(err)
 }
 
 /// One run of a single-β file, for [`runs`].
@@ -580,10 +585,7 @@ pub fn runs(points: &[RunPoint], title: &str) -> Result<String, Error> {
 }
 
 fn draw_runs(svg: &mut String, points: &[RunPoint], title: &str) -> PlotResult {
-    let root = SVGBackend::with_string(svg, (WIDTH, 420)).into_drawing_area();
-    root.fill(&WHITE).map_err(err)?;
-    let (top, body) = root.split_vertically(40);
-    top.titled(title, ("sans-serif", 18)).map_err(err)?;
+    let body = titled(svg, 420, title)?;
     let (first, last) = (
         points.iter().map(|p| p.seed).min().unwrap_or(0) as f64,
         points.iter().map(|p| p.seed).max().unwrap_or(0) as f64,
@@ -662,7 +664,7 @@ fn draw_runs(svg: &mut String, points: &[RunPoint], title: &str) -> PlotResult {
             .legend(move |(x, y)| Circle::new((x + 9, y), 5, col.filled()));
     }
     legend(&mut chart, SeriesLabelPosition::UpperLeft)?;
-    root.present().map_err(err)
+    body.present().map_err(err)
 }
 
 /// The frontier of trigger rules: success rate with its Wilson interval (or median cost with
@@ -684,10 +686,7 @@ pub fn frontier(fig: &FrontierFigure, title: &str) -> Result<String, Error> {
 }
 
 fn draw_frontier(svg: &mut String, fig: &FrontierFigure, title: &str) -> PlotResult {
-    let root = SVGBackend::with_string(svg, (WIDTH, 480)).into_drawing_area();
-    root.fill(&WHITE).map_err(err)?;
-    let (top, body) = root.split_vertically(40);
-    top.titled(title, ("sans-serif", 18)).map_err(err)?;
+    let body = titled(svg, 480, title)?;
     let success = fig.metric == "success";
     let budget = fig.budget;
     let points = || {
@@ -766,7 +765,7 @@ fn draw_frontier(svg: &mut String, fig: &FrontierFigure, title: &str) -> PlotRes
             SeriesLabelPosition::UpperRight
         },
     )?;
-    root.present().map_err(err)?;
+    body.present().map_err(err)?;
     Ok(())
 }
 
