@@ -105,6 +105,9 @@ pub fn run_jobs(
     threads: usize,
     on_done: &(dyn Fn(&Finished) + Sync),
 ) -> Result<Vec<Finished>, RunError> {
+    // Cells that differ only in their learner or trigger (a sweep's) share each seed's
+    // yardstick: it runs once per seed, not once per cell.
+    let yardsticks = Yardsticks::default();
     parallel(jobs, threads, &|job: &Job| {
         let spec = &cells[job.cell];
         let config = &spec.config;
@@ -123,7 +126,7 @@ pub fn run_jobs(
         let seconds = start.elapsed().as_secs_f64();
         let timing = Timing::new(seconds, outcome.metrics.steps as u64);
         let mut run: RunRecord = outcome.into();
-        run.lqr_cost = lqr_cost(config, plant.as_mut(), seed);
+        run.lqr_cost = yardsticks.cost(config, plant.as_mut(), seed);
         let done = Finished {
             job: *job,
             run,
@@ -140,6 +143,12 @@ pub fn run_jobs(
 /// run of `lqr` itself, where the plant has no linear model or the DARE no solution, and where
 /// the regulator's run diverged. Not timed: a cell's timing is its own learner's.
 pub fn lqr_cost(config: &Config, plant: &mut dyn edhdp_plants::Plant, seed: u64) -> Option<f64> {
+    reference(config).and_then(|r| reference_cost(&r, plant, seed))
+}
+
+/// The configuration of [`lqr_cost`]'s run: `config` with the time-driven `lqr` learner, or
+/// `None` for a run of `lqr` itself.
+fn reference(config: &Config) -> Option<Config> {
     if config.learner == "lqr" {
         return None;
     }
@@ -147,8 +156,48 @@ pub fn lqr_cost(config: &Config, plant: &mut dyn edhdp_plants::Plant, seed: u64)
     reference.learner = "lqr".into();
     reference.agent.trigger = crate::algorithm::trigger::TriggerSpec::paper(0.0);
     reference.init_file = None;
-    let outcome = run(&reference, plant, seed, None, &mut Silent).ok()?;
+    Some(reference)
+}
+
+/// The cost of the reference run `reference` with the seed `seed` (`None` if it diverged or
+/// could not run).
+fn reference_cost(
+    reference: &Config,
+    plant: &mut dyn edhdp_plants::Plant,
+    seed: u64,
+) -> Option<f64> {
+    let outcome = run(reference, plant, seed, None, &mut Silent).ok()?;
     (!outcome.metrics.diverged).then_some(outcome.metrics.cost)
+}
+
+/// [`lqr_cost`] once per reference configuration and seed among the jobs of one
+/// [`run_jobs`]: a sweep's cells differ in their trigger, which the yardstick (time-driven)
+/// does not read, so each seed's yardstick runs once instead of once per cell. The same
+/// numbers as [`lqr_cost`] for every job: a plant keeps no state across a reset
+/// (`plants/tests/registry.rs`), so which job's plant runs the reference does not matter.
+#[derive(Debug, Default)]
+struct Yardsticks {
+    /// The costs found, by the reference configuration (as JSON) and the seed.
+    done: std::sync::Mutex<std::collections::HashMap<(String, u64), Option<f64>>>,
+}
+
+impl Yardsticks {
+    /// [`lqr_cost`] of `config` and `seed`, from the cache or run on `plant`.
+    fn cost(&self, config: &Config, plant: &mut dyn edhdp_plants::Plant, seed: u64) -> Option<f64> {
+        let reference = reference(config)?;
+        let Ok(text) = serde_json::to_string(&reference) else {
+            return reference_cost(&reference, plant, seed);
+        };
+        let key = (text, seed);
+        let lock = || self.done.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some(cost) = lock().get(&key) {
+            return *cost;
+        }
+        // Not held while the reference runs: two threads may both run it, with one result.
+        let cost = reference_cost(&reference, plant, seed);
+        lock().insert(key, cost);
+        cost
+    }
 }
 
 #[cfg(test)]
@@ -181,5 +230,37 @@ mod tests {
             .collect();
         union.sort_by_key(|j| (j.cell, j.seed_index));
         assert_eq!(union, all);
+    }
+
+    #[test]
+    fn a_seed_s_yardstick_runs_once_for_cells_that_differ_in_their_trigger() {
+        use crate::algorithm::trigger::TriggerSpec;
+        let yardsticks = Yardsticks::default();
+        for name in ["linear", "cartpole-analytic"] {
+            let p = by_name(name).unwrap();
+            let mut c = Config::for_plant(p.as_ref());
+            c.steps = 300;
+            c.max_trials = 3;
+            for trigger in ["paper:0", "paper:0.1", "periodic:3"] {
+                c.agent.trigger = trigger.parse::<TriggerSpec>().unwrap();
+                for seed in [1, 2] {
+                    let mut plant = c.build_plant().unwrap();
+                    let cached = yardsticks.cost(&c, plant.as_mut(), seed);
+                    let direct = lqr_cost(&c, c.build_plant().unwrap().as_mut(), seed);
+                    assert!(cached.is_some(), "{name} {trigger}");
+                    assert_eq!(cached.map(f64::to_bits), direct.map(f64::to_bits));
+                }
+            }
+        }
+        // Two plants, two seeds: four reference runs, not twelve.
+        assert_eq!(yardsticks.done.lock().unwrap().len(), 4);
+        // The lqr learner has no yardstick.
+        let p = by_name("linear").unwrap();
+        let mut c = Config::for_plant(p.as_ref());
+        c.learner = "lqr".into();
+        assert_eq!(
+            yardsticks.cost(&c, c.build_plant().unwrap().as_mut(), 1),
+            None
+        );
     }
 }
