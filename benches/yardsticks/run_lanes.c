@@ -20,32 +20,10 @@
  *
  * -DFREE_PHI replaces phi by the identity, as in actor_cycles.c: the share of everything else.
  * docs/performance.md ("Several runs on one core") has the figures. */
-#define _POSIX_C_SOURCE 199309L
-#define main dhdp_main
-#define NH 12
-#include "dhdp.c"
-#undef main
+#include "cycles.h"
 
-#define MS 4
-#define COLS 5
-#define H 12
 #ifndef RUNS
 #define RUNS 4
-#endif
-
-static uint64_t rng_state = 0x9e3779b97f4a7c15u;
-static double uniform(double lo, double hi) { /* splitmix64 */
-    uint64_t z = (rng_state += 0x9e3779b97f4a7c15u);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9u;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebu;
-    z ^= z >> 31;
-    return lo + (hi - lo) * (double)(z >> 11) * 0x1p-53;
-}
-
-#ifdef FREE_PHI
-#define LAYER(v, n) ((void)(v), (void)(n))
-#else
-#define LAYER(v, n) phi_layer(v, n)
 #endif
 
 static const double l_a = 1e-4, inv_u = 0.1;

@@ -58,7 +58,7 @@ Rendering (``render_mode``, ``metadata["render_modes"]``):
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, TypeVar, cast
 
 import gymnasium
 import numpy as np
@@ -334,21 +334,46 @@ def plant_class(plant: str) -> type[PlantEnv]:
             )
         PlantEnv.__init__(self, plant, failure_cost, render_mode, **params)
 
-    __init__.__qualname__ = f"{name}.__init__"
-    cls = type(
+    cls = _generated(
+        globals(),
+        PlantEnv,
         name,
-        (PlantEnv,),
-        {
-            "__init__": __init__,
-            "__doc__": plant_docs.docstring(native, env_id(plant), twins(plant), related),
-            "__module__": __name__,
-            "metadata": {"render_modes": list(RENDER_MODES), "render_fps": render.fps(native)},
-            "plant_name": plant,
-        },
+        plant,
+        __init__,
+        doc=plant_docs.docstring(native, env_id(plant), twins(plant), related),
+        metadata={"render_modes": list(RENDER_MODES), "render_fps": render.fps(native)},
     )
     _CLASSES[plant] = cls
-    globals()[name] = cls
-    __all__.append(name)
+    return cls
+
+
+_T = TypeVar("_T")
+
+
+def _generated(
+    module: dict[str, Any],
+    base: type[_T],
+    name: str,
+    plant: str,
+    init: Any,
+    doc: str,
+    **attributes: Any,
+) -> type[_T]:
+    """A subclass ``name`` of ``base`` for one plant, with ``init`` as its ``__init__``,
+    ``doc`` as its docstring and ``attributes``, made an attribute of ``module`` (a module's
+    ``globals()``) and listed in its ``__all__``: the per-plant classes of this module and of
+    :mod:`edhdp.vector`."""
+    init.__qualname__ = f"{name}.__init__"
+    namespace = {
+        "__init__": init,
+        "__doc__": doc,
+        "__module__": module["__name__"],
+        "plant_name": plant,
+        **attributes,
+    }
+    cls = cast(type[_T], type(name, (base,), namespace))
+    module[name] = cls
+    module["__all__"].append(name)
     return cls
 
 

@@ -46,7 +46,7 @@ from gymnasium.vector.utils import batch_space
 
 from . import render
 from ._edhdp import NativeVectorPlant, plant_names
-from .envs import PlantEnv, _real, _start_state, plant_class
+from .envs import PlantEnv, _generated, _real, _start_state, plant_class
 
 __all__ = ["PlantVectorEnv", "vector_class"]
 
@@ -315,22 +315,17 @@ def vector_class(plant: str) -> type[PlantVectorEnv]:
             self, num_envs, plant, failure_cost, max_episode_steps, render_mode, **params
         )
 
-    __init__.__qualname__ = f"{name}.__init__"
-    cls = type(
+    cls = _generated(
+        globals(),
+        PlantVectorEnv,
         name,
-        (PlantVectorEnv,),
-        {
-            "__init__": __init__,
-            "__doc__": f"``num_envs`` copies of the plant ``{plant}`` "
-            f"(:class:`edhdp.envs.{single.__name__}` documents it) as one vector environment; "
-            "see :class:`PlantVectorEnv`.",
-            "__module__": __name__,
-            "plant_name": plant,
-        },
+        plant,
+        __init__,
+        doc=f"``num_envs`` copies of the plant ``{plant}`` "
+        f"(:class:`edhdp.envs.{single.__name__}` documents it) as one vector environment; "
+        "see :class:`PlantVectorEnv`.",
     )
     _CLASSES[plant] = cls
-    globals()[name] = cls
-    __all__.append(name)
     return cls
 
 
