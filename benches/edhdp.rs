@@ -6,7 +6,10 @@
 //!
 //! `cargo bench` measures; `cargo bench -- --test` runs every bench once, unmeasured.
 
-use criterion::{criterion_group, BatchSize, BenchmarkId, Criterion, Throughput};
+use criterion::measurement::WallTime;
+use criterion::{
+    criterion_group, BatchSize, BenchmarkGroup, BenchmarkId, Criterion, IntoBenchmarkId, Throughput,
+};
 use edhdp::algorithm::agent::{Agent, AgentConfig};
 use edhdp::algorithm::learner::{Learner, StepInfo};
 use edhdp::experiment::config::Config;
@@ -93,6 +96,27 @@ fn agent_with(plant: &dyn Plant, agent: AgentConfig) -> Agent {
     Agent::new(&config.agent, &config.cost(), &w, m, n).unwrap()
 }
 
+/// Benches `a.step` at the states `xs` in turn, after a first step at `xs[0]`: every step an
+/// event when `events`, else none (checked in debug builds).
+fn bench_steps(
+    g: &mut BenchmarkGroup<'_, WallTime>,
+    id: impl IntoBenchmarkId,
+    a: &mut Agent,
+    xs: &[Vec<f64>],
+    events: bool,
+) {
+    a.step(&xs[0]);
+    let mut i = 0;
+    g.bench_function(id, |b| {
+        b.iter(|| {
+            i = (i + 1) % xs.len();
+            let info = a.step(black_box(&xs[i]));
+            debug_assert_eq!(info.event, events);
+            black_box(a.control()[0])
+        })
+    });
+}
+
 fn agent_step(c: &mut Criterion) {
     let mut g = c.benchmark_group("agent_step");
     for name in primary() {
@@ -100,27 +124,16 @@ fn agent_step(c: &mut Criterion) {
         let xs = states(name, 1024);
         // β = 0: every step is an event (actor, critic, both updates).
         let mut a = agent(p.as_ref(), 0.0);
-        a.step(&xs[0]);
-        let mut i = 0;
-        g.bench_function(BenchmarkId::new("event", name), |b| {
-            b.iter(|| {
-                i = (i + 1) % xs.len();
-                let info = a.step(black_box(&xs[i]));
-                debug_assert!(info.event);
-                black_box(a.control()[0])
-            })
-        });
+        bench_steps(&mut g, BenchmarkId::new("event", name), &mut a, &xs, true);
         // β huge: after k = 0 no step is an event; only the trigger runs.
         let mut a = agent(p.as_ref(), 1e12);
-        a.step(&xs[0]);
-        g.bench_function(BenchmarkId::new("non_event", name), |b| {
-            b.iter(|| {
-                i = (i + 1) % xs.len();
-                let info = a.step(black_box(&xs[i]));
-                debug_assert!(!info.event);
-                black_box(a.control()[0])
-            })
-        });
+        bench_steps(
+            &mut g,
+            BenchmarkId::new("non_event", name),
+            &mut a,
+            &xs,
+            false,
+        );
     }
     g.finish();
 }
@@ -456,16 +469,7 @@ fn trigger_rules(c: &mut Criterion) {
                 ..AgentConfig::default()
             },
         );
-        a.step(&xs[0]);
-        let mut i = 0;
-        g.bench_function(rule.name, |b| {
-            b.iter(|| {
-                i = (i + 1) % xs.len();
-                let info = a.step(black_box(&xs[i]));
-                debug_assert!(!info.event);
-                black_box(a.control()[0])
-            })
-        });
+        bench_steps(&mut g, rule.name, &mut a, &xs, false);
     }
     g.finish();
 }

@@ -66,15 +66,8 @@ impl Articulation {
         };
         // Until forward kinematics runs, rapier counts the fixed root as a free body (3 extra
         // generalized coordinates); settle the root type now.
-        {
-            let w = &mut a.world;
-            let mb = w
-                .multibody_joints
-                .get_mut(a.joint)
-                .expect("the chain's joint exists")
-                .0;
-            mb.forward_kinematics(&w.bodies, true);
-        }
+        let w = &mut a.world;
+        chain_mut(&mut w.multibody_joints, a.joint).forward_kinematics(&w.bodies, true);
         // rapier gives angular axes a default damping of 0.1, and treats damping implicitly;
         // the plants apply their friction as explicit forces, as the textbook equations do.
         a.multibody_mut().damping_mut().fill(0.0);
@@ -82,11 +75,7 @@ impl Articulation {
     }
 
     fn multibody_mut(&mut self) -> &mut Multibody {
-        self.world
-            .multibody_joints
-            .get_mut(self.joint)
-            .expect("the chain's joint exists")
-            .0
+        chain_mut(&mut self.world.multibody_joints, self.joint)
     }
 
     fn multibody(&self) -> &Multibody {
@@ -133,11 +122,7 @@ impl Articulation {
         }
         let back = &back[..n];
         let world = &mut self.world;
-        let mb = world
-            .multibody_joints
-            .get_mut(self.joint)
-            .expect("the chain's joint exists")
-            .0;
+        let mb = chain_mut(&mut world.multibody_joints, self.joint);
         mb.apply_displacements(back);
         mb.apply_displacements(q);
         mb.generalized_velocity_mut().copy_from_slice(v);
@@ -172,4 +157,10 @@ impl Articulation {
     pub fn step(&mut self) {
         self.world.step();
     }
+}
+
+/// The multibody of the chain whose last link's joint is `joint`, borrowed apart from the
+/// world's other sets (its bodies).
+fn chain_mut(joints: &mut MultibodyJointSet, joint: MultibodyJointHandle) -> &mut Multibody {
+    joints.get_mut(joint).expect("the chain's joint exists").0
 }

@@ -250,17 +250,7 @@ impl Learner for PyLearner<'_> {
         self.frame.new_trial();
     }
 
-    fn control(&self) -> &[f64] {
-        self.held.u()
-    }
-
-    fn cost_held(&self, x: &[f64]) -> f64 {
-        self.held.cost_held(x)
-    }
-
-    fn counters(&self) -> Counters {
-        self.counters
-    }
+    edhdp::held_control_methods!();
 }
 
 impl External for PyLearner<'_> {

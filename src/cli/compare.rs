@@ -7,7 +7,7 @@ use clap::{Args, ValueEnum};
 use edhdp::error::Error;
 use edhdp::results;
 use edhdp::results::compare::{compare, Change, Comparison};
-use edhdp::results::verdict::{Call, ALPHA};
+use edhdp::results::verdict::{Call, ALPHA, COMPARED};
 use std::fmt::Write as _;
 use std::path::PathBuf;
 
@@ -112,22 +112,12 @@ fn report_verdicts(s: &mut String, c: &Comparison, md: bool) {
     let title = format!(
         "Verdicts ({} tests, Holm-corrected, family-wise level {}; {} of {} common cell(s) have \
          identical runs: no change)",
-        v.rows.iter().filter(|r| r.call != Call::TooFew).count(),
+        v.tests(),
         ALPHA,
         v.identical,
         c.common
     );
-    let header = [
-        "cell",
-        "metric",
-        "test",
-        "runs",
-        "base",
-        "head",
-        "effect [95% CI]",
-        "p (Holm)",
-        "verdict",
-    ];
+    let header = [&COMPARED[..], &["effect [95% CI]", "p (Holm)", "verdict"]].concat();
     let row = |r: &edhdp::results::verdict::Verdict| -> Vec<String> {
         let n = |x: f64| super::table::num(x);
         vec![

@@ -200,11 +200,8 @@ impl Config {
         if learner.name == crate::algorithm::learner::idhp::ROW.name {
             self.idhp.clone().unwrap_or_default().check(&self.agent)?;
         }
-        if !learner.has_weights && self.init_file.is_some() {
-            return Err(Error::bad(
-                "init",
-                format!("learner {} has no weights to start from", learner.name),
-            ));
+        if self.init_file.is_some() {
+            learner.starts_from_given_weights()?;
         }
         self.check_run()?;
         self.check_cost(m, n)?;

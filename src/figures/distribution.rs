@@ -4,7 +4,7 @@
 
 use crate::error::Error;
 use crate::figures::marks::{mark, short, Mark, Marked};
-use crate::figures::svg::{colour, drawn, err, tick, titled, PlotResult};
+use crate::figures::svg::{colour, drawn, err, tick, Area, PlotResult};
 use crate::results::Cell;
 use plotters::prelude::*;
 
@@ -99,13 +99,11 @@ pub fn distribution(d: &Distribution, title: &str) -> Result<Marked, Error> {
             ),
         ));
     }
-    drawn(|svg, marks| draw(svg, d, title, marks))
+    let height = 40 + 60 + 30 * d.strips.len().max(1) as u32;
+    drawn(height, title, |body, marks| draw(body, d, marks))
 }
 
-fn draw(svg: &mut String, d: &Distribution, title: &str, marks: &mut Vec<Mark>) -> PlotResult {
-    let n = d.strips.len().max(1);
-    let height = 40 + 60 + 30 * n as u32;
-    let body = titled(svg, height, title)?;
+fn draw(body: &Area<'_>, d: &Distribution, marks: &mut Vec<Mark>) -> PlotResult {
     let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
     for s in &d.strips {
         for r in &s.runs {
@@ -114,9 +112,9 @@ fn draw(svg: &mut String, d: &Distribution, title: &str, marks: &mut Vec<Mark>) 
         }
     }
     let log = lo > 0.0 && hi / lo > 10.0;
-    let mut builder = ChartBuilder::on(&body);
+    let mut builder = ChartBuilder::on(body);
     builder.margin(8).x_label_area_size(36).y_label_area_size(8);
-    let y_range = -0.6..(n as f64 - 0.4);
+    let y_range = -0.6..(d.strips.len().max(1) as f64 - 0.4);
     if log {
         let mut chart = builder
             .build_cartesian_2d((lo / 1.5..hi * 1.5).log_scale(), y_range)
@@ -128,8 +126,7 @@ fn draw(svg: &mut String, d: &Distribution, title: &str, marks: &mut Vec<Mark>) 
             .build_cartesian_2d(lo - pad..hi + pad, y_range)
             .map_err(err)?;
         strips(&mut chart, d, lo - pad, marks)
-    }?;
-    body.present().map_err(err)
+    }
 }
 
 /// The mesh, the strips (top to bottom in the given order) and their labels on `chart`.

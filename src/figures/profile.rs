@@ -5,7 +5,7 @@
 use crate::error::Error;
 use crate::figures::aggregates::ProfileFigure;
 use crate::figures::marks::{mark, short, Mark, Marked};
-use crate::figures::svg::{chart_on, colour, drawn, err, legend, tick, titled, PlotResult};
+use crate::figures::svg::{axes, chart_on, colour, drawn, err, legend, Area, PlotResult};
 use plotters::prelude::*;
 
 /// The performance profile `fig` as SVG text, under `title`. Refuses a figure without a curve
@@ -31,7 +31,7 @@ pub fn profile_marked(fig: &ProfileFigure, title: &str) -> Result<Marked, Error>
             ),
         ));
     }
-    drawn(|svg, marks| draw(svg, fig, title, positive(), marks))
+    drawn(480, title, |body, marks| draw(body, fig, positive(), marks))
 }
 
 /// The points of a right-continuous step function through `(x[j], y[j])`, from `x[0]` to
@@ -47,9 +47,8 @@ fn steps(x: &[f64], y: &[f64], end: f64) -> Vec<(f64, f64)> {
 }
 
 fn draw(
-    svg: &mut String,
+    body: &Area<'_>,
     fig: &ProfileFigure,
-    title: &str,
     positive: impl Iterator<Item = f64>,
     marks: &mut Vec<Mark>,
 ) -> PlotResult {
@@ -59,20 +58,12 @@ fn draw(
         hi = hi.max(t);
     }
     let (x_lo, x_hi) = (lo / 1.5, hi * 1.5);
-    let body = titled(svg, 480, title)?;
-    let mut chart = chart_on(&body, (x_lo..x_hi).log_scale(), 0.0..1.05)?;
+    let mut chart = chart_on(body, (x_lo..x_hi).log_scale(), 0.0..1.05)?;
     let axis = match fig.score.as_str() {
         "cycles" => "τ: training cycles (critic + actor) to success",
         _ => "τ: trials to success",
     };
-    chart
-        .configure_mesh()
-        .x_desc(axis)
-        .y_desc("fraction of runs within τ (95 % band)")
-        .x_label_formatter(&tick)
-        .y_label_formatter(&tick)
-        .draw()
-        .map_err(err)?;
+    axes(&mut chart, axis, "fraction of runs within τ (95 % band)")?;
     for (i, c) in fig.curves.iter().enumerate() {
         let col = colour(i);
         // The thresholds on the axis (τ > 0), the curve held to the right edge.
@@ -108,9 +99,7 @@ fn draw(
             .label(c.configuration.clone())
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], col.stroke_width(2)));
     }
-    legend(&mut chart, SeriesLabelPosition::LowerRight)?;
-    body.present().map_err(err)?;
-    Ok(())
+    legend(&mut chart, SeriesLabelPosition::LowerRight)
 }
 
 #[cfg(test)]

@@ -59,14 +59,45 @@ pub(super) fn err<E: std::fmt::Display>(e: E) -> String {
     e.to_string()
 }
 
-/// The SVG that `draw` draws into fresh text, with the marks it records; a failure to draw is
-/// a failure of the machine.
+/// A drawing area of an SVG figure.
+pub(super) type Area<'a> = DrawingArea<SVGBackend<'a>, plotters::coord::Shift>;
+
+/// The SVG of a [`titled`] figure `height` pixels high whose body `draw` draws, with the marks
+/// it records; a failure to draw is a failure of the machine.
 pub(super) fn drawn(
-    draw: impl FnOnce(&mut String, &mut Vec<Mark>) -> PlotResult,
+    height: u32,
+    title: &str,
+    draw: impl FnOnce(&Area<'_>, &mut Vec<Mark>) -> PlotResult,
 ) -> Result<Marked, Error> {
     let (mut svg, mut marks) = (String::new(), Vec::new());
-    draw(&mut svg, &mut marks).map_err(|e| Error::Runtime(format!("cannot draw: {e}")))?;
+    titled(&mut svg, height, title)
+        .and_then(|body| {
+            draw(&body, &mut marks)?;
+            body.present().map_err(err)
+        })
+        .map_err(|e| Error::Runtime(format!("cannot draw: {e}")))?;
     Ok(Marked { svg, marks })
+}
+
+/// Axes with the figures' tick labels (`tick` on both), described by `x` and `y`.
+pub(super) fn axes<DB, X, Y>(
+    chart: &mut ChartContext<'_, DB, Cartesian2d<X, Y>>,
+    x: &str,
+    y: &str,
+) -> PlotResult
+where
+    DB: DrawingBackend,
+    X: Ranged<ValueType = f64> + ValueFormatter<f64>,
+    Y: Ranged<ValueType = f64> + ValueFormatter<f64>,
+{
+    chart
+        .configure_mesh()
+        .x_desc(x)
+        .y_desc(y)
+        .x_label_formatter(&tick)
+        .y_label_formatter(&tick)
+        .draw()
+        .map_err(err)
 }
 
 /// A chart of the figures over the coordinates `X` by `Y`, drawing into an SVG.
@@ -487,24 +518,17 @@ pub fn events(fig: &EventsFigure, title: &str) -> Result<String, Error> {
 
 /// [`events`], with a mark per β > 0 (events and success).
 pub fn events_marked(fig: &EventsFigure, title: &str) -> Result<Marked, Error> {
-    drawn(|svg, marks| draw_events(svg, fig, title, marks))
+    drawn(640, title, |body, marks| draw_events(body, fig, marks))
 }
 
-fn draw_events(
-    svg: &mut String,
-    fig: &EventsFigure,
-    title: &str,
-    marks: &mut Vec<Mark>,
-) -> PlotResult {
-    let body = titled(svg, 640, title)?;
+fn draw_events(body: &Area<'_>, fig: &EventsFigure, marks: &mut Vec<Mark>) -> PlotResult {
     let (upper, lower) = body.split_vertically(360);
     let positive: Vec<_> = fig.points.iter().filter(|p| p.beta > 0.0).collect();
     let zero = fig.points.iter().find(|p| p.beta == 0.0);
     let (b_lo, b_hi) = range(positive.iter().map(|p| p.beta), true);
     let beta = (b_lo, b_hi);
     events_panel(&upper, fig, (&positive, zero), beta, marks)?;
-    success_panel(&lower, (&positive, zero), beta, marks)?;
-    body.present().map_err(err)
+    success_panel(&lower, (&positive, zero), beta, marks)
 }
 
 /// The points of an events figure at `β > 0`, and the time-driven one (`β = 0`) if any.
@@ -526,14 +550,11 @@ fn events_panel(
         true,
     );
     let mut chart = chart_on(area, (b_lo..b_hi).log_scale(), (e_lo..e_hi).log_scale())?;
-    chart
-        .configure_mesh()
-        .x_desc("β (threshold scale, eq. 25)")
-        .y_desc("learning events per run")
-        .x_label_formatter(&tick)
-        .y_label_formatter(&tick)
-        .draw()
-        .map_err(err)?;
+    axes(
+        &mut chart,
+        "β (threshold scale, eq. 25)",
+        "learning events per run",
+    )?;
     let col = colour(1);
     chart
         .draw_series(positive.iter().map(|p| {
@@ -591,14 +612,7 @@ fn success_panel(
     marks: &mut Vec<Mark>,
 ) -> PlotResult {
     let mut chart = chart_on(area, (b_lo..b_hi).log_scale(), 0f64..1.05f64)?;
-    chart
-        .configure_mesh()
-        .x_desc("β")
-        .y_desc("success rate")
-        .x_label_formatter(&tick)
-        .y_label_formatter(&tick)
-        .draw()
-        .map_err(err)?;
+    axes(&mut chart, "β", "success rate")?;
     let green = colour(3);
     chart
         .draw_series(positive.iter().map(|p| {
@@ -666,16 +680,10 @@ pub fn frontier_marked(fig: &FrontierFigure, title: &str) -> Result<Marked, Erro
             ),
         ));
     }
-    drawn(|svg, marks| draw_frontier(svg, fig, title, marks))
+    drawn(480, title, |body, marks| draw_frontier(body, fig, marks))
 }
 
-fn draw_frontier(
-    svg: &mut String,
-    fig: &FrontierFigure,
-    title: &str,
-    marks: &mut Vec<Mark>,
-) -> PlotResult {
-    let body = titled(svg, 480, title)?;
+fn draw_frontier(body: &Area<'_>, fig: &FrontierFigure, marks: &mut Vec<Mark>) -> PlotResult {
     let success = fig.metric == "success";
     let budget = fig.budget;
     let points = || {
@@ -696,19 +704,13 @@ fn draw_frontier(
             true,
         )
     };
-    let mut chart = chart_on(&body, (x_lo..x_hi).log_scale(), y_lo..y_hi)?;
-    chart
-        .configure_mesh()
-        .x_desc(budget.axis())
-        .y_desc(if success {
-            "success rate (Wilson 95 %)"
-        } else {
-            "cost J, median and quartiles"
-        })
-        .x_label_formatter(&tick)
-        .y_label_formatter(&tick)
-        .draw()
-        .map_err(err)?;
+    let mut chart = chart_on(body, (x_lo..x_hi).log_scale(), y_lo..y_hi)?;
+    let y_axis = if success {
+        "success rate (Wilson 95 %)"
+    } else {
+        "cost J, median and quartiles"
+    };
+    axes(&mut chart, budget.axis(), y_axis)?;
     for (i, c) in fig.curves.iter().enumerate() {
         let col = colour(i);
         let pts: Vec<_> = c
@@ -755,9 +757,7 @@ fn draw_frontier(
         } else {
             SeriesLabelPosition::UpperRight
         },
-    )?;
-    body.present().map_err(err)?;
-    Ok(())
+    )
 }
 
 #[cfg(test)]

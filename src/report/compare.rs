@@ -7,7 +7,7 @@ use crate::error::Error;
 use crate::report::page::{esc, num, num_td, section, table, text_td};
 use crate::report::Report;
 use crate::results::compare::{compare, percent, Change, Comparison};
-use crate::results::verdict::{Call, Verdict, ALPHA};
+use crate::results::verdict::{Call, Verdict, ALPHA, COMPARED};
 use std::fmt::Write as _;
 use std::path::Path;
 
@@ -156,27 +156,16 @@ fn pair(i: usize, base: &str, head: &str, c: &Comparison, threshold: f64) -> Str
              (paired by seed where both files ran the same seeds); p-values Holm-corrected over \
              the {} tests, family-wise level {ALPHA}; the effect is head − base with its 95 % \
              interval. Regressions first.</p>",
-            c.verdicts
-                .rows
-                .iter()
-                .filter(|r| r.call != Call::TooFew)
-                .count()
+            c.verdicts.tests()
         );
         let rows: Vec<String> = ranked(c).into_iter().map(verdict_row).collect();
         s.push_str(&table(
             &format!("verdicts-{i}"),
             &[
-                "cell",
-                "metric",
-                "test",
-                "runs",
-                "base",
-                "head",
-                "effect",
-                "95 % interval",
-                "p (Holm)",
-                "verdict",
-            ],
+                &COMPARED[..],
+                &["effect", "95 % interval", "p (Holm)", "verdict"],
+            ]
+            .concat(),
             &rows,
         ));
     }

@@ -146,7 +146,17 @@ pub struct Verdicts {
     pub permutations: usize,
 }
 
+/// The columns that say what a verdict compares, as both front ends' tables head them: the
+/// cell, the metric, the test, the runs, and the two files' means.
+pub const COMPARED: [&str; 6] = ["cell", "metric", "test", "runs", "base", "head"];
+
 impl Verdicts {
+    /// How many tests were made: the rows with enough runs to test
+    /// (every call but [`Call::TooFew`]), the number Holm's correction is over.
+    pub fn tests(&self) -> usize {
+        self.rows.iter().filter(|v| v.call != Call::TooFew).count()
+    }
+
     /// The rows that call `call`.
     pub fn count(&self, call: Call) -> usize {
         self.rows.iter().filter(|v| v.call == call).count()

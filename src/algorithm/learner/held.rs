@@ -113,3 +113,33 @@ impl HeldControl {
         bang_bang(self.bang_bang, u);
     }
 }
+
+/// The [`Learner`](crate::algorithm::learner::Learner) methods of a learner that keeps its
+/// control in a [`HeldControl`] field `held` and its counts in a
+/// [`Counters`](crate::algorithm::learner::Counters) field `counters`: `control`,
+/// `actuates_as_is`, `actuate`, `cost_held` and `counters`, each the field's. Written inside
+/// the learner's `impl Learner for …` block.
+#[macro_export]
+macro_rules! held_control_methods {
+    () => {
+        fn control(&self) -> &[f64] {
+            self.held.u()
+        }
+
+        fn actuates_as_is(&self) -> bool {
+            self.held.actuates_as_is()
+        }
+
+        fn actuate(&self, u: &mut [f64]) {
+            self.held.actuate(u);
+        }
+
+        fn cost_held(&self, x: &[f64]) -> f64 {
+            self.held.cost_held(x)
+        }
+
+        fn counters(&self) -> $crate::algorithm::learner::Counters {
+            self.counters
+        }
+    };
+}

@@ -160,17 +160,7 @@ impl Learner for Lqr {
         self.frame.new_trial();
     }
 
-    fn control(&self) -> &[f64] {
-        self.held.u()
-    }
-
-    fn cost_held(&self, x: &[f64]) -> f64 {
-        self.held.cost_held(x)
-    }
-
-    fn counters(&self) -> Counters {
-        self.counters
-    }
+    crate::held_control_methods!();
 
     fn value(&self, x: &[f64], u: &[f64]) -> Option<f64> {
         let mut next = vec![0.0; self.m];

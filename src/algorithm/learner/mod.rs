@@ -34,6 +34,7 @@ pub mod frame;
 pub mod grhdp;
 pub mod held;
 pub mod idhp;
+pub mod layers;
 pub mod lqr;
 
 pub use crate::algorithm::step::{Counters, StepInfo};
@@ -183,6 +184,19 @@ pub struct LearnerRow {
 }
 
 impl LearnerRow {
+    /// Whether a run of this learner can start from given weights (`--init`, `init=`): only
+    /// if it [has weights](LearnerRow::has_weights); the error names the learner.
+    pub fn starts_from_given_weights(&self) -> Result<(), Error> {
+        if self.has_weights {
+            Ok(())
+        } else {
+            Err(Error::bad(
+                "init",
+                format!("learner {} has no weights to start from", self.name),
+            ))
+        }
+    }
+
     /// Whether this learner can run under `trigger`: every need of the rule, unless the rule
     /// is time-driven at its parameter, is one this learner provides. The error names both.
     pub fn answers(&self, trigger: &TriggerSpec) -> Result<(), Error> {

@@ -223,42 +223,22 @@ impl<'c> Episode<'c> {
         init: Option<&Weights>,
     ) -> Result<Self, RunError> {
         let (m, n) = (plant.state_dim(), plant.control_dim());
-        let (initial_weights, learner) = match config.learner.as_str() {
-            name if crate::algorithm::learner::is_external(name) => {
-                return Err(learner(Error::bad(
-                    "learner",
-                    format!("{name} runs from Python only (edhdp.evaluate)"),
-                )));
-            }
-            "lqr" => {
-                if init.is_some() {
-                    return Err(learner(Error::bad(
-                        "init",
-                        "learner lqr has no weights to start from",
-                    )));
-                }
-                (None, Controller::Lqr(build_lqr(config, plant)?))
-            }
-            "grhdp" => {
-                if init.is_some() {
-                    return Err(learner(Error::bad(
-                        "init",
-                        "learner grhdp's weights are not in dHDP's layout; it starts from \
-                         weights drawn with the seed",
-                    )));
-                }
-                (None, Controller::Grhdp(build_grhdp(config, m, n, seed)?))
-            }
-            "idhp" => {
-                if init.is_some() {
-                    return Err(learner(Error::bad(
-                        "init",
-                        "learner idhp's weights are not in dHDP's layout; it starts from \
-                         weights drawn with the seed",
-                    )));
-                }
-                (None, Controller::Idhp(build_idhp(config, m, n, seed)?))
-            }
+        let name = config.learner.as_str();
+        if crate::algorithm::learner::is_external(name) {
+            return Err(learner(Error::bad(
+                "learner",
+                format!("{name} runs from Python only (edhdp.evaluate)"),
+            )));
+        }
+        if init.is_some() {
+            crate::algorithm::learner::row(name)
+                .and_then(|row| row.starts_from_given_weights())
+                .map_err(learner)?;
+        }
+        let (initial_weights, learner) = match name {
+            "lqr" => (None, Controller::Lqr(build_lqr(config, plant)?)),
+            "grhdp" => (None, Controller::Grhdp(build_grhdp(config, m, n, seed)?)),
+            "idhp" => (None, Controller::Idhp(build_idhp(config, m, n, seed)?)),
             "dhdp" => {
                 let weights = match init {
                     Some(w) => w.clone(),

@@ -14,7 +14,7 @@ use crate::experiment::noise::NoiseSpec;
 use crate::figures::svg;
 use crate::figures::{
     eta_curves, events_point, frontier_of, plain_runs, record_runs, state_curves, table_row,
-    trigger_runs, Budget, CurveFigure, EventsFigure, Table,
+    trigger_runs, Budget, CurveFigure, EventsFigure, Recorded, Table,
 };
 use crate::results::write_json;
 use std::path::{Path, PathBuf};
@@ -178,6 +178,52 @@ fn figure<T: serde::Serialize>(
         report,
         format!("wrote {} and {}", json.display(), svg.display()),
     )
+}
+
+/// Fig. 2 of one plant: the state responses of recorded runs, one curve per β.
+struct Fig2<'a> {
+    /// The plant's name.
+    plant: &'a str,
+    /// The setting in words, for the figure's JSON.
+    setting: String,
+    /// The configuration's seed.
+    seed: u64,
+    /// The β of each set of runs.
+    betas: &'a [f64],
+    /// The runs, one set per β.
+    runs: &'a [Vec<Recorded>],
+    /// The components shown: their index in the state and their name in the JSON.
+    which: &'a [(usize, &'a str)],
+    /// The state's dimension.
+    m: usize,
+    /// The steps each curve covers.
+    steps: usize,
+    /// The figure's title.
+    title: String,
+    /// The panels' labels, one per component shown.
+    labels: &'a [&'a str],
+    /// The step's length in seconds, for a time axis; `None` counts steps.
+    dt: Option<f64>,
+}
+
+impl Fig2<'_> {
+    /// Writes `dir/fig2.json` and `dir/fig2.svg`.
+    fn write(self, dir: &Path, report: &dyn Reporter) -> Result<(), Error> {
+        let fig = CurveFigure {
+            figure: "fig2".into(),
+            plant: self.plant.into(),
+            setting: self.setting,
+            seed: self.seed,
+            curves: self
+                .betas
+                .iter()
+                .zip(self.runs)
+                .map(|(&b, r)| state_curves(r, b, self.m, self.which, self.steps))
+                .collect(),
+        };
+        let draw = || svg::curves(&fig, &self.title, self.labels, self.dt, false);
+        figure(dir, "fig2", &fig, draw, report)
+    }
 }
 
 fn noise(specs: &[&str]) -> Vec<NoiseSpec> {
@@ -403,32 +449,20 @@ fn linear(dir: &Path, seeds: usize, report: &dyn Reporter) -> Result<(), Error> 
     let mut c = base.clone();
     c.steps = 600;
     let runs = record_runs(&c, CURVE_BETAS, seeds, &|_, _| None).map_err(fail)?;
-    let fig = CurveFigure {
-        figure: "fig2".into(),
-        plant: "linear".into(),
+    Fig2 {
+        plant: "linear",
         setting: setting("600 steps; median and interquartile range over seeds"),
         seed: c.seed,
-        curves: CURVE_BETAS
-            .iter()
-            .zip(&runs)
-            .map(|(&b, r)| state_curves(r, b, 2, &[(0, "x1"), (1, "x2")], 600))
-            .collect(),
-    };
-    figure(
-        dir,
-        "fig2",
-        &fig,
-        || {
-            svg::curves(
-                &fig,
-                "Fig. 2, linear plant: state trajectories",
-                &["x1", "x2"],
-                None,
-                false,
-            )
-        },
-        report,
-    )?;
+        betas: CURVE_BETAS,
+        runs: &runs,
+        which: &[(0, "x1"), (1, "x2")],
+        m: 2,
+        steps: 600,
+        title: "Fig. 2, linear plant: state trajectories".into(),
+        labels: &["x1", "x2"],
+        dt: None,
+    }
+    .write(dir, report)?;
 
     // Fig. 3: events versus β.
     report.stage("linear: Fig. 3".into());

@@ -1,14 +1,14 @@
 //! The paper's figures on a physics plant (Figs. 2, 3 and 4 under the physics protocol, and
 //! Table II on the cart-pole): [`physics`], one figure per method of [`Physics`].
 
-use super::{fail, figure, noise, plant, row, table2, Reporter, DRIFT_BETAS, PHYSICS_GRID};
+use super::{fail, figure, noise, plant, row, table2, Fig2, Reporter, DRIFT_BETAS, PHYSICS_GRID};
 use crate::algorithm::networks::Weights;
 use crate::error::Error;
 use crate::experiment::config::Config;
 use crate::experiment::runner::RunOutcome;
 use crate::figures::svg;
 use crate::figures::{
-    eta_curves, events_point, plain_runs, record_runs, state_curves, CurveFigure, EventsFigure,
+    eta_curves, events_point, plain_runs, record_runs, CurveFigure, EventsFigure,
 };
 use std::path::Path;
 
@@ -83,14 +83,8 @@ impl Physics<'_> {
     /// Fig. 3: events and success versus β over `grid`, learning from scratch; the runs, for
     /// the weights they ended with.
     fn fig3(&self, grid: &[f64]) -> Result<Vec<Vec<RunOutcome>>, Error> {
-        let Physics {
-            name,
-            dir,
-            seeds,
-            report,
-            ref base,
-            ..
-        } = *self;
+        let (name, dir, seeds, report, base) =
+            (self.name, self.dir, self.seeds, self.report, &self.base);
         report.stage(format!("{name}: Fig. 3"));
         let runs = plain_runs(base, grid, seeds).map_err(fail)?;
         let fig = EventsFigure {
@@ -145,45 +139,27 @@ impl Physics<'_> {
             .map(|&(i, _)| (i, p.state_names()[i]))
             .collect();
         let labels: Vec<&str> = shown.iter().map(|&(_, label)| label).collect();
-        let fig = CurveFigure {
-            figure: "fig2".into(),
-            plant: name.into(),
+        Fig2 {
+            plant: name,
             setting: self.setting("the weights each run ended with, from x0 for 250 steps (5 s), learning on at the same β; a curve stops where a trial failed"),
             seed: c.seed,
-            curves: curve_betas
-                .iter()
-                .zip(&rec)
-                .map(|(&b, r)| state_curves(r, b, m, &which, 250))
-                .collect(),
-        };
-        figure(
-            dir,
-            "fig2",
-            &fig,
-            || {
-                svg::curves(
-                    &fig,
-                    &format!("Fig. 2, {name}: response of the learned controller"),
-                    &labels,
-                    dt,
-                    false,
-                )
-            },
-            report,
-        )?;
+            betas: curve_betas,
+            runs: &rec,
+            which: &which,
+            m,
+            steps: 250,
+            title: format!("Fig. 2, {name}: response of the learned controller"),
+            labels: &labels,
+            dt,
+        }
+        .write(dir, report)?;
         Ok(())
     }
 
     /// Fig. 4: drift under process noise, from the weights `learned` time-driven.
     fn fig4(&self, learned: &(dyn Fn(f64, u64) -> Option<Weights> + Sync)) -> Result<(), Error> {
-        let Physics {
-            name,
-            dir,
-            seeds,
-            report,
-            ref base,
-            ..
-        } = *self;
+        let (name, dir, seeds, report, base) =
+            (self.name, self.dir, self.seeds, self.report, &self.base);
         let m = self.p.state_dim();
         report.stage(format!("{name}: Fig. 4"));
         let scale = base

@@ -48,10 +48,11 @@
 
 mod nets;
 
-pub use nets::{descend, GrhdpDims, GrhdpWeights, Pass};
+pub use nets::{GrhdpDims, GrhdpWeights, Pass};
 
 use super::frame::EventFrame;
 use super::held::HeldControl;
+use super::layers::{descend, largest_norm_sq};
 use super::{Counters, Learner, LearnerRow, StepInfo};
 use crate::algorithm::agent::{inverse_scale, AgentConfig};
 use crate::algorithm::math::{copy_short, dist_sq, norm_sq};
@@ -518,25 +519,7 @@ impl Learner for Grhdp {
         self.j_prev = None;
     }
 
-    fn control(&self) -> &[f64] {
-        self.held.u()
-    }
-
-    fn actuates_as_is(&self) -> bool {
-        self.held.actuates_as_is()
-    }
-
-    fn actuate(&self, u: &mut [f64]) {
-        self.held.actuate(u);
-    }
-
-    fn cost_held(&self, x: &[f64]) -> f64 {
-        self.held.cost_held(x)
-    }
-
-    fn counters(&self) -> Counters {
-        self.counters
-    }
+    crate::held_control_methods!();
 
     /// `η` of eq. 39 over the three networks: the accumulated squared change of the output
     /// weights over `N_hc + N_hg + N_ha`.
@@ -546,15 +529,7 @@ impl Learner for Grhdp {
     }
 
     fn learned_norm_sq(&self) -> f64 {
-        let mut largest = 0.0_f64;
-        for a in self.w.arrays() {
-            let v = norm_sq(a);
-            if v.is_nan() {
-                return f64::NAN;
-            }
-            largest = largest.max(v);
-        }
-        largest
+        largest_norm_sq(&self.w.arrays())
     }
 
     fn value(&self, x: &[f64], u: &[f64]) -> Option<f64> {

@@ -8,10 +8,10 @@
 //! activations, sized once, and the gradients are written into a [`GrhdpWeights`] of the same
 //! shape as the weights.
 
+use crate::algorithm::learner::layers::{dot, fill_uniform};
 use crate::algorithm::networks::check_arrays;
 use crate::algorithm::sigmoid::bipolar_sigmoid;
 use crate::error::Error;
-use rand::RngExt;
 use serde::{Deserialize, Serialize};
 
 /// The sizes of GrHDP's networks on a plant with `m` states and `n` controls.
@@ -65,15 +65,7 @@ impl GrhdpWeights {
     /// row by row).
     pub fn random<R: rand::Rng + ?Sized>(rng: &mut R, d: GrhdpDims, range: f64) -> Self {
         let mut w = Self::zeros(d);
-        for a in w.arrays_mut() {
-            for v in a.iter_mut() {
-                *v = if range > 0.0 {
-                    rng.random_range(-range..=range)
-                } else {
-                    0.0
-                };
-            }
-        }
+        fill_uniform(&mut w.arrays_mut(), rng, range);
         w
     }
 
@@ -354,23 +346,5 @@ impl Pass {
                 *g = b * x;
             }
         }
-    }
-}
-
-/// `Σ a_i b_i`, summed from 0 in order.
-#[inline]
-fn dot(a: &[f64], b: &[f64]) -> f64 {
-    let mut s = 0.0;
-    for (x, y) in a.iter().zip(b) {
-        s += x * y;
-    }
-    s
-}
-
-/// `w ← w − step · g`, element by element.
-#[inline]
-pub fn descend(w: &mut [f64], g: &[f64], step: f64) {
-    for (w, g) in w.iter_mut().zip(g) {
-        *w -= step * g;
     }
 }

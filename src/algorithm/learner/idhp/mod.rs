@@ -59,11 +59,12 @@
 mod nets;
 mod rls;
 
-pub use nets::{descend, IdhpDims, IdhpWeights, Pass};
+pub use nets::{IdhpDims, IdhpWeights, Pass};
 pub use rls::Rls;
 
 use super::frame::EventFrame;
 use super::held::HeldControl;
+use super::layers::{descend, largest_norm_sq};
 use super::{Counters, Learner, LearnerRow, StepInfo};
 use crate::algorithm::agent::{inverse_scale, AgentConfig};
 use crate::algorithm::math::{copy_short, dist_sq, norm_sq};
@@ -466,25 +467,7 @@ impl Learner for Idhp {
         self.frame.new_trial();
     }
 
-    fn control(&self) -> &[f64] {
-        self.held.u()
-    }
-
-    fn actuates_as_is(&self) -> bool {
-        self.held.actuates_as_is()
-    }
-
-    fn actuate(&self, u: &mut [f64]) {
-        self.held.actuate(u);
-    }
-
-    fn cost_held(&self, x: &[f64]) -> f64 {
-        self.held.cost_held(x)
-    }
-
-    fn counters(&self) -> Counters {
-        self.counters
-    }
+    crate::held_control_methods!();
 
     /// `η` of eq. 39 over both networks: the accumulated squared change of the output weights
     /// over `N_hc + N_ha`.
@@ -494,15 +477,7 @@ impl Learner for Idhp {
     }
 
     fn learned_norm_sq(&self) -> f64 {
-        let mut largest = 0.0_f64;
-        for a in self.w.arrays() {
-            let v = norm_sq(a);
-            if v.is_nan() {
-                return f64::NAN;
-            }
-            largest = largest.max(v);
-        }
-        largest
+        largest_norm_sq(&self.w.arrays())
     }
 
     fn output_norms_sq(&self) -> Option<(f64, f64)> {

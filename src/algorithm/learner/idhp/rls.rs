@@ -18,6 +18,8 @@
 //! from `Θ(0) = 0` and `Cov(0) = c₀ I`. On a linear plant `x(t+1) = A x(t) + B u(t)` the model
 //! is exact with `F = A`, `G = B`. Allocation-free: every buffer is sized once.
 
+use crate::algorithm::learner::layers::dot;
+
 /// The identified model `Θ = [F G]ᵀ`, its covariance and the scratch of an update.
 #[derive(Clone, Debug)]
 pub struct Rls {
@@ -113,9 +115,9 @@ impl Rls {
         }
         // Cov X and the denominator γ + Xᵀ Cov X.
         for (c, row) in self.cov_x.iter_mut().zip(self.cov.chunks_exact(k)) {
-            *c = super::nets::dot(row, &self.x);
+            *c = dot(row, &self.x);
         }
-        let denom = self.forgetting + super::nets::dot(&self.x, &self.cov_x);
+        let denom = self.forgetting + dot(&self.x, &self.cov_x);
         for (i, c) in self.cov_x.iter().enumerate() {
             let gain = c / denom;
             for (t, e) in self.theta[i * m..(i + 1) * m].iter_mut().zip(&self.epsilon) {
