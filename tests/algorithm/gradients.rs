@@ -29,6 +29,14 @@ fn state(rng: &mut Xoshiro256PlusPlus) -> Vec<f64> {
     (0..M).map(|_| rng.random_range(-2.0..2.0)).collect()
 }
 
+/// The critic of the weights of `seed`, and a point (x, u) drawn from `rng`.
+fn critic_at_a_point(seed: u64, rng: &mut Xoshiro256PlusPlus) -> (Critic, Vec<f64>, Vec<f64>) {
+    let (critic, _) = weights(seed).networks().unwrap();
+    let x = state(rng);
+    let u = (0..N).map(|_| rng.random_range(-3.0..3.0)).collect();
+    (critic, x, u)
+}
+
 fn value(critic: &Critic, x: &[f64], u: &[f64]) -> f64 {
     let mut h = vec![0.0; critic.hidden_units()];
     critic.hidden(x, u, &mut h);
@@ -55,9 +63,7 @@ fn value_gradient_in_u_matches_finite_differences() {
     // ∂V̂/∂u = ω_cᵀ C(k) with C_{l,i} = ½(1 - φ_c,l²) τ_c[l, m+i] (eq. 18), since φ' = ½(1 - φ²).
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(1);
     for seed in 0..50 {
-        let (critic, _) = weights(seed).networks().unwrap();
-        let x = state(&mut rng);
-        let u: Vec<f64> = (0..N).map(|_| rng.random_range(-3.0..3.0)).collect();
+        let (critic, x, u) = critic_at_a_point(seed, &mut rng);
         let mut h = vec![0.0; critic.hidden_units()];
         critic.hidden(&x, &u, &mut h);
         let mut grad = vec![0.0; N];
@@ -137,23 +143,21 @@ fn actor_with(actor: &Actor, part: Part, v: &[f64]) -> Actor {
     }
 }
 
-/// Asserts that the critic's weights of `part` moved from `critic`'s to `after`'s by a gradient
+/// Asserts that the critic's weights of `part` moved from `case`'s to `after`'s by a gradient
 /// step of eq. 14 (l_c = 0.05) on E_c = ½ (V̂(x(k), u(k)) + r(k-1) - V(k-1))², V(k-1) the
-/// value of `critic` at `steps[0]` held fixed (α = 1), `steps` being (x(k-1), u(k-1)) and
-/// (x(k), u(k)).
-fn assert_critic_step(
-    seed: u64,
-    part: Part,
-    critic: &Critic,
-    after: &Weights,
-    steps: [(&[f64], &[f64]); 2],
-) {
-    let [(x0, u0), (x1, u1)] = steps;
-    let v0 = value(critic, x0, u0);
+/// value of `case`'s critic at (x(k-1), u(k-1)) held fixed (α = 1), the controls being the
+/// case's actor's (its [`output`], bipolar with `bipolar`) at x(k-1) and x(k).
+fn assert_critic_step(case: &Case, part: Part, after: &Weights, bipolar: bool) {
+    let (critic, x0, x1) = (&case.critic, &case.x0[..], &case.x1[..]);
+    let (u0, u1) = (
+        output(&case.actor, x0, bipolar),
+        output(&case.actor, x1, bipolar),
+    );
+    let v0 = value(critic, x0, &u0);
     let c = cost();
     let r0 =
-        edhdp::algorithm::math::quad_form(&c.q, x0) + edhdp::algorithm::math::quad_form(&c.r, u0);
-    let e_c = |v: &[f64]| 0.5 * (value(&critic_with(critic, part, v), x1, u1) + r0 - v0).powi(2);
+        edhdp::algorithm::math::quad_form(&c.q, x0) + edhdp::algorithm::math::quad_form(&c.r, &u0);
+    let e_c = |v: &[f64]| 0.5 * (value(&critic_with(critic, part, v), x1, &u1) + r0 - v0).powi(2);
     let (before, moved, name) = match part {
         Part::Output => (
             critic.output.clone(),
@@ -169,36 +173,24 @@ fn assert_critic_step(
             "tau_c",
         ),
     };
-    let what = format!("seed {seed} {name}");
+    let what = format!("seed {} {name}", case.seed);
     assert_gradient_step(&what, &before, &moved, 0.05, 1e-8, e_c);
 }
 
-/// Asserts that the actor's weights of `part` moved from `actor`'s to `after`'s by a gradient
-/// step of eq. 17 (l_a = 0.07) on E_a = ½ V̂(x, û(x))², V̂ being `critic`'s; with `bipolar`,
-/// û = φ(ω_aᵀ φ_a).
-fn assert_actor_step(
-    seed: u64,
-    part: Part,
-    critic: &Critic,
-    actor: &Actor,
-    after: &Weights,
-    x: &[f64],
-    bipolar: bool,
-) {
-    let u = |a: &Actor| {
-        if bipolar {
-            bipolar_control(a, x)
-        } else {
-            control(a, x)
-        }
+/// Asserts that the actor's weights of `part` moved from `case`'s to `after`'s by a gradient
+/// step of eq. 17 (l_a = 0.07) on E_a = ½ V̂(x, û(x))² at x = x(k), V̂ being `critic`'s; with
+/// `bipolar`, û = φ(ω_aᵀ φ_a).
+fn assert_actor_step(case: &Case, part: Part, critic: &Critic, after: &Weights, bipolar: bool) {
+    let (actor, x) = (&case.actor, &case.x1[..]);
+    let e_a = |v: &[f64]| {
+        0.5 * value(critic, x, &output(&actor_with(actor, part, v), x, bipolar)).powi(2)
     };
-    let e_a = |v: &[f64]| 0.5 * value(critic, x, &u(&actor_with(actor, part, v))).powi(2);
     let (before, moved, name) = match part {
         Part::Output => (&actor.output, &after.actor_output, "omega_a"),
         Part::Input => (&actor.input, &after.actor_input, "tau_a"),
     };
     let moved = Mat::from_rows(moved).unwrap();
-    let what = format!("seed {seed} {name}");
+    let what = format!("seed {} {name}", case.seed);
     assert_gradient_step(&what, before.as_slice(), moved.as_slice(), 0.07, 1e-9, e_a);
 }
 
@@ -209,23 +201,9 @@ fn with_entries(m: &Mat, v: &[f64]) -> Mat {
     out
 }
 
-/// Runs two steps of an agent from `w` at `x0`, then `x1`, and returns the agent.
-fn two_steps(w: &Weights, x0: &[f64], x1: &[f64]) -> Agent {
-    two_steps_with(w, x0, x1, false)
-}
-
-/// [`two_steps`], with the input weights learning too (§8.1) when `learn`.
-fn two_steps_with(w: &Weights, x0: &[f64], x1: &[f64], learn: bool) -> Agent {
-    two_steps_configured(w, x0, x1, |c| c.learn_input_weights = learn)
-}
-
-/// [`two_steps`] with the configuration changed by `change`.
-fn two_steps_configured(
-    w: &Weights,
-    x0: &[f64],
-    x1: &[f64],
-    change: impl Fn(&mut AgentConfig),
-) -> Agent {
+/// Runs two steps of an agent from `w` at `x0`, then `x1`, its configuration (l_c = 0.05,
+/// l_a = 0.07) changed by `change`, and returns the agent.
+fn two_steps(w: &Weights, x0: &[f64], x1: &[f64], change: impl Fn(&mut AgentConfig)) -> Agent {
     let mut config = AgentConfig {
         critic_hidden: 5,
         actor_hidden: 4,
@@ -242,39 +220,62 @@ fn two_steps_configured(
     agent
 }
 
+/// One case of the update tests: the weights of `seed`, their networks, and the states x(k-1)
+/// and x(k) an agent steps through.
+struct Case {
+    seed: u64,
+    w: Weights,
+    critic: Critic,
+    actor: Actor,
+    x0: Vec<f64>,
+    x1: Vec<f64>,
+}
+
+impl Case {
+    /// The agent after its two steps from the case's weights, its configuration changed by
+    /// `change` ([`two_steps`]).
+    fn two_steps(&self, change: impl Fn(&mut AgentConfig)) -> Agent {
+        two_steps(&self.w, &self.x0, &self.x1, change)
+    }
+}
+
+/// Hands `check` the case of each seed of `seeds`, the states drawn in turn from one stream
+/// seeded with `stream`.
+fn each_case(stream: u64, seeds: impl IntoIterator<Item = u64>, check: impl Fn(&Case)) {
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(stream);
+    for seed in seeds {
+        let w = weights(seed);
+        let (critic, actor) = w.networks().unwrap();
+        let (x0, x1) = (state(&mut rng), state(&mut rng));
+        check(&Case {
+            seed,
+            w,
+            critic,
+            actor,
+            x0,
+            x1,
+        });
+    }
+}
+
 #[test]
 fn critic_update_descends_the_td_error() {
     // Eq. 14 is a gradient step on E_c = ½ e_c², e_c = V̂(x(k), u(k)) + r(k-1) - V(k-1), with
     // V(k-1) held fixed (α = 1): Δω_c = -l_c ∂E_c/∂ω_c.
-    let mut rng = Xoshiro256PlusPlus::seed_from_u64(2);
-    for seed in 0..30 {
-        let w = weights(seed);
-        let (critic, actor) = w.networks().unwrap();
-        let (x0, x1) = (state(&mut rng), state(&mut rng));
-        let (u0, u1) = (control(&actor, &x0), control(&actor, &x1));
-        let after = two_steps(&w, &x0, &x1).weights();
-        assert_critic_step(
-            seed,
-            Part::Output,
-            &critic,
-            &after,
-            [(&x0, &u0), (&x1, &u1)],
-        );
-    }
+    each_case(2, 0..30, |c| {
+        let after = c.two_steps(|_| {}).weights();
+        assert_critic_step(c, Part::Output, &after, false);
+    });
 }
 
 #[test]
 fn actor_update_descends_half_the_squared_value() {
     // Eq. 17 is a gradient step on E_a = ½ V̂(x(k), û(x(k)))² through û = ω_aᵀ φ_a, with the
     // critic held at ω_c(k): Δω_a = -l_a ∂E_a/∂ω_a.
-    let mut rng = Xoshiro256PlusPlus::seed_from_u64(3);
-    for seed in 0..30 {
-        let w = weights(seed);
-        let (critic, actor) = w.networks().unwrap();
-        let (x0, x1) = (state(&mut rng), state(&mut rng));
-        let after = two_steps(&w, &x0, &x1).weights();
-        assert_actor_step(seed, Part::Output, &critic, &actor, &after, &x1, false);
-    }
+    each_case(3, 0..30, |c| {
+        let after = c.two_steps(|_| {}).weights();
+        assert_actor_step(c, Part::Output, &c.critic, &after, false);
+    });
 }
 
 #[test]
@@ -319,9 +320,7 @@ fn critic_from_its_state_part_is_bit_identical() {
     // The actor's cycles evaluate the critic from a precomputed τ_c x: the same bits.
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(5);
     for seed in 0..20 {
-        let (critic, _) = weights(seed).networks().unwrap();
-        let x = state(&mut rng);
-        let u: Vec<f64> = (0..N).map(|_| rng.random_range(-3.0..3.0)).collect();
+        let (critic, x, u) = critic_at_a_point(seed, &mut rng);
         let (mut a, mut b, mut base) = (vec![0.0; 5], vec![0.0; 5], vec![0.0; 5]);
         critic.hidden(&x, &u, &mut a);
         critic.state_part(&x, &mut base);
@@ -334,45 +333,34 @@ fn critic_from_its_state_part_is_bit_identical() {
 fn learned_critic_input_weights_descend_the_td_error() {
     // §8.1: τ_c learns by the same gradient as ω_c: Δτ_c = -l_c ∂E_c/∂τ_c with
     // E_c = ½ e_c², V(k-1) held fixed (α = 1) and z = [x(k); u(k)] (and the bias input).
-    let mut rng = Xoshiro256PlusPlus::seed_from_u64(6);
-    for seed in 0..20 {
-        let w = weights(seed);
-        let (critic, actor) = w.networks().unwrap();
-        let (x0, x1) = (state(&mut rng), state(&mut rng));
-        let (u0, u1) = (control(&actor, &x0), control(&actor, &x1));
-        let after = two_steps_with(&w, &x0, &x1, true).weights();
-        assert_critic_step(seed, Part::Input, &critic, &after, [(&x0, &u0), (&x1, &u1)]);
-    }
+    each_case(6, 0..20, |c| {
+        let after = c.two_steps(|a| a.learn_input_weights = true).weights();
+        assert_critic_step(c, Part::Input, &after, false);
+    });
 }
 
 #[test]
 fn learned_actor_input_weights_descend_half_the_squared_value() {
     // §8.1: τ_a learns by the same gradient as ω_a: Δτ_a = -l_a ∂E_a/∂τ_a with
     // E_a = ½ V̂(x(k), û(x(k)))², the critic held at its weights before the step's update.
-    let mut rng = Xoshiro256PlusPlus::seed_from_u64(7);
-    for seed in 0..20 {
-        let w = weights(seed);
-        let (critic, actor) = w.networks().unwrap();
-        let (x0, x1) = (state(&mut rng), state(&mut rng));
-        let after = two_steps_with(&w, &x0, &x1, true).weights();
-        assert_actor_step(seed, Part::Input, &critic, &actor, &after, &x1, false);
-    }
+    each_case(7, 0..20, |c| {
+        let after = c.two_steps(|a| a.learn_input_weights = true).weights();
+        assert_actor_step(c, Part::Input, &c.critic, &after, false);
+    });
 }
 
 #[test]
 fn learned_output_weights_take_the_same_steps_as_fixed_ones() {
     // With one cycle, ω_c and ω_a move by gradients taken before any weight changes, so
     // learning τ as well leaves their step bit for bit as without (§8.1).
-    let mut rng = Xoshiro256PlusPlus::seed_from_u64(8);
-    for seed in 0..10 {
-        let w = weights(seed);
-        let (x0, x1) = (state(&mut rng), state(&mut rng));
-        let fixed = two_steps_with(&w, &x0, &x1, false).weights();
-        let learned = two_steps_with(&w, &x0, &x1, true).weights();
+    each_case(8, 0..10, |c| {
+        let fixed = c.two_steps(|a| a.learn_input_weights = false).weights();
+        let learned = c.two_steps(|a| a.learn_input_weights = true).weights();
+        let seed = c.seed;
         assert_eq!(fixed.critic_output, learned.critic_output, "seed {seed}");
         assert_eq!(fixed.actor_output, learned.actor_output, "seed {seed}");
         assert_ne!(fixed.actor_input, learned.actor_input, "seed {seed}");
-    }
+    });
 }
 
 #[test]
@@ -405,9 +393,8 @@ fn input_scale_equals_input_weights_divided_by_the_scale() {
     // τ / s (column by column): the same updates of ω_c and ω_a, to rounding, and ∂V/∂u in the
     // plant's units through the chain rule.
     let scale = [2.0, 0.5, 4.0, 10.0, 0.25];
-    let mut rng = Xoshiro256PlusPlus::seed_from_u64(10);
-    for seed in (0..20).step_by(2) {
-        let w = weights(seed);
+    each_case(10, (0..20).step_by(2), |c| {
+        let (seed, w, x0, x1) = (c.seed, &c.w, &c.x0, &c.x1);
         let mut divided = w.clone();
         for row in &mut divided.critic_input {
             for (t, s) in row.iter_mut().zip(&scale) {
@@ -419,7 +406,6 @@ fn input_scale_equals_input_weights_divided_by_the_scale() {
                 *t /= s;
             }
         }
-        let (x0, x1) = (state(&mut rng), state(&mut rng));
         let config = |input_scale: Option<Vec<f64>>| AgentConfig {
             critic_hidden: 5,
             actor_hidden: 4,
@@ -428,9 +414,9 @@ fn input_scale_equals_input_weights_divided_by_the_scale() {
             input_scale,
             ..AgentConfig::default()
         };
-        let mut a = Agent::new(&config(Some(scale.to_vec())), &cost(), &w, M, N).unwrap();
+        let mut a = Agent::new(&config(Some(scale.to_vec())), &cost(), w, M, N).unwrap();
         let mut b = Agent::new(&config(None), &cost(), &divided, M, N).unwrap();
-        for x in [&x0, &x1, &x0] {
+        for x in [x0, x1, x0] {
             a.step(x);
             b.step(x);
         }
@@ -447,7 +433,7 @@ fn input_scale_equals_input_weights_divided_by_the_scale() {
                 "seed {seed}: {p} vs {q}"
             );
         }
-    }
+    });
 }
 
 #[test]
@@ -515,24 +501,30 @@ fn bipolar_control(actor: &Actor, x: &[f64]) -> Vec<f64> {
         .collect()
 }
 
+/// The output of `actor` at `x`: [`bipolar_control`] with `bipolar`, else [`control`].
+fn output(actor: &Actor, x: &[f64], bipolar: bool) -> Vec<f64> {
+    if bipolar {
+        bipolar_control(actor, x)
+    } else {
+        control(actor, x)
+    }
+}
+
 #[test]
 fn bipolar_actor_output_descends_half_the_squared_value() {
     // With u = φ(ω_aᵀ φ_a) the actor's steps are still gradient steps on ½ V̂(x, u(x))²: the
     // chain rule through the output adds its slope ½(1 - u²), for ω_a and for τ_a.
-    let mut rng = Xoshiro256PlusPlus::seed_from_u64(9);
-    for seed in 0..20 {
-        let w = weights(seed);
-        let (critic, actor) = w.networks().unwrap();
-        let (x0, x1) = (state(&mut rng), state(&mut rng));
-        let after = two_steps_configured(&w, &x0, &x1, |c| {
-            c.bipolar_output = true;
-            c.learn_input_weights = true;
-        })
-        .weights();
+    each_case(9, 0..20, |c| {
+        let after = c
+            .two_steps(|a| {
+                a.bipolar_output = true;
+                a.learn_input_weights = true;
+            })
+            .weights();
         for part in [Part::Output, Part::Input] {
-            assert_actor_step(seed, part, &critic, &actor, &after, &x1, true);
+            assert_actor_step(c, part, &c.critic, &after, true);
         }
-    }
+    });
 }
 
 #[test]
@@ -540,35 +532,24 @@ fn critic_first_trains_the_actor_against_the_trained_critic() {
     // Si & Wang's order: eq. 14 first (V(k-1) is the critic's value of x(k-1) and the control
     // applied there, unchanged since no update happened in between), then eq. 17 against the
     // critic as it is after its step; the control applied is the trained actor's output.
-    let mut rng = Xoshiro256PlusPlus::seed_from_u64(10);
-    for seed in 0..20 {
-        let w = weights(seed);
-        let (critic, actor) = w.networks().unwrap();
-        let (x0, x1) = (state(&mut rng), state(&mut rng));
-        let agent = two_steps_configured(&w, &x0, &x1, |c| {
-            c.critic_first = true;
-            c.bipolar_output = true;
+    each_case(10, 0..20, |c| {
+        let agent = c.two_steps(|a| {
+            a.critic_first = true;
+            a.bipolar_output = true;
         });
-        let (u0, u1) = (bipolar_control(&actor, &x0), bipolar_control(&actor, &x1));
         let after = agent.weights();
-        assert_critic_step(
-            seed,
-            Part::Output,
-            &critic,
-            &after,
-            [(&x0, &u0), (&x1, &u1)],
-        );
-        let trained = critic_with(&critic, Part::Output, &after.critic_output);
-        assert_actor_step(seed, Part::Output, &trained, &actor, &after, &x1, true);
+        assert_critic_step(c, Part::Output, &after, true);
+        let trained = critic_with(&c.critic, Part::Output, &after.critic_output);
+        assert_actor_step(c, Part::Output, &trained, &after, true);
         let applied = bipolar_control(
             &Actor {
-                input: actor.input.clone(),
+                input: c.actor.input.clone(),
                 output: Mat::from_rows(&after.actor_output).unwrap(),
             },
-            &x1,
+            &c.x1,
         );
-        assert_eq!(agent.control(), &applied[..], "seed {seed}");
-    }
+        assert_eq!(agent.control(), &applied[..], "seed {}", c.seed);
+    });
 }
 
 #[test]
@@ -578,7 +559,9 @@ fn redrawn_weights_are_the_draw_of_weights_random() {
     // weights had moved: the in-place draw follows `Weights::random`'s order.
     for seed in 0..4 {
         let w = weights(seed);
-        let mut agent = two_steps_with(&w, &[0.1, -0.2, 0.3], &[0.2, 0.1, -0.1], true);
+        let mut agent = two_steps(&w, &[0.1, -0.2, 0.3], &[0.2, 0.1, -0.1], |c| {
+            c.learn_input_weights = true;
+        });
         let mut rng = Xoshiro256PlusPlus::seed_from_u64(100 + seed);
         agent.redraw_weights(&mut rng, 0.9);
         let mut rng = Xoshiro256PlusPlus::seed_from_u64(100 + seed);
