@@ -2,13 +2,11 @@
 //! central finite differences, the learner against the independent numpy reference's trace
 //! (`tests/data/grhdp/`), and a run on the cart-pole.
 
-use edhdp::algorithm::agent::{AgentConfig, RateSchedule};
+use super::{check_gradient, close, init_refused, learner_on, run_twice, Arrays, Reference};
+use edhdp::algorithm::agent::AgentConfig;
 use edhdp::algorithm::learner::grhdp::{Grhdp, GrhdpConfig, GrhdpDims, GrhdpWeights, Pass};
 use edhdp::algorithm::learner::Learner;
 use edhdp::algorithm::trigger::TriggerSpec;
-use edhdp::experiment::config::Config;
-use edhdp::experiment::runner::{run, Silent};
-use edhdp::plants::{by_name, Cost};
 use rand::rngs::Xoshiro256PlusPlus;
 use rand::{RngExt, SeedableRng};
 use serde::Deserialize;
@@ -41,29 +39,15 @@ fn value_at(w: &GrhdpWeights, xu: &[f64]) -> f64 {
     p.j
 }
 
-/// Central differences of `f` in every weight of the arrays `which` (indices into
-/// [`GrhdpWeights::arrays`]) against `analytic`.
-fn check(
-    w: &GrhdpWeights,
-    which: &[usize],
-    analytic: &GrhdpWeights,
-    f: &dyn Fn(&GrhdpWeights) -> f64,
-    what: &str,
-) {
-    let h = 1e-6;
-    for &a in which {
-        for i in 0..w.arrays()[a].len() {
-            let mut plus = w.clone();
-            plus.arrays_mut()[a][i] += h;
-            let mut minus = w.clone();
-            minus.arrays_mut()[a][i] -= h;
-            let fd = (f(&plus) - f(&minus)) / (2.0 * h);
-            let an = analytic.arrays()[a][i];
-            assert!(
-                (fd - an).abs() <= 1e-7 * (1.0 + an.abs()),
-                "{what}: array {a} entry {i}: analytic {an}, finite differences {fd}"
-            );
-        }
+/// The arrays of [`GrhdpWeights::arrays`], numbered as there.
+impl Arrays for GrhdpWeights {
+    fn array(&self, a: usize) -> &[f64] {
+        self.arrays()[a]
+    }
+
+    fn entry(&mut self, a: usize, i: usize) -> &mut f64 {
+        let array = self.arrays_mut().into_iter().nth(a).unwrap();
+        &mut array[i]
     }
 }
 
@@ -88,12 +72,12 @@ fn every_gradient_matches_finite_differences() {
 
         // The critic: ∂J/∂w_c (eqs. 21, 23), s held (it does not depend on w_c).
         p.critic_gradient(&w, &mut g);
-        check(&w, &[0, 1], &g, &|w| value_at(w, &xu), "dJ/dw_c");
+        check_gradient(&w, &[0, 1], &g, &|w| value_at(w, &xu), "dJ/dw_c");
 
         // The goal network: ∂J/∂s ∂s/∂w_f (eqs. 14, 16).
         let js = p.value_slope_s(&w);
         p.goal_gradient(&w, js, &mut g);
-        check(&w, &[2, 3], &g, &|w| value_at(w, &xu), "dJ/dw_f");
+        check_gradient(&w, &[2, 3], &g, &|w| value_at(w, &xu), "dJ/dw_f");
 
         // ∂J/∂s alone, through the critic's last input.
         let h = 1e-6;
@@ -127,7 +111,7 @@ fn every_gradient_matches_finite_differences() {
 
         // The action network: dJ/dw_a through u into the critic and the goal network (eq. 6).
         p.action_gradient(&w, &dj_du, bipolar, &mut g);
-        check(
+        check_gradient(
             &w,
             &[4, 5],
             &g,
@@ -139,27 +123,17 @@ fn every_gradient_matches_finite_differences() {
 
 #[derive(Deserialize)]
 struct Trace {
-    m: usize,
-    n: usize,
-    critic_hidden: usize,
+    #[serde(flatten)]
+    reference: Reference,
     goal_hidden: usize,
     action_hidden: usize,
-    alpha: f64,
-    l_c: f64,
-    l_a: f64,
     l_g: f64,
-    decrement: f64,
-    every: usize,
-    floor: f64,
     critic_cycles: usize,
     actor_cycles: usize,
     goal_cycles: usize,
     critic_tolerance: f64,
     actor_tolerance: f64,
     goal_tolerance: f64,
-    input_scale: Vec<f64>,
-    q: Vec<f64>,
-    r: Vec<f64>,
     bipolar_output: bool,
     initial: Snapshot,
     steps: Vec<Op>,
@@ -183,10 +157,6 @@ struct Op {
     weights: GrhdpWeights,
 }
 
-fn close(a: f64, b: f64) -> bool {
-    (a - b).abs() <= 1e-12 * (1.0 + b.abs())
-}
-
 #[test]
 fn grhdp_reproduces_the_numpy_reference_trace() {
     let text = include_str!(concat!(
@@ -195,24 +165,12 @@ fn grhdp_reproduces_the_numpy_reference_trace() {
     ));
     let t: Trace = serde_json::from_str(text).unwrap();
     let agent = AgentConfig {
-        trigger: TriggerSpec::paper(0.0),
-        critic_hidden: t.critic_hidden,
-        actor_hidden: t.action_hidden,
-        l_c: t.l_c,
-        l_a: t.l_a,
-        alpha: t.alpha,
-        rate_schedule: RateSchedule {
-            decrement: t.decrement,
-            every: t.every,
-            floor: t.floor,
-        },
         critic_cycles: t.critic_cycles,
         actor_cycles: t.actor_cycles,
         critic_tolerance: t.critic_tolerance,
         actor_tolerance: t.actor_tolerance,
-        input_scale: Some(t.input_scale.clone()),
         bipolar_output: t.bipolar_output,
-        ..AgentConfig::default()
+        ..t.reference.agent(TriggerSpec::paper(0.0), t.action_hidden)
     };
     let goal = GrhdpConfig {
         goal_hidden: Some(t.goal_hidden),
@@ -220,11 +178,8 @@ fn grhdp_reproduces_the_numpy_reference_trace() {
         goal_cycles: t.goal_cycles,
         goal_tolerance: t.goal_tolerance,
     };
-    let cost = Cost {
-        q: t.q.clone(),
-        r: t.r.clone(),
-    };
-    let mut g = Grhdp::new(&agent, &goal, &cost, t.initial.weights, t.m, t.n).unwrap();
+    let (cost, (m, n)) = (t.reference.cost(), (t.reference.m, t.reference.n));
+    let mut g = Grhdp::new(&agent, &goal, &cost, t.initial.weights, m, n).unwrap();
     let mut updates = 0;
     for (i, op) in t.steps.iter().enumerate() {
         let value = if op.op == "fail" {
@@ -266,10 +221,7 @@ fn grhdp_reproduces_the_numpy_reference_trace() {
 
 #[test]
 fn a_bad_goal_configuration_is_an_error_naming_its_field() {
-    let plant = by_name("cartpole-analytic").unwrap();
-    let mut c = Config::for_plant(plant.as_ref());
-    c.learner = "grhdp".into();
-    c.check(plant.as_ref()).unwrap();
+    let (plant, mut c) = learner_on("cartpole-analytic", "grhdp");
     for (goal, field) in [
         (
             GrhdpConfig {
@@ -311,23 +263,14 @@ fn a_bad_goal_configuration_is_an_error_naming_its_field() {
 /// `docs/algorithm.md`, GrHDP), and its runs are deterministic bits.
 #[test]
 fn grhdp_learns_the_cartpole_on_some_seeds_and_repeats_its_bits() {
-    let plant = by_name("cartpole-analytic").unwrap();
-    let mut c = Config::for_plant(plant.as_ref());
-    c.learner = "grhdp".into();
-    c.check(plant.as_ref()).unwrap();
-    let mut p = by_name("cartpole-analytic").unwrap();
-    let a = run(&c, p.as_mut(), 6, None, &mut Silent).unwrap();
+    let (_, c) = learner_on("cartpole-analytic", "grhdp");
+    let a = run_twice(&c, "cartpole-analytic", 6);
     assert!(a.metrics.success, "{:?}", a.metrics);
     assert!(a.metrics.trials <= 10, "{}", a.metrics.trials);
     assert!(!a.metrics.diverged);
     assert!(a.initial_weights.is_none() && a.final_weights.is_none());
-    let mut p = by_name("cartpole-analytic").unwrap();
-    let b = run(&c, p.as_mut(), 6, None, &mut Silent).unwrap();
-    assert_eq!(a.metrics, b.metrics);
     // A learner with weights outside dHDP's layout refuses --init.
-    let w = edhdp::experiment::runner::initial_weights(&c, 4, 1, 0);
-    let mut p = by_name("cartpole-analytic").unwrap();
-    assert!(run(&c, p.as_mut(), 0, Some(&w), &mut Silent).is_err());
+    init_refused(&c, "cartpole-analytic");
 }
 
 #[test]

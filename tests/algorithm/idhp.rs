@@ -4,12 +4,12 @@
 //! the recursive least squares against the linear plant's `A`, `B`, and runs on every plant
 //! under every rule it answers.
 
-use edhdp::algorithm::agent::{AgentConfig, RateSchedule};
+use super::{check_gradient, close, init_refused, learner_on, run_twice, Arrays, Reference};
+use edhdp::algorithm::agent::AgentConfig;
 use edhdp::algorithm::learner::idhp::{Idhp, IdhpConfig, IdhpDims, IdhpWeights, Pass, Rls};
 use edhdp::algorithm::learner::Learner;
 use edhdp::algorithm::trigger::TriggerSpec;
 use edhdp::experiment::config::Config;
-use edhdp::experiment::runner::{run, Silent};
 use edhdp::plants::{by_name, linearise, Cost};
 use rand::rngs::Xoshiro256PlusPlus;
 use rand::{RngExt, SeedableRng};
@@ -32,29 +32,15 @@ fn pass_at(w: &IdhpWeights, x: &[f64], bipolar: bool) -> Pass {
     p
 }
 
-/// Central differences of `f` in every weight of the arrays `which` (indices into
-/// [`IdhpWeights::arrays`]) against `analytic`.
-fn check(
-    w: &IdhpWeights,
-    which: &[usize],
-    analytic: &IdhpWeights,
-    f: &dyn Fn(&IdhpWeights) -> f64,
-    what: &str,
-) {
-    let h = 1e-6;
-    for &a in which {
-        for i in 0..w.arrays()[a].len() {
-            let mut plus = w.clone();
-            plus.arrays_mut()[a][i] += h;
-            let mut minus = w.clone();
-            minus.arrays_mut()[a][i] -= h;
-            let fd = (f(&plus) - f(&minus)) / (2.0 * h);
-            let an = analytic.arrays()[a][i];
-            assert!(
-                (fd - an).abs() <= 1e-7 * (1.0 + an.abs()),
-                "{what}: array {a} entry {i}: analytic {an}, finite differences {fd}"
-            );
-        }
+/// The arrays of [`IdhpWeights::arrays`], numbered as there.
+impl Arrays for IdhpWeights {
+    fn array(&self, a: usize) -> &[f64] {
+        self.arrays()[a]
+    }
+
+    fn entry(&mut self, a: usize, i: usize) -> &mut f64 {
+        let array = self.arrays_mut().into_iter().nth(a).unwrap();
+        &mut array[i]
     }
 }
 
@@ -86,7 +72,7 @@ fn every_network_gradient_matches_finite_differences() {
                 .map(|(l, t)| (l - t) * (l - t))
                 .sum::<f64>()
         };
-        check(&w, &[0, 1], &g, &loss, "dE_c/dW_c");
+        check_gradient(&w, &[0, 1], &g, &loss, "dE_c/dW_c");
 
         // The actor: ∂/∂W_a of aᵀ π(x).
         p.actor_gradient(&w, &a, bipolar, &mut g);
@@ -94,7 +80,7 @@ fn every_network_gradient_matches_finite_differences() {
             let q = pass_at(w, &x, bipolar);
             q.u.iter().zip(&a).map(|(u, a)| u * a).sum::<f64>()
         };
-        check(&w, &[2, 3], &g, &along, "d(a'u)/dW_a");
+        check_gradient(&w, &[2, 3], &g, &along, "d(a'u)/dW_a");
 
         // ∂π/∂x in the plant's units.
         let mut jac = vec![0.0; D.n * D.m];
@@ -214,22 +200,12 @@ fn the_update_directions_are_the_gradients_through_the_identified_model() {
 
 #[derive(Deserialize)]
 struct Trace {
-    m: usize,
-    n: usize,
-    critic_hidden: usize,
+    #[serde(flatten)]
+    reference: Reference,
     actor_hidden: usize,
-    alpha: f64,
-    l_c: f64,
-    l_a: f64,
-    decrement: f64,
-    every: usize,
-    floor: f64,
     forgetting: f64,
     covariance: f64,
     periodic: usize,
-    input_scale: Vec<f64>,
-    q: Vec<f64>,
-    r: Vec<f64>,
     initial: Snapshot,
     ops: Vec<Op>,
 }
@@ -251,10 +227,6 @@ struct Op {
     after: Snapshot,
 }
 
-fn close(a: f64, b: f64) -> bool {
-    (a - b).abs() <= 1e-12 * (1.0 + b.abs())
-}
-
 fn same(what: &str, i: usize, got: &[f64], want: &[f64]) {
     assert_eq!(got.len(), want.len(), "op {i}: {what} length");
     for (j, (x, y)) in got.iter().zip(want).enumerate() {
@@ -269,33 +241,17 @@ fn idhp_reproduces_the_numpy_reference_trace() {
         "/tests/data/idhp/trace.json"
     ));
     let t: Trace = serde_json::from_str(text).unwrap();
-    let agent = AgentConfig {
-        trigger: TriggerSpec {
-            rule: "periodic",
-            parameter: t.periodic as f64,
-        },
-        critic_hidden: t.critic_hidden,
-        actor_hidden: t.actor_hidden,
-        l_c: t.l_c,
-        l_a: t.l_a,
-        alpha: t.alpha,
-        rate_schedule: RateSchedule {
-            decrement: t.decrement,
-            every: t.every,
-            floor: t.floor,
-        },
-        input_scale: Some(t.input_scale.clone()),
-        ..AgentConfig::default()
+    let periodic = TriggerSpec {
+        rule: "periodic",
+        parameter: t.periodic as f64,
     };
+    let agent = t.reference.agent(periodic, t.actor_hidden);
     let model = IdhpConfig {
         forgetting: t.forgetting,
         covariance: t.covariance,
     };
-    let cost = Cost {
-        q: t.q.clone(),
-        r: t.r.clone(),
-    };
-    let mut l = Idhp::new(&agent, &model, &cost, t.initial.weights, t.m, t.n).unwrap();
+    let (cost, (m, n)) = (t.reference.cost(), (t.reference.m, t.reference.n));
+    let mut l = Idhp::new(&agent, &model, &cost, t.initial.weights, m, n).unwrap();
     same("u", 0, l.control(), &t.initial.u);
     let (theta, cov) = l.model().parameters();
     same("theta", 0, theta, &t.initial.theta);
@@ -412,10 +368,7 @@ fn rls_identifies_the_linear_plants_a_and_b() {
 
 #[test]
 fn a_bad_model_configuration_is_an_error_naming_its_field() {
-    let plant = by_name("cartpole-analytic").unwrap();
-    let mut c = Config::for_plant(plant.as_ref());
-    c.learner = "idhp".into();
-    c.check(plant.as_ref()).unwrap();
+    let (plant, mut c) = learner_on("cartpole-analytic", "idhp");
     for (model, field) in [
         (
             IdhpConfig {
@@ -449,21 +402,12 @@ fn a_bad_model_configuration_is_an_error_naming_its_field() {
 /// docs/algorithm.md, IDHP), and its runs are deterministic bits; it refuses --init.
 #[test]
 fn idhp_learns_the_cartpole_and_repeats_its_bits() {
-    let plant = by_name("cartpole").unwrap();
-    let mut c = Config::for_plant(plant.as_ref());
-    c.learner = "idhp".into();
-    c.check(plant.as_ref()).unwrap();
-    let mut p = by_name("cartpole").unwrap();
-    let a = run(&c, p.as_mut(), 8, None, &mut Silent).unwrap();
+    let (_, c) = learner_on("cartpole", "idhp");
+    let a = run_twice(&c, "cartpole", 8);
     assert!(a.metrics.success && !a.metrics.diverged, "{:?}", a.metrics);
     assert!(a.metrics.trials <= 10, "{}", a.metrics.trials);
     assert!(a.initial_weights.is_none() && a.final_weights.is_none());
-    let mut p = by_name("cartpole").unwrap();
-    let b = run(&c, p.as_mut(), 8, None, &mut Silent).unwrap();
-    assert_eq!(a.metrics, b.metrics);
-    let w = edhdp::experiment::runner::initial_weights(&c, 4, 1, 0);
-    let mut p = by_name("cartpole").unwrap();
-    let e = run(&c, p.as_mut(), 0, Some(&w), &mut Silent).unwrap_err();
+    let e = init_refused(&c, "cartpole");
     assert!(e.to_string().starts_with("init: learner idhp"), "{e}");
 }
 
