@@ -76,21 +76,18 @@ fn rapier_double_cartpole_step_matches_wielands_equations() {
     // effective-force equations are their exact Lagrangian dynamics; rapier solves the same
     // tree in reduced coordinates (Coriolis terms semi-implicitly, as for the cart-pole), so
     // one step of each from the same state agrees to a small gap that grows with θ̇.
-    let w = worst(
-        "double-cartpole",
-        "double-cartpole-analytic",
-        &[2.4, 2.0, 0.6, 2.0, 0.6, 5.0],
-        20.0,
-        2000,
-    );
+    let gaps = |box_: &[f64], draws| {
+        worst(
+            "double-cartpole",
+            "double-cartpole-analytic",
+            box_,
+            20.0,
+            draws,
+        )
+    };
+    let w = gaps(&[2.4, 2.0, 0.6, 2.0, 0.6, 5.0], 2000);
     // At rest (θ̇ = 0, ẋ = 0: no Coriolis terms, no friction) the two agree to rounding.
-    let still = worst(
-        "double-cartpole",
-        "double-cartpole-analytic",
-        &[2.4, 0.0, 0.6, 0.0, 0.6, 0.0],
-        20.0,
-        500,
-    );
+    let still = gaps(&[2.4, 0.0, 0.6, 0.0, 0.6, 0.0], 500);
     assert!(still.iter().all(|g| *g < 1e-12), "gaps at rest {still:?}");
     assert!(w[2] < 1e-5 && w[4] < 1e-4, "angle gaps {w:?}");
     assert!(w[0] < 1e-5 && w[1] < 1e-3, "cart gaps {w:?}");
