@@ -33,6 +33,48 @@ fn step_bits(a: &Agent, i: &StepInfo) -> Vec<u64> {
     v
 }
 
+/// Case `case` (of 0..16) of the options that reach the actor, on `nhc` critic and `nha`
+/// actor hidden units under `input_scale`: bit 0 learns the input weights, bit 1 makes the
+/// output bipolar, bit 2 trains the critic first, and bit 3 runs up to 50 critic and 100 actor
+/// cycles (tolerances 0.05 and 0.005); l_c = 0.05, l_a = 0.3, α = 0.95.
+fn option_case(case: u32, nhc: usize, nha: usize, input_scale: Vec<f64>) -> AgentConfig {
+    let bit = |i: u32| case & (1 << i) != 0;
+    AgentConfig {
+        critic_hidden: nhc,
+        actor_hidden: nha,
+        learn_input_weights: bit(0),
+        bipolar_output: bit(1),
+        critic_first: bit(2),
+        critic_cycles: if bit(3) { 50 } else { 1 },
+        actor_cycles: if bit(3) { 100 } else { 1 },
+        critic_tolerance: 0.05,
+        actor_tolerance: 0.005,
+        input_scale: Some(input_scale),
+        l_c: 0.05,
+        l_a: 0.3,
+        alpha: 0.95,
+        ..AgentConfig::default()
+    }
+}
+
+/// Weights drawn from `rng` within `range` for the networks of `config` on `m` states and `n`
+/// controls.
+fn random_weights(
+    rng: &mut Xoshiro256PlusPlus,
+    config: &AgentConfig,
+    (m, n): (usize, usize),
+    range: f64,
+) -> Weights {
+    let dims = Dims {
+        m,
+        n,
+        critic_hidden: config.critic_hidden,
+        actor_hidden: config.actor_hidden,
+        critic_bias: config.critic_bias,
+    };
+    Weights::random(rng, dims, range)
+}
+
 /// The shape of the agent that `protocol` builds for the registered plant `row`, with the
 /// plant's state dimension.
 fn registered_shape(row: &edhdp_plants::PlantRow, protocol: Protocol) -> (Agent, usize) {
@@ -105,33 +147,13 @@ fn fixed_shapes_give_the_bits_of_variable_ones() {
         }
         let cost = Cost { q, r: vec![0.1] };
         for case in 0..16u32 {
-            let bit = |i: u32| case & (1 << i) != 0;
+            let scale = (1..=m + n).map(|i| 0.5 * i as f64).collect();
             let config = AgentConfig {
                 trigger: TriggerSpec::paper(0.01),
-                critic_hidden: nhc,
-                actor_hidden: nha,
-                learn_input_weights: bit(0),
-                bipolar_output: bit(1),
-                critic_first: bit(2),
-                critic_cycles: if bit(3) { 50 } else { 1 },
-                actor_cycles: if bit(3) { 100 } else { 1 },
-                critic_tolerance: 0.05,
-                actor_tolerance: 0.005,
                 critic_rescale: 1.5,
-                input_scale: Some((1..=m + n).map(|i| 0.5 * i as f64).collect()),
-                l_c: 0.05,
-                l_a: 0.3,
-                alpha: 0.95,
-                ..AgentConfig::default()
+                ..option_case(case, nhc, nha, scale)
             };
-            let dims = Dims {
-                m,
-                n,
-                critic_hidden: nhc,
-                actor_hidden: nha,
-                critic_bias: false,
-            };
-            let w = Weights::random(&mut rng, dims, 0.6);
+            let w = random_weights(&mut rng, &config, (m, n), 0.6);
             let mut fixed = Agent::new(&config, &cost, &w, m, n).unwrap();
             assert_eq!(fixed.shape, shape);
             assert_eq!(fixed.fixed, Some(fixed_shape));
@@ -201,32 +223,12 @@ fn single_control_actor_matches_the_general_one() {
         );
         let mut cycles = 0;
         for case in 0..16u32 {
-            let bit = |i: u32| case & (1 << i) != 0;
+            let scale = (1..=m + 1).map(|i| 0.4 * i as f64).collect();
             let config = AgentConfig {
-                critic_hidden: nhc,
-                actor_hidden: nha,
                 critic_bias,
-                learn_input_weights: bit(0),
-                bipolar_output: bit(1),
-                critic_first: bit(2),
-                critic_cycles: if bit(3) { 50 } else { 1 },
-                actor_cycles: if bit(3) { 100 } else { 1 },
-                critic_tolerance: 0.05,
-                actor_tolerance: 0.005,
-                input_scale: Some((1..=m + 1).map(|i| 0.4 * i as f64).collect()),
-                l_c: 0.05,
-                l_a: 0.3,
-                alpha: 0.95,
-                ..AgentConfig::default()
+                ..option_case(case, nhc, nha, scale)
             };
-            let dims = Dims {
-                m,
-                n: 1,
-                critic_hidden: nhc,
-                actor_hidden: nha,
-                critic_bias,
-            };
-            let w = Weights::random(&mut rng, dims, 0.6);
+            let w = random_weights(&mut rng, &config, (m, 1), 0.6);
             let mut single = Agent::new(&config, &cost, &w, m, 1).unwrap();
             assert_eq!(
                 single.fixed.is_some(),
@@ -267,15 +269,8 @@ fn cycles_are_counted_as_they_run() {
                 learn_input_weights: true,
                 ..AgentConfig::default()
             };
-            let dims = Dims {
-                m: 2,
-                n,
-                critic_hidden: 6,
-                actor_hidden: 6,
-                critic_bias: false,
-            };
             let mut rng = Xoshiro256PlusPlus::seed_from_u64(3);
-            let w = Weights::random(&mut rng, dims, 0.4);
+            let w = random_weights(&mut rng, &config, (2, n), 0.4);
             let cost = Cost::diagonal(&[1.0, 1.0], &vec![0.1; n]);
             let mut a = Agent::new(&config, &cost, &w, 2, n).unwrap();
             for k in 0..10 {
@@ -312,14 +307,7 @@ fn the_norms_it_holds_are_those_of_its_weights() {
             ..AgentConfig::default()
         };
         let cost = Cost::diagonal(&vec![1.0; m], &[0.1]);
-        let dims = Dims {
-            m,
-            n: 1,
-            critic_hidden: nh,
-            actor_hidden: nh,
-            critic_bias: false,
-        };
-        let w = Weights::random(&mut rng, dims, 0.6);
+        let w = random_weights(&mut rng, &config, (m, 1), 0.6);
         let mut a = Agent::new(&config, &cost, &w, m, 1).unwrap();
         let held = |a: &Agent, when: &str| {
             let want = (
@@ -346,7 +334,7 @@ fn the_norms_it_holds_are_those_of_its_weights() {
             held(&a, &format!("trial {trial}, failure"));
             a.new_trial();
         }
-        a.set_weights(&Weights::random(&mut rng, dims, 0.6))
+        a.set_weights(&random_weights(&mut rng, &config, (m, 1), 0.6))
             .unwrap();
         held(&a, "set_weights");
         a.redraw_weights(&mut rng, 0.6);
