@@ -7,6 +7,8 @@ use std::collections::{BTreeMap, BTreeSet};
 use std::ops::Range;
 use std::path::{Path, PathBuf};
 
+use crate::source_files;
+
 /// Each layer of the library and the layers it may import from (docs/ARCHITECTURE.md).
 const LAYERS: &[(&str, &[&str])] = &[
     ("error", &[]),
@@ -42,17 +44,6 @@ const LAYERS: &[(&str, &[&str])] = &[
         ],
     ),
 ];
-
-fn source_files(dir: &Path, out: &mut Vec<PathBuf>) {
-    for entry in std::fs::read_dir(dir).unwrap() {
-        let path = entry.unwrap().path();
-        if path.is_dir() {
-            source_files(&path, out);
-        } else if path.extension().is_some_and(|e| e == "rs") {
-            out.push(path);
-        }
-    }
-}
 
 fn src() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("src")
@@ -94,10 +85,8 @@ fn named_layers(text: &str) -> BTreeSet<String> {
 
 #[test]
 fn layers_import_only_downward() {
-    let mut files = Vec::new();
-    source_files(&src(), &mut files);
     let mut wrong = Vec::new();
-    for path in &files {
+    for path in &source_files(&src()) {
         let layer = layer_of(path);
         // The program uses the public API (`edhdp::…`), and the root declares the layers.
         if layer == "cli" || layer == "main" || layer == "lib" {
@@ -525,9 +514,7 @@ fn circles(files: &[(PathBuf, String)]) -> Vec<String> {
 
 /// Every file of the library's layers (not the program's), relative to `src/`, and its text.
 fn library_files() -> Vec<(PathBuf, String)> {
-    let mut files = Vec::new();
-    source_files(&src(), &mut files);
-    files
+    source_files(&src())
         .into_iter()
         .filter(|p| !matches!(layer_of(p).as_str(), "cli" | "main" | "lib"))
         .map(|p| {
@@ -617,12 +604,10 @@ fn the_root_reexports_only_the_prelude_and_the_plants() {
 
 #[test]
 fn no_source_file_outgrows_one_concept() {
-    let mut files = Vec::new();
-    source_files(&src(), &mut files);
-    source_files(
+    let mut files = source_files(&src());
+    files.extend(source_files(
         &Path::new(env!("CARGO_MANIFEST_DIR")).join("plants/src"),
-        &mut files,
-    );
+    ));
     let long: Vec<String> = files
         .iter()
         .filter_map(|p| {
@@ -699,10 +684,8 @@ fn functions(code: &str) -> Vec<(String, usize, usize)> {
 
 #[test]
 fn no_function_in_src_outgrows_120_lines() {
-    let mut files = Vec::new();
-    source_files(&src(), &mut files);
     let mut long = Vec::new();
-    for path in &files {
+    for path in &source_files(&src()) {
         let code = blank_comments_and_strings(&std::fs::read_to_string(path).unwrap());
         for (name, line, lines) in functions(&code) {
             if lines > MAX_FUNCTION_LINES {

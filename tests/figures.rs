@@ -225,8 +225,7 @@ fn table_ii_gives_the_share_of_successes_without_a_redraw() {
 #[test]
 fn aggregates_across_plants_take_the_configurations_on_every_plant() {
     use edhdp::figures::aggregates::{across, aggregate_table, profile_figure, ProfileScore};
-    let v2 = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/sweep-v2.json");
-    let file = edhdp::results::read(std::path::Path::new(v2)).unwrap();
+    let file = edhdp::results::read(std::path::Path::new(crate::SWEEP_V2)).unwrap();
     // A second plant: the same cells under another name, but without periodic:2.
     let mut cells = file.cells.clone();
     let mut twin = file.cells[0].clone();

@@ -27,10 +27,7 @@ fn a_schema_2_file_reads_with_what_its_runs_imply() {
     // --seeds 4 --steps 300` as schema 2 wrote it. Its runs' trials since the last re-draw
     // and the aggregates' successes without a re-draw follow from what it recorded; the
     // training cycles it did not record stay absent, never zeros.
-    let path = std::path::Path::new(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/tests/data/sweep-v2.json"
-    ));
+    let path = std::path::Path::new(crate::SWEEP_V2);
     let text = std::fs::read_to_string(path).unwrap();
     assert!(text.contains("\"schema_version\": 2") && !text.contains("cycles_per_step"));
     let file = edhdp::results::read(path).unwrap();
@@ -75,10 +72,7 @@ fn a_schema_2_file_reads_with_what_its_runs_imply() {
 fn a_schema_3_file_must_hold_its_trials_since_the_last_redraw() {
     // Schema 3 writes trials_since_redraw; a file of schema 3 without it, or with one that is
     // not trials - redraw_trial, is refused.
-    let path = std::path::Path::new(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/tests/data/sweep-v2.json"
-    ));
+    let path = std::path::Path::new(crate::SWEEP_V2);
     let file = edhdp::results::read(path).unwrap();
     let good = serde_json::to_string(&file).unwrap();
     assert!(edhdp::results::parse(path, good.as_bytes()).is_ok());

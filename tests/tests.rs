@@ -12,6 +12,9 @@
 //!   proptest looks for them beside the module's file, so the two move together);
 //! - `program`: the `edhdp` binary run end to end, by subject (arguments, outputs, resume,
 //!   compare, ...).
+//!
+//! What modules of different subjects share stands here: the schema-2 sweep file and the walk
+//! over a folder's source files.
 
 mod algorithm;
 mod architecture;
@@ -20,3 +23,23 @@ mod figures;
 mod program;
 mod properties;
 mod results;
+
+use std::path::{Path, PathBuf};
+
+/// The sweep file of `tests/data/` that schema 2 wrote (`sweep --plant cartpole --triggers
+/// "paper:0 periodic:2" --seeds 4 --steps 300`), which the reader, compare and plot still take.
+const SWEEP_V2: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/sweep-v2.json");
+
+/// The `.rs` files under `dir`, at any depth.
+fn source_files(dir: &Path) -> Vec<PathBuf> {
+    let mut out = Vec::new();
+    for entry in std::fs::read_dir(dir).unwrap() {
+        let path = entry.unwrap().path();
+        if path.is_dir() {
+            out.extend(source_files(&path));
+        } else if path.extension().is_some_and(|e| e == "rs") {
+            out.push(path);
+        }
+    }
+    out
+}

@@ -224,28 +224,12 @@ fn every_parameter_error_names_its_flag() {
     }
 }
 
-/// The `.rs` files under `dir`.
-fn sources(dir: &std::path::Path, out: &mut Vec<std::path::PathBuf>) {
-    for entry in std::fs::read_dir(dir).unwrap() {
-        let path = entry.unwrap().path();
-        if path.is_dir() {
-            sources(&path, out);
-        } else if path.extension().is_some_and(|e| e == "rs") {
-            out.push(path);
-        }
-    }
-}
-
 /// Every field the library's code names where it builds a bad-parameter error (the first
 /// argument of `Error::invalid`, `Error::bad` or a check's `invalid` helper, when a literal) is one of its `FIELDS` (which the
 /// test above provokes) or of its `DERIVED` values: a new field cannot skip the flag test.
 #[test]
 fn the_library_names_only_its_own_fields() {
-    let mut files = Vec::new();
-    sources(
-        &std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("src"),
-        &mut files,
-    );
+    let files = crate::source_files(&std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("src"));
     let known = |f: &str| edhdp::error::FIELDS.contains(&f) || edhdp::error::DERIVED.contains(&f);
     let mut named = 0;
     for file in files {
