@@ -2,7 +2,7 @@
 //! (1 for an output that cannot be written), before any work, nothing written and no panic;
 //! clap's own parsing errors keep their whole message.
 
-use super::{bench, edhdp, edhdp_line, fails, json, s, status, tmp, QUICK};
+use super::{bench, edhdp, edhdp_line, edhdp_ok, fails, json, s, status, tmp, QUICK};
 
 use std::path::Path;
 
@@ -233,31 +233,19 @@ fn every_bad_input_gets_one_line_and_its_exit_code() {
         "--force",
     );
     assert_eq!(std::fs::read_to_string(&good).unwrap(), text);
-    let again = edhdp(&[
-        "bench",
-        "--seeds",
-        "1",
-        "--steps",
-        "20",
-        "--force",
-        "--out",
-        good.to_str().unwrap(),
-    ]);
-    assert!(again.status.success());
+    edhdp_ok(
+        "bench --seeds 1 --steps 20 --force",
+        &["--out", good.to_str().unwrap()],
+    );
 
     // An output that cannot be written: a folder where a file should be.
     let blocker = tmp("bad-blocker");
     std::fs::write(&blocker, "a file").unwrap();
     let inside = blocker.join("out.json");
-    let o = edhdp(&[
-        "bench",
-        "--seeds",
-        "1",
-        "--steps",
-        "20",
-        "--out",
-        inside.to_str().unwrap(),
-    ]);
+    let o = edhdp_line(
+        "bench --seeds 1 --steps 20",
+        &["--out", inside.to_str().unwrap()],
+    );
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(1), "{err}");
     assert!(
@@ -316,15 +304,10 @@ fn weights(path: &Path, critic_hidden: usize, bias: bool) {
 fn critic_bias_contradicting_the_init_weights_is_an_error() {
     let (w, out) = (tmp("nobias.json"), tmp("nobias-out.json"));
     weights(&w, 6, false);
-    let o = edhdp(&[
-        "bench",
-        "--init",
-        s(&w),
-        "--critic-bias",
-        "true",
-        "--out",
-        s(&out),
-    ]);
+    let o = edhdp_line(
+        "bench --critic-bias true",
+        &["--init", s(&w), "--out", s(&out)],
+    );
     status(&o, 2, "nobias.json");
     assert!(String::from_utf8_lossy(&o.stderr).contains("--critic-bias"));
     let mut args = vec![
@@ -355,11 +338,10 @@ fn an_init_file_with_too_many_units_is_named() {
 fn the_largest_seed_is_usable() {
     let out = tmp("max-seed.json");
     let max = u64::MAX.to_string();
-    let o = edhdp_line(
+    edhdp_ok(
         "bench --seeds 1 --steps 20 --seed",
         &[&max, "--out", s(&out)],
     );
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     assert_eq!(json(&out)["cells"][0]["runs"][0]["seed"], u64::MAX);
     let o = edhdp(&["bench", "--seed", &max, "--seeds", "2", "--out", s(&out)]);
     status(&o, 2, "--seed");
@@ -372,30 +354,17 @@ fn huge_initial_states_are_refused_up_front_or_are_data() {
     let out = tmp("x0-huge.json");
     let o = edhdp(&["bench", "--x0", "1e160,0", "--out", s(&out)]);
     status(&o, 2, "--x0");
-    let o = edhdp(&[
-        "bench",
-        "--x0",
-        "1e160,0",
-        "--divergence-limit",
-        "1e300",
-        "--out",
-        s(&out),
-    ]);
+    let o = edhdp_line(
+        "bench --x0 1e160,0 --divergence-limit 1e300",
+        &["--out", s(&out)],
+    );
     status(&o, 2, "--x0");
     assert!(!out.exists());
     // Allowed, and it diverges: the file is written and holds only finite numbers.
-    let o = edhdp(&[
-        "bench",
-        "--x0",
-        "1e150,0",
-        "--divergence-limit",
-        "1e300",
-        "--seeds",
-        "2",
-        "--out",
-        s(&out),
-    ]);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    edhdp_ok(
+        "bench --x0 1e150,0 --divergence-limit 1e300 --seeds 2",
+        &["--out", s(&out)],
+    );
     let v = json(&out);
     for r in v["cells"][0]["runs"].as_array().unwrap() {
         assert_eq!(r["metrics"]["diverged"], true);
@@ -411,15 +380,10 @@ fn an_infinite_divergence_limit_is_refused_up_front() {
         let o = edhdp(&["bench", "--divergence-limit", bad, "--out", s(&out)]);
         status(&o, 2, "--divergence-limit");
     }
-    let o = edhdp(&[
-        "sweep",
-        "--plant",
-        "linear",
-        "--divergence-limit",
-        "inf",
-        "--out",
-        s(&out),
-    ]);
+    let o = edhdp_line(
+        "sweep --plant linear --divergence-limit inf",
+        &["--out", s(&out)],
+    );
     status(&o, 2, "--divergence-limit");
     assert!(!out.exists());
 }
@@ -436,13 +400,7 @@ fn duplicate_cells_are_refused() {
         let o = edhdp(&["sweep", flag, value, "--out", s(&out)]);
         status(&o, 2, flag);
     }
-    let o = edhdp(&[
-        "reproduce",
-        "--plants",
-        "linear,linear",
-        "--out-dir",
-        s(&out),
-    ]);
+    let o = edhdp_line("reproduce --plants linear,linear", &["--out-dir", s(&out)]);
     status(&o, 2, "--plants");
     assert!(!out.exists());
 }
@@ -459,33 +417,16 @@ fn extreme_but_legal_input_never_panics() {
         let o = edhdp(&["bench", "--init-range", bad, "--out", s(&out)]);
         status(&o, 2, "--init-range");
     }
-    let o = edhdp(&[
-        "bench",
-        "--init-range",
-        "1e300",
-        "--steps",
-        "20",
-        "--seeds",
-        "1",
-        "--out",
-        s(&out),
-    ]);
+    let o = edhdp_line(
+        "bench --init-range 1e300 --steps 20 --seeds 1",
+        &["--out", s(&out)],
+    );
     status(&o, 0, "");
     // A re-draw window past every trial a run may have.
-    let o = edhdp(&[
-        "bench",
-        "--plant",
-        "cartpole",
-        "--seeds",
-        "1",
-        "--steps",
-        "20",
-        "--redraw",
-        "18446744073709551615,1",
-        "--out",
-        s(&out),
-        "--force",
-    ]);
+    let o = edhdp_line(
+        "bench --plant cartpole --seeds 1 --steps 20 --redraw 18446744073709551615,1 --force",
+        &["--out", s(&out)],
+    );
     status(&o, 2, "--redraw");
     // Arguments that are not UTF-8 (a file name ending in byte 0xff).
     let mut name = tmp("non-utf8-").into_os_string();

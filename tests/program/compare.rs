@@ -1,7 +1,7 @@
 //! `compare`: a file against itself, a changed configuration and moved summaries (exit 3),
 //! unusable files named (exit 2).
 
-use super::{edhdp, edhdp_line, json, sweep, tmp};
+use super::{edhdp, edhdp_line, edhdp_ok, json, sweep, tmp};
 
 use std::path::Path;
 
@@ -82,22 +82,10 @@ fn compare_refuses_unusable_files_naming_them() {
     .unwrap();
     check(&other, "schema_version 99");
     let disjoint = tmp("disjoint.json");
-    let o = edhdp(&[
-        "sweep",
-        "--plant",
-        "cartpole",
-        "--betas",
-        "0",
-        "--seeds",
-        "1",
-        "--steps",
-        "50",
-        "--max-trials",
-        "2",
-        "--out",
-        disjoint.to_str().unwrap(),
-    ]);
-    assert!(o.status.success());
+    edhdp_ok(
+        "sweep --plant cartpole --betas 0 --seeds 1 --steps 50 --max-trials 2",
+        &["--out", disjoint.to_str().unwrap()],
+    );
     check(&disjoint, "no cell");
     let missing = tmp("missing-field.json");
     std::fs::write(&missing, text.replacen("\"cells\"", "\"cellz\"", 1)).unwrap();
@@ -122,15 +110,10 @@ fn compare_tells_another_sample_from_a_regression() {
     assert!(edhdp_line(&other, &["--out", sb]).status.success());
     // Timings are not what this test is about: two sweeps on a loaded machine can differ by more
     // than the default 50 %, which --fail-on regression counts as a slowdown.
-    let o = edhdp(&[
-        "compare",
-        sa,
-        sb,
-        "--fail-on",
-        "regression",
-        "--time-threshold",
-        "inf",
-    ]);
+    let o = edhdp_line(
+        "compare --fail-on regression --time-threshold inf",
+        &[sa, sb],
+    );
     let text = String::from_utf8_lossy(&o.stdout);
     assert_eq!(o.status.code(), Some(0), "{text}");
     assert!(
@@ -159,17 +142,10 @@ fn compare_tells_another_sample_from_a_regression() {
     }
     write_json(&worse, &file).unwrap();
     for format in ["terminal", "markdown"] {
-        let o = edhdp(&[
-            "compare",
-            sa,
-            worse.to_str().unwrap(),
-            "--fail-on",
-            "regression",
-            "--time-threshold",
-            "inf",
-            "--format",
-            format,
-        ]);
+        let o = edhdp_line(
+            "compare --fail-on regression --time-threshold inf",
+            &[sa, worse.to_str().unwrap(), "--format", format],
+        );
         let text = String::from_utf8_lossy(&o.stdout);
         assert_eq!(o.status.code(), Some(3), "{text}");
         assert!(
@@ -179,13 +155,10 @@ fn compare_tells_another_sample_from_a_regression() {
         assert!(text.contains("regressed"), "{text}");
     }
     // Paired: the same seeds, the same runs made worse.
-    let o = edhdp(&[
-        "compare",
-        sb,
-        worse.to_str().unwrap(),
-        "--fail-on",
-        "regression",
-    ]);
+    let o = edhdp_line(
+        "compare --fail-on regression",
+        &[sb, worse.to_str().unwrap()],
+    );
     let text = String::from_utf8_lossy(&o.stdout);
     assert_eq!(o.status.code(), Some(3), "{text}");
     assert!(text.contains("paired, McNemar exact"), "{text}");
@@ -197,35 +170,23 @@ fn a_schema_2_file_compares_with_its_rerun_on_the_fields_both_hold() {
     // the same sweep rerun is no change (CI's baseline check compares committed schema-2
     // files with fresh ones), either way round; a changed count of cycles between two files
     // that hold them is one.
-    let v2 = Path::new(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/tests/data/sweep-v2.json"
-    ));
+    let v2 = Path::new(crate::SWEEP_V2);
     let head = tmp("rerun-of-v2.json");
-    let o = edhdp(&[
-        "sweep",
-        "--plant",
-        "cartpole",
-        "--triggers",
-        "paper:0 periodic:2",
-        "--seeds",
-        "4",
-        "--steps",
-        "300",
-        "--out",
-        head.to_str().unwrap(),
-        "--force",
-    ]);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    edhdp_ok(
+        "sweep --plant cartpole --seeds 4 --steps 300 --force",
+        &[
+            "--triggers",
+            "paper:0 periodic:2",
+            "--out",
+            head.to_str().unwrap(),
+        ],
+    );
     assert!(json(&head)["cells"][0]["runs"][0]["metrics"]["critic_cycles"].as_u64() > Some(0));
     for (a, b) in [(v2, head.as_path()), (head.as_path(), v2)] {
-        let o = edhdp(&[
-            "compare",
-            a.to_str().unwrap(),
-            b.to_str().unwrap(),
-            "--time-threshold",
-            "inf",
-        ]);
+        let o = edhdp_line(
+            "compare --time-threshold inf",
+            &[a.to_str().unwrap(), b.to_str().unwrap()],
+        );
         let text = String::from_utf8_lossy(&o.stdout);
         assert_eq!(o.status.code(), Some(0), "{text}");
         assert!(text.contains("no change in 2 common cell(s)"), "{text}");
@@ -235,13 +196,10 @@ fn a_schema_2_file_compares_with_its_rerun_on_the_fields_both_hold() {
     m["actor_cycles"] = (m["actor_cycles"].as_u64().unwrap() + 1).into();
     let other = tmp("rerun-of-v2-moved.json");
     std::fs::write(&other, moved.to_string()).unwrap();
-    let o = edhdp(&[
-        "compare",
-        head.to_str().unwrap(),
-        other.to_str().unwrap(),
-        "--time-threshold",
-        "inf",
-    ]);
+    let o = edhdp_line(
+        "compare --time-threshold inf",
+        &[head.to_str().unwrap(), other.to_str().unwrap()],
+    );
     let text = String::from_utf8_lossy(&o.stdout);
     assert_eq!(o.status.code(), Some(3), "{text}");
     assert!(text.contains("runs differ"), "{text}");

@@ -2,7 +2,7 @@
 //! the same files (so the committed SVGs are the ones `reproduce` produces). The drawing as a
 //! library is tested in `figures`.
 
-use super::{edhdp, tmp};
+use super::{edhdp, edhdp_ok, s, tmp};
 
 use std::path::Path;
 
@@ -14,16 +14,10 @@ fn read(p: &Path) -> String {
 fn reproduce_writes_deterministic_figures() {
     let (a, b) = (tmp("paper-a"), tmp("paper-b"));
     for dir in [&a, &b] {
-        let o = edhdp(&[
-            "reproduce",
-            "--plants",
-            "linear",
-            "--seeds",
-            "3",
-            "--out-dir",
-            dir.to_str().unwrap(),
-        ]);
-        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let o = edhdp_ok(
+            "reproduce --plants linear --seeds 3",
+            &["--out-dir", s(dir)],
+        );
         // A line as each figure is written (a progress bar too, on a terminal), and one for the
         // folder's index page, last.
         let text = String::from_utf8_lossy(&o.stdout);
@@ -91,18 +85,10 @@ fn reproduce_makes_only_the_parts_asked_for() {
     // `--parts frontier` writes the frontier and nothing else: none of the figures. On the
     // linear plant only, so it is quick.
     let dir = tmp("paper-parts");
-    let o = edhdp(&[
-        "reproduce",
-        "--plants",
-        "linear",
-        "--parts",
-        "frontier",
-        "--seeds",
-        "2",
-        "--out-dir",
-        dir.to_str().unwrap(),
-    ]);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    edhdp_ok(
+        "reproduce --plants linear --parts frontier --seeds 2",
+        &["--out-dir", s(&dir)],
+    );
     let mut names: Vec<String> = std::fs::read_dir(dir.join("linear"))
         .unwrap()
         .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
@@ -115,53 +101,27 @@ fn reproduce_makes_only_the_parts_asked_for() {
 #[test]
 fn plot_draws_a_sweep_file() {
     let out = tmp("sweep.json");
-    let o = edhdp(&[
-        "sweep",
-        "--plant",
-        "linear",
-        "--betas",
-        "0,0.001,0.01",
-        "--seeds",
-        "3",
-        "--steps",
-        "300",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
-    assert!(o.status.success());
-    let o = edhdp(&["plot", out.to_str().unwrap()]);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    edhdp_ok(
+        "sweep --plant linear --betas 0,0.001,0.01 --seeds 3 --steps 300",
+        &["--out", s(&out)],
+    );
+    edhdp_ok("plot", &[s(&out)]);
     let svg = read(&tmp("sweep-linear-events.svg"));
     assert!(svg.starts_with("<svg") && svg.contains("learning events"));
     let bad = tmp("not-results.json");
     std::fs::write(&bad, "[1, 2]").unwrap();
-    let o = edhdp(&["plot", bad.to_str().unwrap()]);
-    assert_eq!(o.status.code(), Some(2));
+    assert_eq!(edhdp(&["plot", s(&bad)]).status.code(), Some(2));
 }
 
 #[test]
 fn plot_draws_a_single_beta_file_run_by_run() {
     let out = tmp("single.json");
-    let o = edhdp(&[
-        "bench",
-        "--beta",
-        "0.01",
-        "--seeds",
-        "4",
-        "--steps",
-        "200",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
-    assert!(o.status.success());
+    edhdp_ok(
+        "bench --beta 0.01 --seeds 4 --steps 200",
+        &["--out", s(&out)],
+    );
     let dir = tmp("single-plots");
-    let o = edhdp(&[
-        "plot",
-        out.to_str().unwrap(),
-        "--out-dir",
-        dir.to_str().unwrap(),
-    ]);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    edhdp_ok("plot", &[s(&out), "--out-dir", s(&dir)]);
     let svg = read(&dir.join("single-linear-events.svg"));
     assert!(
         svg.contains("learning events per run") && svg.contains("seed"),
@@ -175,56 +135,30 @@ fn plot_draws_the_frontier_at_either_budget() {
     // `--budget cycles` puts training cycles per step on the frontier's x-axis, in a file of
     // its own; a schema-2 file has no cycles, which is said, not drawn as zeros.
     let out = tmp("budgets.json");
-    let o = edhdp(&[
-        "sweep",
-        "--plant",
-        "linear",
-        "--triggers",
-        "paper:0,0.01 periodic:2,4",
-        "--seeds",
-        "2",
-        "--steps",
-        "200",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    edhdp_ok(
+        "sweep --plant linear --seeds 2 --steps 200",
+        &["--triggers", "paper:0,0.01 periodic:2,4", "--out", s(&out)],
+    );
     let dir = tmp("budget-plots");
     for (budget, name, axis) in [
         ("updates", "frontier", "updates per step"),
         ("cycles", "frontier-cycles", "training cycles per step"),
     ] {
-        let o = edhdp(&[
-            "plot",
-            out.to_str().unwrap(),
-            "--budget",
-            budget,
-            "--out-dir",
-            dir.to_str().unwrap(),
-        ]);
-        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        edhdp_ok("plot", &[s(&out), "--budget", budget, "--out-dir", s(&dir)]);
         let svg = read(&dir.join(format!("budgets-linear-{name}.svg")));
         assert!(svg.starts_with("<svg") && svg.contains(axis), "{budget}");
         assert!(svg.contains("periodic"), "{budget}");
     }
-    let v2 = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/sweep-v2.json");
+    let v2 = crate::SWEEP_V2;
     let old = tmp("budget-plots-v2");
-    let o = edhdp(&["plot", v2, "--out-dir", old.to_str().unwrap()]);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    edhdp_ok("plot", &[v2, "--out-dir", s(&old)]);
     assert!(old.join("sweep-v2-cartpole-frontier.svg").exists());
-    let o = edhdp(&[
-        "plot",
-        v2,
-        "--budget",
-        "cycles",
-        "--out-dir",
-        old.to_str().unwrap(),
-    ]);
+    let o = edhdp(&["plot", v2, "--budget", "cycles", "--out-dir", s(&old)]);
     assert_eq!(o.status.code(), Some(2));
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(err.contains("no training cycles"), "{err}");
     assert!(!old.join("sweep-v2-cartpole-frontier-cycles.svg").exists());
-    let o = edhdp(&["plot", out.to_str().unwrap(), "--budget", "steps"]);
+    let o = edhdp(&["plot", s(&out), "--budget", "steps"]);
     assert_eq!(o.status.code(), Some(2));
 }
 
@@ -233,28 +167,12 @@ fn plot_writes_the_aggregates_across_plants() {
     // Two plants, the same configurations on both: profiles of trials and of cycles, and the
     // IQM and probability-of-improvement table, as JSON and printed.
     let out = tmp("aggregates.json");
-    let o = edhdp(&[
-        "sweep",
-        "--plant",
-        "linear,pendulum",
-        "--triggers",
-        "paper:0 periodic:2",
-        "--seeds",
-        "2",
-        "--steps",
-        "100",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    edhdp_ok(
+        "sweep --plant linear,pendulum --seeds 2 --steps 100",
+        &["--triggers", "paper:0 periodic:2", "--out", s(&out)],
+    );
     let dir = tmp("aggregates-plots");
-    let o = edhdp(&[
-        "plot",
-        out.to_str().unwrap(),
-        "--out-dir",
-        dir.to_str().unwrap(),
-    ]);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let o = edhdp_ok("plot", &[s(&out), "--out-dir", s(&dir)]);
     let text = String::from_utf8_lossy(&o.stdout);
     assert!(
         text.contains("aggregates across linear, pendulum (2 tasks"),
@@ -275,19 +193,12 @@ fn plot_writes_the_aggregates_across_plants() {
     assert_eq!(table["scores"][1]["improvement"][0]["x"], "paper:0");
     // Run twice, the same bytes.
     let first = read(&dir.join("aggregates-aggregates.json"));
-    let o = edhdp(&[
-        "plot",
-        out.to_str().unwrap(),
-        "--out-dir",
-        dir.to_str().unwrap(),
-    ]);
-    assert!(o.status.success());
+    edhdp_ok("plot", &[s(&out), "--out-dir", s(&dir)]);
     assert_eq!(read(&dir.join("aggregates-aggregates.json")), first);
     // A schema-2 file has no cycles: its cycles profile is skipped, and said to be.
-    let v2 = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/sweep-v2.json");
+    let v2 = crate::SWEEP_V2;
     let old = tmp("aggregates-v2");
-    let o = edhdp(&["plot", v2, "--out-dir", old.to_str().unwrap()]);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let o = edhdp_ok("plot", &[v2, "--out-dir", s(&old)]);
     let text = String::from_utf8_lossy(&o.stdout);
     assert!(text.contains("no training cycles"), "{text}");
     assert!(old.join("sweep-v2-profile-trials.svg").exists());

@@ -1,7 +1,7 @@
 //! Learners from the command line: `edhdp learners`, `--learner` on bench and sweep, the
 //! refusals, and the LQR yardstick beside a dHDP run.
 
-use super::{bench, cell, edhdp, fails, json, s, tmp};
+use super::{bench, cell, edhdp, edhdp_ok, fails, json, s, tmp};
 
 #[test]
 fn learners_lists_every_registered_learner() {
@@ -96,20 +96,10 @@ fn a_learner_that_cannot_answer_its_rule_is_refused_with_both_named() {
 fn a_sweep_with_lqr_keeps_the_cells_of_the_grid_it_answers() {
     // The linear plant's grid is eq. 25's β: lqr answers only β = 0 of it.
     let out = tmp("lqr-sweep.json");
-    let o = edhdp(&[
-        "sweep",
-        "--plant",
-        "linear",
-        "--learner",
-        "lqr",
-        "--seeds",
-        "1",
-        "--steps",
-        "50",
-        "--out",
-        s(&out),
-    ]);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    edhdp_ok(
+        "sweep --plant linear --learner lqr --seeds 1 --steps 50",
+        &["--out", s(&out)],
+    );
     let cells = json(&out)["cells"].as_array().unwrap().clone();
     assert_eq!(cells.len(), 1);
     assert_eq!(cells[0]["config"]["trigger"], "paper:0");

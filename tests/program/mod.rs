@@ -36,6 +36,17 @@ fn edhdp_line(line: &str, tail: &[&str]) -> Output {
     edhdp(&args)
 }
 
+/// [`edhdp_line`], and asserts that it succeeds.
+fn edhdp_ok(line: &str, tail: &[&str]) -> Output {
+    let o = edhdp_line(line, tail);
+    assert!(
+        o.status.success(),
+        "{line} {tail:?}: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    o
+}
+
 /// Runs the program with `args`, `stdin` and `stdout` given; stderr is captured.
 fn edhdp_with(args: &[&str], stdin: Stdio, stdout: Stdio) -> Output {
     Command::new(env!("CARGO_BIN_EXE_edhdp"))

@@ -2,7 +2,7 @@
 //! (locks), outputs checked before the work, names of 255 bytes, a killed writer's temporary
 //! files removed, default outputs under `runs/` that never clash, write errors on stdout.
 
-use super::{edhdp, edhdp_in, edhdp_with, json, s, status, tmp, QUICK};
+use super::{edhdp, edhdp_in, edhdp_line, edhdp_ok, edhdp_with, json, s, status, tmp, QUICK};
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
@@ -47,31 +47,16 @@ fn device_outputs_are_written_in_place() {
         let t = null.metadata().unwrap().file_type();
         assert!(t.is_char_device(), "/dev/null was replaced");
     }
-    let o = edhdp(&[
-        "export",
-        "results/sweep.json",
-        "--format",
-        "github",
-        "--out",
-        "/dev/null",
-    ]);
-    assert!(o.status.success());
+    edhdp_ok(
+        "export results/sweep.json --format github --out /dev/null",
+        &[],
+    );
     assert!(null.metadata().unwrap().file_type().is_char_device());
     // A sweep to a device writes one file there, not a checkpoint per cell.
-    let o = edhdp(&[
-        "sweep",
-        "--plant",
-        "linear",
-        "--betas",
-        "0,0.1",
-        "--seeds",
-        "1",
-        "--steps",
-        "10",
-        "--out",
-        "/dev/stdout",
-    ]);
-    assert!(o.status.success());
+    let o = edhdp_ok(
+        "sweep --plant linear --betas 0,0.1 --seeds 1 --steps 10 --out /dev/stdout",
+        &[],
+    );
     let text = String::from_utf8_lossy(&o.stdout);
     assert_eq!(text.matches("\"schema_version\"").count(), 1, "{text}");
 
@@ -458,15 +443,7 @@ fn a_newline_in_an_output_folder_is_escaped_everywhere() {
     let bad = dir.join("bad\ndir");
     std::fs::write(&bad, "").unwrap();
     let out = bad.join("o.json");
-    let o = edhdp(&[
-        "bench",
-        "--plant",
-        "linear",
-        "--seeds",
-        "1",
-        "--out",
-        s(&out),
-    ]);
+    let o = edhdp_line("bench --plant linear --seeds 1", &["--out", s(&out)]);
     let err = status(&o, 1, "is a file, not a folder");
     assert_eq!(err.trim_end().lines().count(), 1, "{err}");
     assert_eq!(err.matches("bad\\ndir").count(), 2, "{err}");

@@ -2,7 +2,7 @@
 //! consistent counts; the reader refuses files that are inconsistent; `cli::results` returns
 //! the file it writes.
 
-use super::{bench, cell, edhdp, edhdp_line, json, s, status, tmp};
+use super::{bench, cell, edhdp, edhdp_ok, json, s, status, tmp};
 
 use std::path::Path;
 
@@ -105,11 +105,10 @@ fn diverged_runs_are_data_and_never_nan() {
 #[test]
 fn counts_stay_consistent_when_a_run_diverges_at_once() {
     let out = tmp("counts.json");
-    let o = edhdp_line(
+    edhdp_ok(
         "bench --seeds 3 --steps 100 --l-c 40 --l-a 40 --divergence-limit 2",
         &["--out", s(&out)],
     );
-    assert!(o.status.success());
     let v = json(&out);
     for r in v["cells"][0]["runs"].as_array().unwrap() {
         let m = &r["metrics"];
@@ -150,11 +149,10 @@ fn counts_stay_consistent_when_a_run_diverges_at_once() {
 #[test]
 fn results_files_of_unknown_kind_or_inconsistent_are_refused() {
     let good = tmp("reader-good.json");
-    let o = edhdp_line(
+    edhdp_ok(
         "sweep --plant linear --betas 0,0.1 --seeds 2 --steps 20 --out",
         &[s(&good)],
     );
-    assert!(o.status.success());
     let v = json(&good);
     type Edit = fn(&mut serde_json::Value);
     let cases: [(&str, Edit, &str); 5] = [
@@ -237,11 +235,10 @@ fn the_library_bench_is_the_programs() {
     assert_eq!(file.cells.len(), 1);
     assert_eq!(serde_json::to_value(&file).unwrap(), json(&out));
     let program = tmp("program-bench.json");
-    let o = edhdp_line(
+    edhdp_ok(
         "bench --plant linear --beta 0.01 --seeds 2 --steps 50 --out",
         &[program.to_str().unwrap()],
     );
-    assert!(o.status.success());
     assert_eq!(cell(&out)["runs"], cell(&program)["runs"]);
 
     // Without an output the same file is only returned: nothing is written.

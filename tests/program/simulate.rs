@@ -1,7 +1,7 @@
 //! `simulate`: the states for given inputs, streamed line by line; a bad line, however late,
 //! named.
 
-use super::{edhdp, edhdp_line, fails, s, status, tmp};
+use super::{edhdp, edhdp_line, edhdp_ok, fails, s, status, tmp};
 
 use std::io::{Read, Write};
 use std::process::{Command, Stdio};
@@ -11,11 +11,10 @@ use std::time::Duration;
 fn simulate_prints_the_states() {
     let inputs = tmp("inputs.csv");
     std::fs::write(&inputs, "1.0\n# a comment\n\n-2\n0.5\n").unwrap();
-    let o = edhdp_line(
+    let o = edhdp_ok(
         "simulate --plant pendulum --x0 0.1,0 --inputs",
         &[inputs.to_str().unwrap()],
     );
-    assert!(o.status.success());
     let text = String::from_utf8(o.stdout).unwrap();
     let lines: Vec<&str> = text.lines().collect();
     // k, the state, the applied (saturated) control, whether the state is a failure; the

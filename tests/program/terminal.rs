@@ -1,7 +1,7 @@
 //! What `bench` prints on the terminal: a table that stays narrow, and a note when β is past
 //! the plant's useful range.
 
-use super::{edhdp, edhdp_in, tmp};
+use super::{edhdp_in, edhdp_line, edhdp_ok, tmp};
 
 use std::path::Path;
 
@@ -51,20 +51,10 @@ fn bench_says_when_beta_is_past_the_plants_useful_range() {
     // The design card's `bench --plant cartpole --beta 0.5`: eq. 25's threshold is so large
     // that only trial starts are events; bench says so in one line and names the useful grid.
     let out = tmp("past-range.json");
-    let o = edhdp(&[
-        "bench",
-        "--plant",
-        "cartpole",
-        "--beta",
-        "0.5",
-        "--seeds",
-        "1",
-        "--max-trials",
-        "20",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let o = edhdp_ok(
+        "bench --plant cartpole --beta 0.5 --seeds 1 --max-trials 20",
+        &["--out", out.to_str().unwrap()],
+    );
     let text = String::from_utf8_lossy(&o.stdout);
     let notes: Vec<&str> = text.lines().filter(|l| l.starts_with("note: ")).collect();
     assert_eq!(notes.len(), 1, "{text}");
@@ -72,16 +62,9 @@ fn bench_says_when_beta_is_past_the_plants_useful_range() {
     // It names the rule that saves updates on this plant.
     assert!(notes[0].contains("value:0.5"), "{}", notes[0]);
     // Within the useful range there is no note.
-    let o = edhdp(&[
-        "bench",
-        "--plant",
-        "linear",
-        "--beta",
-        "0.01",
-        "--seeds",
-        "1",
-        "--out",
-        tmp("in-range.json").to_str().unwrap(),
-    ]);
+    let o = edhdp_line(
+        "bench --plant linear --beta 0.01 --seeds 1",
+        &["--out", tmp("in-range.json").to_str().unwrap()],
+    );
     assert!(!String::from_utf8_lossy(&o.stdout).contains("note: "));
 }

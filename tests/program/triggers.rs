@@ -1,7 +1,7 @@
 //! Trigger rules from the command line: `bench --trigger`, `sweep --triggers`, one cell per
 //! rule and parameter.
 
-use super::{bench, cell, edhdp, json, tmp};
+use super::{bench, cell, edhdp, edhdp_ok, json, tmp};
 
 #[test]
 fn trigger_rules_run_from_bench_and_sweep() {
@@ -18,20 +18,15 @@ fn trigger_rules_run_from_bench_and_sweep() {
     assert_eq!(v["runs"][0]["metrics"]["events"], 10);
 
     let sweep = tmp("rules.json");
-    let o = edhdp(&[
-        "sweep",
-        "--plant",
-        "linear",
-        "--triggers",
-        "paper:0,0.01 periodic:2 relative:0.1",
-        "--seeds",
-        "2",
-        "--steps",
-        "30",
-        "--out",
-        sweep.to_str().unwrap(),
-    ]);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    edhdp_ok(
+        "sweep --plant linear --seeds 2 --steps 30",
+        &[
+            "--triggers",
+            "paper:0,0.01 periodic:2 relative:0.1",
+            "--out",
+            sweep.to_str().unwrap(),
+        ],
+    );
     let cells: Vec<String> = json(&sweep)["cells"]
         .as_array()
         .unwrap()
