@@ -40,7 +40,7 @@ from .errors import EdhdpError, OptionError, OptionTypeError
 from .pages import report
 from .results import ResultsFile
 from .rliable import to_rliable
-from .runs import Learner, bench, evaluate, sweep
+from .runs import Learner, RunSettings, bench, evaluate, sweep
 from .vector import PlantVectorEnv, vector_class
 
 __all__ = [
@@ -54,6 +54,7 @@ __all__ = [
     "PlantEnv",
     "PlantVectorEnv",
     "ResultsFile",
+    "RunSettings",
     "bench",
     "env_id",
     "evaluate",

@@ -2,7 +2,9 @@
 
 Each function takes the options of its command (``edhdp bench --help``, ``edhdp sweep
 --help``, with ``_`` for ``-``) as keyword arguments, each with its type and default: a
-default of ``None`` is the protocol's value (or the plant's), as on the command line. They go
+default of ``None`` is the protocol's value (or the plant's), as on the command line. The run
+settings the three share are typed once, as :class:`RunSettings` (their ``**settings``);
+their signatures (``help``, ``inspect.signature``) list them one by one. They go
 as they are to the native module, which builds the library's configuration from them (the
 ``Settings`` of ``edhdp::experiment::settings``), checks it, runs it with the GIL released
 and returns the results file as JSON text, parsed here into a :class:`~edhdp.results.
@@ -13,16 +15,33 @@ Errors (:mod:`edhdp.errors`): a bad or unknown option raises :class:`~edhdp.erro
 OptionError` (a ``ValueError``), a value of the wrong type :class:`~edhdp.errors.
 OptionTypeError` (an ``OptionError`` and a ``TypeError``), each with ``argument`` naming it;
 an ``out`` that exists without ``force`` is an ``OptionError`` of ``out``; an output that
-cannot be written raises ``OSError``. An unknown keyword is also a type checker's error: the
-catch-all ``**unknown`` is typed ``NoReturn``, which no value is.
+cannot be written raises ``OSError``. An unknown keyword is also a type checker's error:
+``**settings`` takes only the keys of :class:`RunSettings`.
 """
 
 from __future__ import annotations
 
+import inspect
 import json
 import os  # noqa: F401  (os.PathLike in the Path alias)
+import sys
 from collections.abc import Mapping, Sequence
-from typing import Any, Callable, NoReturn, Optional, Protocol, Tuple, Union
+from typing import (
+    Any,
+    Callable,
+    ForwardRef,
+    Optional,
+    Protocol,
+    Tuple,
+    TypedDict,
+    TypeVar,
+    Union,
+)
+
+if sys.version_info >= (3, 11):
+    from typing import Unpack
+else:
+    from typing_extensions import Unpack
 
 from ._edhdp import run_bench, run_evaluate, run_sweep
 from .results import ResultsFile
@@ -34,6 +53,7 @@ __all__ = [
     "Path",
     "PlantParams",
     "RedrawRule",
+    "RunSettings",
     "bench",
     "evaluate",
     "sweep",
@@ -89,15 +109,104 @@ class FullLearner(Learner, Protocol):
     ) -> None: ...
 
 
-def _run(native: Callable[[dict[str, Any]], str], arguments: dict[str, Any]) -> ResultsFile:
-    """``native`` of the keyword arguments of a call (its ``locals()``), unknown ones too: the
-    native side names them. Returns the results file it gives."""
-    options = dict(arguments)
-    options.update(options.pop("unknown"))
-    results: ResultsFile = json.loads(native(options))
+class RunSettings(TypedDict, total=False):
+    """The run settings :func:`bench`, :func:`sweep` and :func:`evaluate` take alike, each
+    the command's flag of that name (``edhdp bench --help``, with ``_`` for ``-``): the type
+    of their ``**settings``, whose keywords ``help(edhdp.bench)`` and ``inspect.signature``
+    list one by one with their defaults (``None``, the protocol's value or the plant's, but
+    ``seeds=10``, ``seed=0``, ``noise=()`` and ``divergence_limit=1e6``). A dict of them can
+    be typed and passed on: ``options: RunSettings = {"seeds": 2}; edhdp.bench(**options)``.
+    """
+
+    protocol: Optional[str]
+    seeds: int
+    seed: int
+    steps: Optional[int]
+    max_trials: Optional[int]
+    failure_cost: Optional[float]
+    init: Optional[Path]
+    noise: Sequence[str]
+    x0: Optional[Numbers]
+    q: Optional[Numbers]
+    r: Optional[Numbers]
+    l_c: Optional[float]
+    l_a: Optional[float]
+    rate_decrement: Optional[float]
+    rate_every: Optional[int]
+    rate_floor: Optional[float]
+    alpha: Optional[float]
+    critic_hidden: Optional[int]
+    actor_hidden: Optional[int]
+    critic_bias: Optional[bool]
+    input_scale: Optional[Numbers]
+    init_range: Optional[float]
+    critic_cycles: Optional[int]
+    actor_cycles: Optional[int]
+    critic_tolerance: Optional[float]
+    actor_tolerance: Optional[float]
+    learn_input_weights: Optional[bool]
+    critic_rescale: Optional[float]
+    bipolar_output: Optional[bool]
+    critic_first: Optional[bool]
+    bang_bang: Optional[float]
+    dead_band: Optional[float]
+    plant_param: Optional[PlantParams]
+    trial_spread: Optional[Numbers]
+    redraw: Optional[RedrawRule]
+    divergence_limit: float
+
+
+# The default of each of RunSettings: None (the protocol's value, or the plant's) but for the
+# fixed ones.
+_SETTINGS_DEFAULTS: Mapping[str, Any] = {
+    **dict.fromkeys(RunSettings.__annotations__),
+    "seeds": 10,
+    "seed": 0,
+    "noise": (),
+    "divergence_limit": 1e6,
+}
+
+_Run = TypeVar("_Run", bound=Callable[..., ResultsFile])
+
+
+def _annotation(hint: object) -> object:
+    """A :class:`RunSettings` key's type as a signature shows it: the text it was written as
+    (``'Optional[str]'``, as the functions' own keywords show theirs)."""
+    return hint.__forward_arg__ if isinstance(hint, ForwardRef) else hint
+
+
+def _signed(run: _Run) -> _Run:
+    """``run``, whose signature (``help``, ``inspect.signature``) lists the keywords of its
+    ``**settings`` (:class:`RunSettings`) one by one, typed, with their defaults."""
+    own = inspect.signature(run)
+    keyword = inspect.Parameter.KEYWORD_ONLY
+    parameters = [p for p in own.parameters.values() if p.kind is not p.VAR_KEYWORD]
+    for name, hint in RunSettings.__annotations__.items():
+        default = _SETTINGS_DEFAULTS[name]
+        parameters.append(
+            inspect.Parameter(name, keyword, default=default, annotation=_annotation(hint))
+        )
+    setattr(run, "__signature__", own.replace(parameters=parameters))
+    return run
+
+
+def _options(arguments: Mapping[str, Any]) -> dict[str, Any]:
+    """The native side's options of a call's keyword arguments (its ``locals()``): every
+    setting, at its default unless given, and unknown keywords too (``**settings`` holds
+    them at run time: the native side names them)."""
+    options = {**_SETTINGS_DEFAULTS, **arguments}
+    options.update(options.pop("settings"))
+    return options
+
+
+def _run(native: Callable[[dict[str, Any]], str], arguments: Mapping[str, Any]) -> ResultsFile:
+    """``native`` of the keyword arguments of a call (:func:`_options`); returns the results
+    file it gives."""
+    results: ResultsFile = json.loads(native(_options(arguments)))
     return results
 
 
+@_signed
 def bench(
     plant: str = "linear",
     *,
@@ -107,44 +216,8 @@ def bench(
     trace: Optional[Path] = None,
     threads: int = 0,
     force: bool = False,
-    protocol: Optional[str] = None,
     learner: Optional[str] = None,
-    seeds: int = 10,
-    seed: int = 0,
-    steps: Optional[int] = None,
-    max_trials: Optional[int] = None,
-    failure_cost: Optional[float] = None,
-    init: Optional[Path] = None,
-    noise: Sequence[str] = (),
-    x0: Optional[Numbers] = None,
-    q: Optional[Numbers] = None,
-    r: Optional[Numbers] = None,
-    l_c: Optional[float] = None,
-    l_a: Optional[float] = None,
-    rate_decrement: Optional[float] = None,
-    rate_every: Optional[int] = None,
-    rate_floor: Optional[float] = None,
-    alpha: Optional[float] = None,
-    critic_hidden: Optional[int] = None,
-    actor_hidden: Optional[int] = None,
-    critic_bias: Optional[bool] = None,
-    input_scale: Optional[Numbers] = None,
-    init_range: Optional[float] = None,
-    critic_cycles: Optional[int] = None,
-    actor_cycles: Optional[int] = None,
-    critic_tolerance: Optional[float] = None,
-    actor_tolerance: Optional[float] = None,
-    learn_input_weights: Optional[bool] = None,
-    critic_rescale: Optional[float] = None,
-    bipolar_output: Optional[bool] = None,
-    critic_first: Optional[bool] = None,
-    bang_bang: Optional[float] = None,
-    dead_band: Optional[float] = None,
-    plant_param: Optional[PlantParams] = None,
-    trial_spread: Optional[Numbers] = None,
-    redraw: Optional[RedrawRule] = None,
-    divergence_limit: float = 1e6,
-    **unknown: NoReturn,
+    **settings: Unpack[RunSettings],
 ) -> ResultsFile:
     """``edhdp bench``: one configuration over ``seeds`` seeds; returns its results file.
 
@@ -161,6 +234,7 @@ def bench(
     return _run(run_bench, locals())
 
 
+@_signed
 def sweep(
     plant: Union[str, Sequence[str]] = "all",
     *,
@@ -171,44 +245,8 @@ def sweep(
     resume: bool = False,
     force: bool = False,
     threads: int = 0,
-    protocol: Optional[str] = None,
     learner: Optional[str] = None,
-    seeds: int = 10,
-    seed: int = 0,
-    steps: Optional[int] = None,
-    max_trials: Optional[int] = None,
-    failure_cost: Optional[float] = None,
-    init: Optional[Path] = None,
-    noise: Sequence[str] = (),
-    x0: Optional[Numbers] = None,
-    q: Optional[Numbers] = None,
-    r: Optional[Numbers] = None,
-    l_c: Optional[float] = None,
-    l_a: Optional[float] = None,
-    rate_decrement: Optional[float] = None,
-    rate_every: Optional[int] = None,
-    rate_floor: Optional[float] = None,
-    alpha: Optional[float] = None,
-    critic_hidden: Optional[int] = None,
-    actor_hidden: Optional[int] = None,
-    critic_bias: Optional[bool] = None,
-    input_scale: Optional[Numbers] = None,
-    init_range: Optional[float] = None,
-    critic_cycles: Optional[int] = None,
-    actor_cycles: Optional[int] = None,
-    critic_tolerance: Optional[float] = None,
-    actor_tolerance: Optional[float] = None,
-    learn_input_weights: Optional[bool] = None,
-    critic_rescale: Optional[float] = None,
-    bipolar_output: Optional[bool] = None,
-    critic_first: Optional[bool] = None,
-    bang_bang: Optional[float] = None,
-    dead_band: Optional[float] = None,
-    plant_param: Optional[PlantParams] = None,
-    trial_spread: Optional[Numbers] = None,
-    redraw: Optional[RedrawRule] = None,
-    divergence_limit: float = 1e6,
-    **unknown: NoReturn,
+    **settings: Unpack[RunSettings],
 ) -> ResultsFile:
     """``edhdp sweep``: every (plant, trigger) cell over the same seeds; returns its results
     file.
@@ -225,6 +263,7 @@ def sweep(
     return _run(run_sweep, locals())
 
 
+@_signed
 def evaluate(
     learner: Learner,
     plant: str = "linear",
@@ -233,43 +272,7 @@ def evaluate(
     trigger: Optional[str] = None,
     out: Optional[Path] = None,
     force: bool = False,
-    protocol: Optional[str] = None,
-    seeds: int = 10,
-    seed: int = 0,
-    steps: Optional[int] = None,
-    max_trials: Optional[int] = None,
-    failure_cost: Optional[float] = None,
-    init: Optional[Path] = None,
-    noise: Sequence[str] = (),
-    x0: Optional[Numbers] = None,
-    q: Optional[Numbers] = None,
-    r: Optional[Numbers] = None,
-    l_c: Optional[float] = None,
-    l_a: Optional[float] = None,
-    rate_decrement: Optional[float] = None,
-    rate_every: Optional[int] = None,
-    rate_floor: Optional[float] = None,
-    alpha: Optional[float] = None,
-    critic_hidden: Optional[int] = None,
-    actor_hidden: Optional[int] = None,
-    critic_bias: Optional[bool] = None,
-    input_scale: Optional[Numbers] = None,
-    init_range: Optional[float] = None,
-    critic_cycles: Optional[int] = None,
-    actor_cycles: Optional[int] = None,
-    critic_tolerance: Optional[float] = None,
-    actor_tolerance: Optional[float] = None,
-    learn_input_weights: Optional[bool] = None,
-    critic_rescale: Optional[float] = None,
-    bipolar_output: Optional[bool] = None,
-    critic_first: Optional[bool] = None,
-    bang_bang: Optional[float] = None,
-    dead_band: Optional[float] = None,
-    plant_param: Optional[PlantParams] = None,
-    trial_spread: Optional[Numbers] = None,
-    redraw: Optional[RedrawRule] = None,
-    divergence_limit: float = 1e6,
-    **unknown: NoReturn,
+    **settings: Unpack[RunSettings],
 ) -> ResultsFile:
     """Your own learner under the suite's protocol; returns a results file (a bench).
 
@@ -306,8 +309,7 @@ def evaluate(
     method's name (``act: expected 1 number (a sequence or a number), got None``) and shows
     the value shortened; the run stops there.
     """
-    options = dict(locals())
+    options = _options(locals())
     del options["learner"]
-    options.update(options.pop("unknown"))
     results: ResultsFile = json.loads(run_evaluate(learner, options))
     return results

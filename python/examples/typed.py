@@ -43,7 +43,9 @@ def main() -> None:
     first = bench["cells"][0]["runs"][0]["metrics"]
     print(f"bench: {runs} runs, the first {first['events']} events in {first['steps']} steps")
 
-    sweep = edhdp.sweep(["linear"], betas=[0.0, 0.01], seeds=2, steps=200, threads=1)
+    # The run settings the three functions share, as a typed dict passed on to one of them.
+    short: edhdp.RunSettings = {"seeds": 2, "steps": 200}
+    sweep = edhdp.sweep(["linear"], betas=[0.0, 0.01], threads=1, **short)
     for cell in sweep["cells"]:
         print(f"sweep: {cell['config']['trigger']}: success rate {success_rate(cell)}")
 
