@@ -4,24 +4,15 @@ edhdp/envs.py."""
 
 import math
 import subprocess
-import warnings
 
 import gymnasium
 import numpy as np
 import pytest
-from gymnasium.utils.env_checker import check_env
+from conftest import unexpected_check_env_warnings
 
 import edhdp
 
 PLANTS = edhdp.plant_names()
-
-# check_env's advice that our spaces knowingly do not follow (documented in edhdp/envs.py):
-# unbounded components, and commands in physical units rather than [-1, 1].
-ALLOWED_WARNINGS = (
-    "is probably too low",
-    "is probably too high",
-    "we recommend using a symmetric and normalized space",
-)
 
 
 def test_every_registered_plant_has_an_environment():
@@ -38,15 +29,7 @@ def test_every_registered_plant_has_an_environment():
 @pytest.mark.parametrize("plant", PLANTS)
 def test_gymnasium_check_env_passes(plant):
     env = gymnasium.make(edhdp.ENV_IDS[plant])
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always")
-        check_env(env.unwrapped)
-    unexpected = [
-        str(w.message)
-        for w in caught
-        if not any(a in str(w.message) for a in ALLOWED_WARNINGS)
-    ]
-    assert unexpected == []
+    assert unexpected_check_env_warnings(env) == []
 
 
 @pytest.mark.parametrize("plant", PLANTS)

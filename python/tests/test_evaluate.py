@@ -65,20 +65,27 @@ def test_a_learner_that_updates_at_every_event_shows_the_triggers_event_count():
     assert learner.learns == 48 and learner.failures == 0
 
 
-def test_the_result_compares_with_a_rust_run(edhdp_bin, tmp_path):
-    mine, rust = tmp_path / "python.json", tmp_path / "rust.json"
-    edhdp.evaluate(LqrPolicy("linear"), plant="linear", seeds=2, steps=300, out=str(mine))
+def compared_with_rust(edhdp_bin, tmp_path, learner, name):
+    """`learner`'s results (2 seeds of 300 steps on linear) written to `tmp_path / name`, and
+    `edhdp compare` of the Rust lqr learner's bench with them: (the file, the comparison)."""
+    mine, rust = tmp_path / name, tmp_path / "rust.json"
+    edhdp.evaluate(learner, plant="linear", seeds=2, steps=300, out=str(mine))
     subprocess.run(
         [edhdp_bin, "bench", "--plant", "linear", "--learner", "lqr", "--seeds", "2",
          "--steps", "300", "--out", str(rust)],
         check=True,
         capture_output=True,
     )
-    o = subprocess.run(
+    compared = subprocess.run(
         [edhdp_bin, "compare", str(rust), str(mine), "--time-threshold", "inf"],
         capture_output=True,
         text=True,
     )
+    return mine, compared
+
+
+def test_the_result_compares_with_a_rust_run(edhdp_bin, tmp_path):
+    mine, o = compared_with_rust(edhdp_bin, tmp_path, LqrPolicy("linear"), "python.json")
     # The learner differs (a configuration change); the costs are the same to 1e-12.
     assert o.returncode == 3, o.stderr
     assert "config.learner" in o.stdout and "lqr" in o.stdout and "python:" in o.stdout
@@ -219,19 +226,7 @@ def test_an_sb3_named_result_compares_with_a_rust_run(edhdp_bin, tmp_path):
     class Named(LqrPolicy):
         learner_name = "sb3:LQR"
 
-    mine, rust = tmp_path / "sb3.json", tmp_path / "rust.json"
-    edhdp.evaluate(Named("linear"), plant="linear", seeds=2, steps=300, out=str(mine))
-    subprocess.run(
-        [edhdp_bin, "bench", "--plant", "linear", "--learner", "lqr", "--seeds", "2",
-         "--steps", "300", "--out", str(rust)],
-        check=True,
-        capture_output=True,
-    )
-    o = subprocess.run(
-        [edhdp_bin, "compare", str(rust), str(mine), "--time-threshold", "inf"],
-        capture_output=True,
-        text=True,
-    )
+    mine, o = compared_with_rust(edhdp_bin, tmp_path, Named("linear"), "sb3.json")
     assert o.returncode == 3, o.stderr
     assert "config.learner" in o.stdout and "sb3:LQR" in o.stdout
     o = subprocess.run(

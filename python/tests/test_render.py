@@ -9,20 +9,13 @@ import warnings
 import gymnasium
 import numpy as np
 import pytest
-from gymnasium.utils.env_checker import check_env
+from conftest import unexpected_check_env_warnings
 from gymnasium.wrappers import RenderCollection
 
 import edhdp
 from edhdp import render
 
 PLANTS = edhdp.plant_names()
-
-# As in test_envs.py: check_env's advice that our spaces knowingly do not follow.
-ALLOWED_WARNINGS = (
-    "is probably too low",
-    "is probably too high",
-    "we recommend using a symmetric and normalized space",
-)
 
 
 def frame_at(plant, state, **params):
@@ -132,16 +125,8 @@ def test_gymnasium_make_renders_the_rapier_cartpole():
 @pytest.mark.parametrize("plant", PLANTS)
 def test_gymnasium_check_env_passes_with_rgb_array(plant):
     env = gymnasium.make(edhdp.ENV_IDS[plant], render_mode="rgb_array")
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always")
-        # It renders the environment, then each mode of its metadata (human too).
-        check_env(env.unwrapped)
-    unexpected = [
-        str(w.message)
-        for w in caught
-        if not any(a in str(w.message) for a in ALLOWED_WARNINGS)
-    ]
-    assert unexpected == []
+    # check_env renders the environment, then each mode of its metadata (human too).
+    assert unexpected_check_env_warnings(env) == []
 
 
 @pytest.mark.parametrize("plant", PLANTS)
