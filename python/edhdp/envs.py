@@ -446,11 +446,7 @@ def plant_class(plant: str) -> type[PlantEnv]:
         **params: float,
     ) -> None:
         """The plant with ``params`` for its physical parameters (see the class)."""
-        if "plant" in params:
-            raise OptionTypeError(
-                f"plant: {name} is the plant {plant!r}; PlantEnv(plant) builds any other",
-                "plant",
-            )
+        _refuse_plant(params, name, plant, "PlantEnv(plant)")
         PlantEnv.__init__(self, plant, failure_cost, render_mode, **params)
 
     cls = _generated(
@@ -467,6 +463,15 @@ def plant_class(plant: str) -> type[PlantEnv]:
 
 
 _T = TypeVar("_T")
+
+
+def _refuse_plant(params: dict[str, float], name: str, plant: str, general: str) -> None:
+    """Refuses a ``plant`` among the physical parameters ``params`` of the class ``name``, made
+    for the plant ``plant``: ``general`` (``"PlantEnv(plant)"``) builds any other."""
+    if "plant" in params:
+        raise OptionTypeError(
+            f"plant: {name} is the plant {plant!r}; {general} builds any other", "plant"
+        )
 
 
 def _generated(

@@ -62,6 +62,7 @@ from .envs import (
     _generated,
     _options,
     _real,
+    _refuse_plant,
     _render_mode,
     _seed,
     _start_state,
@@ -359,11 +360,7 @@ def vector_class(plant: str) -> type[PlantVectorEnv]:
         **params: float,
     ) -> None:
         """``num_envs`` copies of the plant with ``params`` for its physical parameters."""
-        if "plant" in params:
-            raise OptionTypeError(
-                f"plant: {name} is the plant {plant!r}; PlantVectorEnv(plant=...) builds any other",
-                "plant",
-            )
+        _refuse_plant(params, name, plant, "PlantVectorEnv(plant=...)")
         PlantVectorEnv.__init__(
             self, num_envs, plant, failure_cost, max_episode_steps, render_mode, **params
         )

@@ -240,6 +240,8 @@ def test_bad_arguments_raise_one_line_errors_naming_them():
     err(ValueError, "render_mode", PlantVectorEnv, 2, render_mode="rgb")
     err(ValueError, "no_such", PlantVectorEnv, 2, no_such=1.0)
     err(ValueError, "unknown plant", PlantVectorEnv, 2, plant="nope")
+    err(TypeError, "plant: CartPoleRk4VectorEnv is the plant 'cartpole-rk4'; PlantVectorEnv",
+        edhdp.vector.vector_class("cartpole-rk4"), 2, plant="cartpole")
 
     env = PlantVectorEnv(3, plant="cartpole-analytic")
     err(ResetNeeded, "reset", env.step, np.zeros((3, 1)))
