@@ -110,7 +110,8 @@ impl<'py> Keywords<'py> {
     }
 
     /// A list of numbers, given as a sequence or as comma-separated text (read as the library
-    /// reads it, `edhdp::experiment::settings::parse_list`); `key` is the library's field.
+    /// reads it, `edhdp::experiment::settings::parse_list`); `key` is the library's field. An
+    /// item that is not a number (a `bool` too, which `float()` takes) is the wrong type.
     pub(crate) fn list(&self, key: &'static str) -> PyResult<Option<Vec<f64>>> {
         let Some(v) = self.take(key)? else {
             return Ok(None);
@@ -118,9 +119,18 @@ impl<'py> Keywords<'py> {
         if let Ok(text) = v.extract::<String>() {
             return parse_list(key, &text).map(Some).map_err(|e| self.error(e));
         }
-        v.extract::<Vec<f64>>()
+        let wrong = || self.wrong_type(key, "a list of numbers", &v);
+        let items: Vec<Bound<'py, PyAny>> = v.extract().map_err(|_| wrong())?;
+        items
+            .iter()
+            .map(|x| {
+                if is_bool(x) {
+                    return Err(wrong());
+                }
+                x.extract::<f64>().map_err(|_| wrong())
+            })
+            .collect::<PyResult<Vec<f64>>>()
             .map(Some)
-            .map_err(|_| self.wrong_type(key, "a list of numbers", &v))
     }
 
     /// Text items: one string or a sequence of strings.
@@ -275,30 +285,30 @@ pub(crate) fn bad_path(path: &Path) -> Option<&'static str> {
 }
 
 /// The plant parameters of `plant_param`: `{name: number}`, `[(name, number), …]` or
-/// `"NAME=VALUE,…"`.
+/// `"NAME=VALUE,…"`; a `bool` is not a number.
 fn plant_parameters(kw: &Keywords<'_>) -> PyResult<Vec<(String, f64)>> {
     const KEY: &str = "plant_param";
     const WHAT: &str = "{name: number} or 'NAME=VALUE,…'";
     let Some(v) = kw.take(KEY)? else {
         return Ok(Vec::new());
     };
-    if let Ok(map) = v.cast::<PyDict>() {
-        return map
-            .iter()
-            .map(|(k, x)| {
-                if is_bool(&x) {
-                    return Err(kw.wrong_type(KEY, WHAT, &v));
-                }
-                Ok((k.extract::<String>()?, x.extract::<f64>()?))
-            })
-            .collect::<PyResult<_>>()
-            .map_err(|_| kw.wrong_type(KEY, WHAT, &v));
-    }
     if v.is_instance_of::<PyString>() {
         let text: String = v.extract()?;
         return parse_assignments(&text).map_err(|e| kw.error(e));
     }
-    v.extract::<Vec<(String, f64)>>()
+    let pairs: Vec<(Bound<'_, PyAny>, Bound<'_, PyAny>)> = match v.cast::<PyDict>() {
+        Ok(map) => map.iter().collect(),
+        Err(_) => v.extract().map_err(|_| kw.wrong_type(KEY, WHAT, &v))?,
+    };
+    pairs
+        .iter()
+        .map(|(k, x)| {
+            if is_bool(x) {
+                return Err(kw.wrong_type(KEY, WHAT, &v));
+            }
+            Ok((k.extract::<String>()?, x.extract::<f64>()?))
+        })
+        .collect::<PyResult<_>>()
         .map_err(|_| kw.wrong_type(KEY, WHAT, &v))
 }
 

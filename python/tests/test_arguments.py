@@ -217,6 +217,24 @@ def test_numpy_integers_and_floats_are_taken_where_python_ones_are():
     refused(OptionError, "beta", edhdp.bench, beta=10**400)
 
 
+def test_a_bool_in_a_list_of_numbers_is_refused():
+    e = refused(OptionTypeError, "x0", edhdp.bench, x0=[True, 0.0])
+    assert str(e) == "x0: expected a list of numbers, got [True, 0.0]"
+    refused(OptionTypeError, "betas", edhdp.sweep, "linear", betas=[0, False])
+    refused(OptionTypeError, "q", edhdp.bench, q=[1.0, np.bool_(True)])
+    refused(OptionTypeError, "input_scale", edhdp.bench, input_scale=np.array([True, True]))
+    refused(OptionTypeError, "trial_spread", edhdp.bench, "cartpole", trial_spread=[True] * 4)
+    # Nor a plant parameter's value, as a dict or as pairs.
+    for given in ({"saturate": True}, [("saturate", True)]):
+        refused(OptionTypeError, "plant_param", edhdp.bench, "cartpole", plant_param=given)
+    # Numbers, NumPy's too, are taken.
+    a = edhdp.bench(seeds=1, steps=20, x0=np.array([0.1, 0.0]), q=[np.float32(1), 1])
+    b = edhdp.bench(seeds=1, steps=20, x0=[0.1, 0.0], q=[1.0, 1.0])
+    assert [r["metrics"] for r in a["cells"][0]["runs"]] == [
+        r["metrics"] for r in b["cells"][0]["runs"]
+    ]
+
+
 def test_path_keywords_refuse_a_nul_byte_before_the_work():
     refused(OptionError, "out", edhdp.bench, seeds=1, steps=10, out="x\0.json")
     refused(OptionError, "trace", edhdp.bench, seeds=1, steps=10, trace="x\0.csv")
