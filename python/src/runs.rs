@@ -108,8 +108,8 @@ fn sweep_choice(kw: &Keywords<'_>) -> PyResult<(Vec<String>, Option<Vec<TriggerS
     Ok((plants, given))
 }
 
-/// A sweep's output arguments (`out`, `shard`, `resume`, `force`, `threads`), taken from `kw`;
-/// `resume` needs `out`.
+/// A sweep's output arguments (`out`, `shard`, `resume`, `force`, `threads`), taken from `kw`.
+/// That `resume` needs `out` is the library's check (`study::execute`), named `resume`.
 struct SweepOutput {
     out: Option<PathBuf>,
     shard: Option<Shard>,
@@ -121,14 +121,10 @@ struct SweepOutput {
 fn sweep_output(kw: &Keywords<'_>) -> PyResult<SweepOutput> {
     let out = kw.path("out")?;
     let shard = kw.parsed("shard", |s| s.parse::<Shard>())?;
-    let resume = kw.bool("resume")?.unwrap_or(false);
-    if resume && out.is_none() {
-        return Err(kw.bad("resume", "needs out, the results file to resume"));
-    }
     Ok(SweepOutput {
         out,
         shard,
-        resume,
+        resume: kw.bool("resume")?.unwrap_or(false),
         force: kw.bool("force")?.unwrap_or(false),
         threads: kw.usize("threads")?.unwrap_or(0),
     })
@@ -172,7 +168,8 @@ pub(crate) fn run_sweep(py: Python<'_>, options: Bound<'_, PyDict>) -> PyResult<
 /// the same checks as `run_sweep` (every keyword known and valid, every cell's configuration
 /// valid), without running anything. Returns the number of (cell, seed) jobs of the sweep (of
 /// its `shard` when one is given); raises `OptionError` naming a bad argument. `out`,
-/// `resume`, `force` and `threads` are checked and ignored.
+/// `resume`, `force` and `threads` are checked and ignored: a `resume` without `out`, which
+/// the library refuses when the plan runs, is not seen here (`edhdp.distributed` sets both).
 #[pyfunction]
 pub(crate) fn check_sweep(options: Bound<'_, PyDict>) -> PyResult<usize> {
     let kw = Keywords::new(&options)?;

@@ -136,7 +136,7 @@ def test_no_file_is_written_without_out(tmp_path, monkeypatch):
         (lambda: edhdp.bench(beta=0.1, trigger="periodic:2"), OptionError, "trigger", "give one"),
         (lambda: edhdp.bench(threads=5000), OptionError, "threads", "at most"),
         (lambda: edhdp.bench(colour="red"), OptionError, "colour", "unexpected keyword argument 'colour'"),
-        (lambda: edhdp.sweep("linear", resume=True), OptionError, "resume", "needs out"),
+        (lambda: edhdp.sweep("linear", resume=True), OptionError, "resume", "resume: needs out, the results file to resume"),
         (lambda: edhdp.sweep("linear", betas=[0, 0]), OptionError, "betas", "given twice"),
         (lambda: edhdp.sweep("linear", x0=[1.0]), OptionError, "x0", "linear, paper:0: x0 must be"),
         (lambda: edhdp.evaluate(object(), "linear"), OptionError, "learner", "act(x)"),
