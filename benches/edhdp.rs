@@ -7,9 +7,7 @@
 //! `cargo bench` measures; `cargo bench -- --test` runs every bench once, unmeasured.
 
 use criterion::measurement::WallTime;
-use criterion::{
-    criterion_group, BatchSize, BenchmarkGroup, BenchmarkId, Criterion, IntoBenchmarkId, Throughput,
-};
+use criterion::{criterion_group, BatchSize, BenchmarkGroup, BenchmarkId, Criterion, Throughput};
 use edhdp::algorithm::agent::{Agent, AgentConfig};
 use edhdp::algorithm::learner::{Learner, StepInfo};
 use edhdp::experiment::config::Config;
@@ -100,7 +98,7 @@ fn agent_with(plant: &dyn Plant, agent: AgentConfig) -> Agent {
 /// event when `events`, else none (checked in debug builds).
 fn bench_steps(
     g: &mut BenchmarkGroup<'_, WallTime>,
-    id: impl IntoBenchmarkId,
+    id: BenchmarkId,
     a: &mut Agent,
     xs: &[Vec<f64>],
     events: bool,
@@ -469,7 +467,13 @@ fn trigger_rules(c: &mut Criterion) {
                 ..AgentConfig::default()
             },
         );
-        bench_steps(&mut g, rule.name, &mut a, &xs, false);
+        bench_steps(
+            &mut g,
+            BenchmarkId::from_parameter(rule.name),
+            &mut a,
+            &xs,
+            false,
+        );
     }
     g.finish();
 }

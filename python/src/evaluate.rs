@@ -250,7 +250,7 @@ impl Learner for PyLearner<'_> {
         self.frame.new_trial();
     }
 
-    edhdp::held_control_methods!();
+    edhdp::algorithm::learner::held::held_control_methods!();
 }
 
 impl External for PyLearner<'_> {

@@ -2,7 +2,7 @@
 //! per seed, coloured by outcome, with the median over the runs that did not diverge.
 
 use crate::error::Error;
-use crate::figures::svg::{chart_on, colour, err, legend, snap, tick, titled, PlotResult};
+use crate::figures::svg::{chart_on, colour, drawn, err, legend, snap, tick, Area, PlotResult};
 use plotters::prelude::*;
 
 /// One run of a single-β file, for [`runs`].
@@ -21,19 +21,16 @@ pub struct RunPoint {
 /// The learning events of every run of one cell (a bench file, a single β): one point per
 /// seed, coloured by outcome, with the median over the runs that did not diverge.
 pub fn runs(points: &[RunPoint], title: &str) -> Result<String, Error> {
-    let mut svg = String::new();
-    draw_runs(&mut svg, points, title).map_err(|e| Error::Runtime(format!("cannot draw: {e}")))?;
-    Ok(svg)
+    drawn(420, title, |body, _| draw_runs(body, points)).map(|m| m.svg)
 }
 
-fn draw_runs(svg: &mut String, points: &[RunPoint], title: &str) -> PlotResult {
-    let body = titled(svg, 420, title)?;
+fn draw_runs(body: &Area<'_>, points: &[RunPoint]) -> PlotResult {
     let (first, last) = (
         points.iter().map(|p| p.seed).min().unwrap_or(0) as f64,
         points.iter().map(|p| p.seed).max().unwrap_or(0) as f64,
     );
     let top_events = points.iter().map(|p| p.events).fold(1.0f64, f64::max);
-    let mut chart = chart_on(&body, first - 0.5..last + 0.5, 0f64..top_events * 1.5)?;
+    let mut chart = chart_on(body, first - 0.5..last + 0.5, 0f64..top_events * 1.5)?;
     // Headroom above the highest run keeps the legend off the points.
     let span = top_events * 1.5;
     let y_tick = |v: &f64| tick(&snap(*v, span));
@@ -101,5 +98,5 @@ fn draw_runs(svg: &mut String, points: &[RunPoint], title: &str) -> PlotResult {
             .legend(move |(x, y)| Circle::new((x + 9, y), 5, col.filled()));
     }
     legend(&mut chart, SeriesLabelPosition::UpperLeft)?;
-    body.present().map_err(err)
+    Ok(())
 }

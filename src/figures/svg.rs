@@ -122,6 +122,20 @@ pub(super) fn chart_on<'a, 'b, X: AsRangedCoord, Y: AsRangedCoord>(
         .map_err(err)
 }
 
+/// The points `(k · scale, v)` of the values `v(k)` a curve can draw: finite ones, and on a
+/// logarithmic axis (`log_y`) positive ones.
+fn drawable(
+    values: &[f64],
+    scale: f64,
+    log_y: bool,
+) -> impl DoubleEndedIterator<Item = (f64, f64)> + '_ {
+    values
+        .iter()
+        .enumerate()
+        .filter(move |(_, v)| v.is_finite() && (!log_y || **v > 0.0))
+        .map(move |(k, v)| (k as f64 * scale, *v))
+}
+
 fn range(values: impl Iterator<Item = f64>, log: bool) -> (f64, f64) {
     let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
     for v in values.filter(|v| v.is_finite() && (!log || *v > 0.0)) {
@@ -152,10 +166,12 @@ pub fn curves(
     dt: Option<f64>,
     log_y: bool,
 ) -> Result<String, Error> {
-    let mut svg = String::new();
-    draw_curves(&mut svg, fig, title, y_labels, dt, log_y)
-        .map_err(|e| Error::Runtime(format!("cannot draw: {e}")))?;
-    Ok(svg)
+    let panels = fig.curves.first().map_or(1, |c| c.bands.len()).max(1);
+    let height = 80 + 260 * panels as u32;
+    drawn(height, title, |body, _| {
+        draw_curves(body, fig, panels, y_labels, dt, log_y)
+    })
+    .map(|m| m.svg)
 }
 
 /// The first band of every curve as small multiples: one panel per β (two columns, a shared
@@ -168,24 +184,22 @@ pub fn small_multiples(
     dt: Option<f64>,
     log_y: bool,
 ) -> Result<String, Error> {
-    let mut svg = String::new();
-    draw_small_multiples(&mut svg, fig, title, y_label, dt, log_y)
-        .map_err(|e| Error::Runtime(format!("cannot draw: {e}")))?;
-    Ok(svg)
+    let rows = fig.curves.len().max(1).div_ceil(2);
+    let height = 60 + 210 * rows as u32;
+    drawn(height, title, |body, _| {
+        draw_small_multiples(body, fig, rows, y_label, dt, log_y)
+    })
+    .map(|m| m.svg)
 }
 
 fn draw_small_multiples(
-    svg: &mut String,
+    body: &Area<'_>,
     fig: &CurveFigure,
-    title: &str,
+    rows: usize,
     y_label: &str,
     dt: Option<f64>,
     log_y: bool,
 ) -> PlotResult {
-    let n = fig.curves.len().max(1);
-    let rows = n.div_ceil(2);
-    let height = 60 + 210 * rows as u32;
-    let body = titled(svg, height, title)?;
     let areas = body.split_evenly((rows, 2));
     let scale = dt.unwrap_or(1.0);
     let x_label = if dt.is_some() { "time (s)" } else { "step k" };
@@ -204,7 +218,6 @@ fn draw_small_multiples(
     });
     let (lo, hi) = range(ys, log_y);
     let x_max = (len - 1) as f64 * scale;
-    let ok = |v: f64| v.is_finite() && (!log_y || v > 0.0);
     for (i, (c, area)) in fig.curves.iter().zip(areas.iter()).enumerate() {
         let col = colour(i);
         let mut builder = ChartBuilder::on(area);
@@ -229,14 +242,7 @@ fn draw_small_multiples(
             .curves
             .first()
             .and_then(|r| r.bands.first())
-            .map(|b| {
-                b.median
-                    .iter()
-                    .enumerate()
-                    .filter(|(_, v)| ok(**v))
-                    .map(|(k, v)| (k as f64 * scale, *v))
-                    .collect()
-            })
+            .map(|b| drawable(&b.median, scale, log_y).collect())
             .unwrap_or_default();
         macro_rules! draw {
             ($chart:expr, $span:expr) => {{
@@ -282,20 +288,17 @@ fn draw_small_multiples(
             );
         }
     }
-    body.present().map_err(err)
+    Ok(())
 }
 
 fn draw_curves(
-    svg: &mut String,
+    body: &Area<'_>,
     fig: &CurveFigure,
-    title: &str,
+    panels: usize,
     y_labels: &[&str],
     dt: Option<f64>,
     log_y: bool,
 ) -> PlotResult {
-    let panels = fig.curves.first().map_or(1, |c| c.bands.len()).max(1);
-    let height = 80 + 260 * panels as u32;
-    let body = titled(svg, height, title)?;
     // The legend has a column of its own, so that it never hides a curve.
     let (body, key) = body.split_horizontally(WIDTH - LEGEND_WIDTH);
     curve_legend(&key, fig)?;
@@ -336,7 +339,7 @@ fn draw_curves(
             panel(&mut chart, fig, p, scale, Some(hi - lo), x_label, y_label)?;
         }
     }
-    body.present().map_err(err)
+    Ok(())
 }
 
 /// The mesh and the bands of panel `p`, on a chart of either y scale: `y_span` is the span
@@ -432,27 +435,13 @@ where
     X: Ranged<ValueType = f64>,
     Y: Ranged<ValueType = f64>,
 {
-    let ok = |v: f64| v.is_finite() && (!log_y || v > 0.0);
     for (i, c) in fig.curves.iter().enumerate() {
         let Some(b) = c.bands.get(panel) else {
             continue;
         };
         let col = colour_of(i);
-        let upper: Vec<(f64, f64)> = b
-            .q75
-            .iter()
-            .enumerate()
-            .filter(|(_, v)| ok(**v))
-            .map(|(k, v)| (k as f64 * scale, *v))
-            .collect();
-        let lower: Vec<(f64, f64)> = b
-            .q25
-            .iter()
-            .enumerate()
-            .filter(|(_, v)| ok(**v))
-            .map(|(k, v)| (k as f64 * scale, *v))
-            .rev()
-            .collect();
+        let upper: Vec<(f64, f64)> = drawable(&b.q75, scale, log_y).collect();
+        let lower: Vec<(f64, f64)> = drawable(&b.q25, scale, log_y).rev().collect();
         let mut poly = upper;
         poly.extend(lower);
         if poly.len() > 2 {
@@ -465,11 +454,7 @@ where
         }
         chart
             .draw_series(LineSeries::new(
-                b.median
-                    .iter()
-                    .enumerate()
-                    .filter(|(_, v)| ok(**v))
-                    .map(|(k, v)| (k as f64 * scale, *v)),
+                drawable(&b.median, scale, log_y),
                 col.stroke_width(2),
             ))
             .map_err(err)?;
@@ -497,7 +482,7 @@ where
 
 /// A white figure `WIDTH × height` drawn into `svg` with `title` across its top 40 pixels;
 /// returns the area below the title.
-pub(super) fn titled<'a>(
+fn titled<'a>(
     svg: &'a mut String,
     height: u32,
     title: &str,

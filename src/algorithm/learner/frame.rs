@@ -3,6 +3,8 @@
 //! trigger rule tests every other step against the state at the last event, and the control
 //! is held in between (`docs/algorithm.md`, trigger rules).
 
+use crate::algorithm::agent::{inverse_scale, AgentConfig};
+use crate::algorithm::learner::LearnerRow;
 use crate::algorithm::math::{copy_short, symmetric_eigen_range};
 use crate::algorithm::trigger::{Rule, Setup, Situation, TriggerSpec, Verdict};
 use crate::error::Error;
@@ -26,6 +28,29 @@ pub struct EventFrame {
 }
 
 impl EventFrame {
+    /// The frame of a learner of `row` on a plant with `m` states and `n` controls under
+    /// `agent`'s trigger and `cost`, with the inverse input scale its networks see
+    /// ([`inverse_scale`]). Refuses a trigger the learner does not answer and a cost that is
+    /// not `m × m` and `n × n`.
+    pub fn for_learner(
+        row: &LearnerRow,
+        agent: &AgentConfig,
+        cost: &Cost,
+        m: usize,
+        n: usize,
+    ) -> Result<(Self, Vec<f64>), Error> {
+        row.answers(&agent.trigger)?;
+        if cost.q.len() != m * m || cost.r.len() != n * n {
+            return Err(Error::invalid(
+                "cost",
+                format!("q, r: the cost must be {m}x{m} and {n}x{n}"),
+            ));
+        }
+        let inv = inverse_scale(agent.input_scale.as_deref(), m, n)?;
+        let frame = Self::new(&agent.trigger, cost, m, agent.dead_band)?;
+        Ok((frame, inv))
+    }
+
     /// The frame of `trigger` on a plant with state dimension `m` and cost `cost` (for the
     /// rules' `λ_min(Q)`, `λ_max(R)`), with the state rules' dead band `dead_band`. The caller
     /// has checked that the learner answers the rule

@@ -119,8 +119,9 @@ impl HeldControl {
 /// [`Counters`](crate::algorithm::learner::Counters) field `counters`: `control`,
 /// `actuates_as_is`, `actuate`, `cost_held` and `counters`, each the field's. Written inside
 /// the learner's `impl Learner for …` block.
+#[doc(hidden)]
 #[macro_export]
-macro_rules! held_control_methods {
+macro_rules! __held_control_methods {
     () => {
         fn control(&self) -> &[f64] {
             self.held.u()
@@ -143,3 +144,5 @@ macro_rules! held_control_methods {
         }
     };
 }
+#[doc(inline)]
+pub use __held_control_methods as held_control_methods;

@@ -160,7 +160,7 @@ impl Learner for Lqr {
         self.frame.new_trial();
     }
 
-    crate::held_control_methods!();
+    super::held::held_control_methods!();
 
     fn value(&self, x: &[f64], u: &[f64]) -> Option<f64> {
         let mut next = vec![0.0; self.m];

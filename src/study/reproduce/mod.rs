@@ -11,6 +11,7 @@ use crate::algorithm::trigger::parse_groups;
 use crate::error::Error;
 use crate::experiment::config::Config;
 use crate::experiment::noise::NoiseSpec;
+use crate::experiment::runner::RunOutcome;
 use crate::figures::svg;
 use crate::figures::{
     eta_curves, events_point, frontier_of, plain_runs, record_runs, state_curves, table_row,
@@ -223,6 +224,41 @@ impl Fig2<'_> {
         };
         let draw = || svg::curves(&fig, &self.title, self.labels, self.dt, false);
         figure(dir, "fig2", &fig, draw, report)
+    }
+}
+
+/// Fig. 3 of one plant: learning events and success versus β, one point per β of its runs.
+struct Fig3<'a> {
+    /// The plant's name.
+    plant: &'a str,
+    /// The setting in words, for the figure's JSON.
+    setting: String,
+    /// The configuration's seed.
+    seed: u64,
+    /// The β of each set of runs.
+    betas: &'a [f64],
+    /// The runs, one set per β.
+    runs: &'a [Vec<RunOutcome>],
+    /// The figure's title.
+    title: String,
+}
+
+impl Fig3<'_> {
+    /// Writes `dir/fig3.json` and `dir/fig3.svg`.
+    fn write(self, dir: &Path, report: &dyn Reporter) -> Result<(), Error> {
+        let fig = EventsFigure {
+            figure: "fig3".into(),
+            plant: self.plant.into(),
+            setting: self.setting,
+            seed: self.seed,
+            points: self
+                .betas
+                .iter()
+                .zip(self.runs)
+                .map(|(&b, r)| events_point(b, &r.iter().map(|o| &o.metrics).collect::<Vec<_>>()))
+                .collect(),
+        };
+        figure(dir, "fig3", &fig, || svg::events(&fig, &self.title), report)
     }
 }
 
@@ -469,24 +505,15 @@ fn linear(dir: &Path, seeds: usize, report: &dyn Reporter) -> Result<(), Error> 
     let mut c = base.clone();
     c.steps = 1000;
     let runs = plain_runs(&c, LINEAR_GRID, seeds).map_err(fail)?;
-    let fig = EventsFigure {
-        figure: "fig3".into(),
-        plant: "linear".into(),
+    Fig3 {
+        plant: "linear",
         setting: setting("1000 steps"),
         seed: c.seed,
-        points: LINEAR_GRID
-            .iter()
-            .zip(&runs)
-            .map(|(&b, r)| events_point(b, &r.iter().map(|o| &o.metrics).collect::<Vec<_>>()))
-            .collect(),
-    };
-    figure(
-        dir,
-        "fig3",
-        &fig,
-        || svg::events(&fig, "Fig. 3, linear plant: learning events versus β"),
-        report,
-    )?;
+        betas: LINEAR_GRID,
+        runs: &runs,
+        title: "Fig. 3, linear plant: learning events versus β".into(),
+    }
+    .write(dir, report)?;
 
     // Fig. 4: weight drift under the paper's noise, and under a tenth of it.
     for (name, spec, what) in [

@@ -1,15 +1,15 @@
 //! The paper's figures on a physics plant (Figs. 2, 3 and 4 under the physics protocol, and
 //! Table II on the cart-pole): [`physics`], one figure per method of [`Physics`].
 
-use super::{fail, figure, noise, plant, row, table2, Fig2, Reporter, DRIFT_BETAS, PHYSICS_GRID};
+use super::{
+    fail, figure, noise, plant, row, table2, Fig2, Fig3, Reporter, DRIFT_BETAS, PHYSICS_GRID,
+};
 use crate::algorithm::networks::Weights;
 use crate::error::Error;
 use crate::experiment::config::Config;
 use crate::experiment::runner::RunOutcome;
 use crate::figures::svg;
-use crate::figures::{
-    eta_curves, events_point, plain_runs, record_runs, CurveFigure, EventsFigure,
-};
+use crate::figures::{eta_curves, plain_runs, record_runs, CurveFigure};
 use std::path::Path;
 
 /// One physics plant's part of `reproduce`: what its figures share.
@@ -87,24 +87,15 @@ impl Physics<'_> {
             (self.name, self.dir, self.seeds, self.report, &self.base);
         report.stage(format!("{name}: Fig. 3"));
         let runs = plain_runs(base, grid, seeds).map_err(fail)?;
-        let fig = EventsFigure {
-            figure: "fig3".into(),
-            plant: name.into(),
+        Fig3 {
+            plant: name,
             setting: self.setting("runs of up to 1000 trials, success = a trial of 5000 steps"),
             seed: base.seed,
-            points: grid
-                .iter()
-                .zip(&runs)
-                .map(|(&b, r)| events_point(b, &r.iter().map(|o| &o.metrics).collect::<Vec<_>>()))
-                .collect(),
-        };
-        figure(
-            dir,
-            "fig3",
-            &fig,
-            || svg::events(&fig, &format!("Fig. 3, {name}: learning events versus β")),
-            report,
-        )?;
+            betas: grid,
+            runs: &runs,
+            title: format!("Fig. 3, {name}: learning events versus β"),
+        }
+        .write(dir, report)?;
         Ok(runs)
     }
 

@@ -54,7 +54,7 @@ use super::frame::EventFrame;
 use super::held::HeldControl;
 use super::layers::{descend, largest_norm_sq};
 use super::{Counters, Learner, LearnerRow, StepInfo};
-use crate::algorithm::agent::{inverse_scale, AgentConfig};
+use crate::algorithm::agent::AgentConfig;
 use crate::algorithm::math::{copy_short, dist_sq, norm_sq};
 use crate::algorithm::trigger::Internal;
 use crate::error::Error;
@@ -223,7 +223,7 @@ impl Grhdp {
         n: usize,
     ) -> Result<Self, Error> {
         goal.check(agent)?;
-        ROW.answers(&agent.trigger)?;
+        let (frame, inv) = EventFrame::for_learner(&ROW, agent, cost, m, n)?;
         let dims = weights.dims(m, n)?;
         let want = goal.dims(agent, m, n);
         if dims != want {
@@ -241,14 +241,6 @@ impl Grhdp {
                 ),
             ));
         }
-        if cost.q.len() != m * m || cost.r.len() != n * n {
-            return Err(Error::invalid(
-                "cost",
-                format!("q, r: the cost must be {m}x{m} and {n}x{n}"),
-            ));
-        }
-        let inv = inverse_scale(agent.input_scale.as_deref(), m, n)?;
-        let frame = EventFrame::new(&agent.trigger, cost, m, agent.dead_band)?;
         let w_out = |w: &GrhdpWeights| {
             [
                 w.critic_output.clone(),
@@ -519,7 +511,7 @@ impl Learner for Grhdp {
         self.j_prev = None;
     }
 
-    crate::held_control_methods!();
+    super::held::held_control_methods!();
 
     /// `η` of eq. 39 over the three networks: the accumulated squared change of the output
     /// weights over `N_hc + N_hg + N_ha`.

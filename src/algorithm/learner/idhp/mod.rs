@@ -66,7 +66,7 @@ use super::frame::EventFrame;
 use super::held::HeldControl;
 use super::layers::{descend, largest_norm_sq};
 use super::{Counters, Learner, LearnerRow, StepInfo};
-use crate::algorithm::agent::{inverse_scale, AgentConfig};
+use crate::algorithm::agent::AgentConfig;
 use crate::algorithm::math::{copy_short, dist_sq, norm_sq};
 use crate::error::Error;
 use edhdp_plants::Cost;
@@ -202,7 +202,7 @@ impl Idhp {
         n: usize,
     ) -> Result<Self, Error> {
         model.check(agent)?;
-        ROW.answers(&agent.trigger)?;
+        let (frame, inv) = EventFrame::for_learner(&ROW, agent, cost, m, n)?;
         let dims = weights.dims(m, n)?;
         let want = IdhpConfig::dims(agent, m, n);
         if dims != want {
@@ -215,14 +215,6 @@ impl Idhp {
                 ),
             ));
         }
-        if cost.q.len() != m * m || cost.r.len() != n * n {
-            return Err(Error::invalid(
-                "cost",
-                format!("q, r: the cost must be {m}x{m} and {n}x{n}"),
-            ));
-        }
-        let inv = inverse_scale(agent.input_scale.as_deref(), m, n)?;
-        let frame = EventFrame::new(&agent.trigger, cost, m, agent.dead_band)?;
         Ok(Self {
             grad: IdhpWeights::zeros(dims),
             before: [weights.critic_output.clone(), weights.actor_output.clone()],
@@ -467,7 +459,7 @@ impl Learner for Idhp {
         self.frame.new_trial();
     }
 
-    crate::held_control_methods!();
+    super::held::held_control_methods!();
 
     /// `η` of eq. 39 over both networks: the accumulated squared change of the output weights
     /// over `N_hc + N_ha`.
