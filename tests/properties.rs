@@ -100,7 +100,7 @@ proptest! {
         let runs: Vec<RunRecord> = (0..2)
             .map(|i| run(&c, p.as_mut(), seed + i, None, &mut Silent).unwrap().into())
             .collect();
-        let cell = Cell::new(PlantRecord::of(p.as_ref()), c, runs, Timing::new(0.1, 200));
+        let cell = Cell::new(PlantRecord::of(p.as_ref()), c, runs, Timing::new(0.1, Some(0.1), 200));
         let file = ResultsFile::new("bench", Meta::now(1), None, vec![cell]);
         let cmp = edhdp::results::compare::compare(&file, &file, 0.0);
         prop_assert!(!cmp.regressed() && cmp.changes.is_empty() && cmp.common == 1);

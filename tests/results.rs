@@ -4,7 +4,7 @@
 #[test]
 fn a_schema_1_file_reads_as_the_paper_rule() {
     // A results file written before trigger rules (schema 1, `beta` in each config) reads as
-    // schema 2 with trigger paper:β, then as schema 3, so compare, merge and plot accept
+    // schema 2 with trigger paper:β, then as schemas 3 and 4, so compare, merge and plot accept
     // committed old files.
     let path = std::path::Path::new(concat!(
         env!("CARGO_MANIFEST_DIR"),
@@ -31,7 +31,7 @@ fn a_schema_2_file_reads_with_what_its_runs_imply() {
     let text = std::fs::read_to_string(path).unwrap();
     assert!(text.contains("\"schema_version\": 2") && !text.contains("cycles_per_step"));
     let file = edhdp::results::read(path).unwrap();
-    assert_eq!(file.schema_version, 3);
+    assert_eq!(file.schema_version, edhdp::results::SCHEMA_VERSION);
     let mut redrew = 0;
     for cell in &file.cells {
         for r in &cell.runs {
@@ -88,4 +88,72 @@ fn a_schema_3_file_must_hold_its_trials_since_the_last_redraw() {
     v["cells"][0]["runs"][0]["metrics"]["trials_since_redraw"] = 9999.into();
     let wrong = edhdp::results::parse(path, v.to_string().as_bytes()).unwrap_err();
     assert!(wrong.to_string().contains("minus redraw_trial"), "{wrong}");
+}
+
+/// The median of `v` (sorted here), the mean of the two middle values for an even count.
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    let n = v.len();
+    if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        0.5 * (v[n / 2 - 1] + v[n / 2])
+    }
+}
+
+#[test]
+fn a_schema_3_file_reads_with_its_steps_to_success_and_without_timing() {
+    // results/sweep.json, committed by schema 3: it recorded neither the runs' timing nor the
+    // steps to success. Read, each aggregate's steps to success comes from its runs, as
+    // schema 4 computes it (the whole aggregate is what schema 4 makes of those runs); the
+    // runs' timing and the cells' CPU seconds stay absent.
+    use edhdp::experiment::metrics::{Aggregate, STEPS_TO_SUCCESS};
+    let path = std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/results/sweep.json"));
+    let text = std::fs::read_to_string(path).unwrap();
+    assert!(text.contains("\"schema_version\": 3"));
+    assert!(!text.contains(STEPS_TO_SUCCESS) && !text.contains("cpu_seconds"));
+    let file = edhdp::results::read(path).unwrap();
+    assert_eq!(file.schema_version, edhdp::results::SCHEMA_VERSION);
+    let mut summarised = 0;
+    for cell in &file.cells {
+        assert!(cell.runs.iter().all(|r| r.timing.is_none()));
+        assert_eq!(cell.timing.cpu_seconds, None);
+        assert_eq!(cell.cpu_seconds_per_success(), None);
+        let metrics: Vec<_> = cell.runs.iter().map(|r| &r.metrics).collect();
+        assert_eq!(Aggregate::of(&metrics), cell.aggregate);
+        let steps: Vec<f64> = metrics
+            .iter()
+            .filter(|m| m.success)
+            .map(|m| m.steps as f64)
+            .collect();
+        match cell.aggregate.metrics.get(STEPS_TO_SUCCESS) {
+            None => assert!(steps.is_empty()),
+            Some(s) => {
+                assert_eq!(s.n, cell.aggregate.successes);
+                assert_eq!(s.median, median(steps));
+                summarised += 1;
+            }
+        }
+    }
+    assert!(summarised > 0, "some cell of the file succeeded");
+}
+
+#[test]
+fn a_run_s_timing_is_never_a_measurement() {
+    // Timing is the machine's: two records of one run that differ only in it are the same run,
+    // and two cells of the same runs the same cell, whatever the CPU seconds say.
+    use edhdp::experiment::record::RunTiming;
+    let file = edhdp::results::read(std::path::Path::new(crate::SWEEP_V2)).unwrap();
+    let cell = &file.cells[0];
+    let mut timed = cell.clone();
+    for (i, r) in timed.runs.iter_mut().enumerate() {
+        r.timing = Some(RunTiming {
+            wall_seconds: 1e3 * (i + 1) as f64,
+            cpu_seconds: (i % 2 == 0).then_some(7.0),
+        });
+    }
+    timed.timing.cpu_seconds = Some(123.0);
+    assert!(cell.same_runs(&timed) && timed.same_runs(cell));
+    assert!(cell.runs[0].same_measurements(&timed.runs[0]));
+    assert!(cell.aggregate.same_measurements(&timed.aggregate));
 }

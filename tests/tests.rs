@@ -13,8 +13,8 @@
 //! - `program`: the `edhdp` binary run end to end, by subject (arguments, outputs, resume,
 //!   compare, ...).
 //!
-//! What modules of different subjects share stands here: the schema-2 sweep file and the walk
-//! over a folder's source files.
+//! What modules of different subjects share stands here: the sweep files of schemas 2 and 3
+//! and the walk over a folder's source files.
 
 mod algorithm;
 mod architecture;
@@ -29,6 +29,10 @@ use std::path::{Path, PathBuf};
 /// The sweep file of `tests/data/` that schema 2 wrote (`sweep --plant cartpole --triggers
 /// "paper:0 periodic:2" --seeds 4 --steps 300`), which the reader, compare and plot still take.
 const SWEEP_V2: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/sweep-v2.json");
+
+/// The same sweep as [`SWEEP_V2`], as schema 3 wrote it (no runs' timing, no
+/// `steps_to_success`).
+const SWEEP_V3: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/sweep-v3.json");
 
 /// The `.rs` files under `dir`, at any depth.
 fn source_files(dir: &Path) -> Vec<PathBuf> {

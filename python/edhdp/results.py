@@ -30,6 +30,7 @@ __all__ = [
     "ResultsFile",
     "Run",
     "RunMetrics",
+    "RunTiming",
     "Shard",
     "Summary",
     "Timing",
@@ -218,11 +219,24 @@ class _RunRequired(TypedDict):
     metrics: RunMetrics
 
 
+class _RunTimingRequired(TypedDict):
+    wall_seconds: float
+
+
+class RunTiming(_RunTimingRequired, total=False):
+    """How long one run took (machine-dependent, never compared); ``cpu_seconds`` is the
+    thread's CPU time for a Rust learner, the process's for a Python one, absent when the
+    clock could not be read."""
+
+    cpu_seconds: float
+
+
 class Run(_RunRequired, total=False):
-    """One run (one seed) of a cell."""
+    """One run (one seed) of a cell; ``timing`` is absent in a file of schema 3 or older."""
 
     lqr_cost: float
     initial_weights: InitialWeights
+    timing: RunTiming
 
 
 class Summary(TypedDict):
@@ -253,17 +267,23 @@ class _AggregateRequired(TypedDict):
 
 class Aggregate(_AggregateRequired, total=False):
     """Summaries over a cell's runs; ``metrics`` (by metric name: ``trials``, ``cost``, ...)
-    is absent when every run diverged."""
+    is absent when every run diverged; its ``steps_to_success`` summarises the steps of the
+    runs that succeeded, absent without successes."""
 
     metrics: Dict[str, Summary]
 
 
-class Timing(TypedDict):
-    """Machine-dependent: compared only beyond ``--time-threshold``."""
-
+class _TimingRequired(TypedDict):
     seconds: float
     steps: int
     ns_per_step: float
+
+
+class Timing(_TimingRequired, total=False):
+    """Machine-dependent: compared only beyond ``--time-threshold``; ``cpu_seconds`` is absent
+    where a run did not record its CPU time (a file of schema 3 or older)."""
+
+    cpu_seconds: float
 
 
 class Yardstick(TypedDict):

@@ -8,6 +8,7 @@ use super::{emit, plant};
 use clap::Args;
 use edhdp::algorithm::trigger::TriggerSpec;
 use edhdp::error::Error;
+use edhdp::experiment::metrics::STEPS_TO_SUCCESS;
 use edhdp::results::Cell;
 use edhdp::study::{bench, bench_outputs, bench_trigger, Bench};
 use std::fmt::Write as _;
@@ -213,6 +214,22 @@ fn summary(cell: &Cell) -> String {
         agg.diverged,
     );
     s.push_str(&t.render());
+    if let Some(st) = agg.metrics.get(STEPS_TO_SUCCESS) {
+        let _ = writeln!(
+            s,
+            "steps to success: median {} over the {} runs that succeeded ({} in the table)",
+            st.median, st.n, STEPS_TO_SUCCESS
+        );
+    }
+    if let Some(cpu) = cell.cpu_seconds_per_success() {
+        let _ = writeln!(
+            s,
+            "CPU seconds per success: {} ({} s of CPU over {} successes; machine-dependent)",
+            num(cpu),
+            num(cell.timing.cpu_seconds.unwrap_or_default()),
+            agg.successes
+        );
+    }
     if let Some(y) = &cell.yardstick {
         let _ = writeln!(
             s,

@@ -3,12 +3,12 @@
 
 use crate::algorithm::networks::Weights;
 use crate::error::Error;
+use crate::experiment::clock::{CpuClock, Stopwatch};
 use crate::experiment::config::Config;
 use crate::experiment::record::{RunRecord, Timing};
 use crate::experiment::runner::{run, RunError, Silent};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
-use std::time::Instant;
 
 /// A slice of a sweep: shard `index` (1-based) of `count`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -80,7 +80,7 @@ pub struct Finished {
     pub job: Job,
     /// What the run left for the results file.
     pub run: RunRecord,
-    /// Its wall-clock time.
+    /// Its wall-clock and CPU time (also in the run's record).
     pub timing: Timing,
 }
 
@@ -116,7 +116,9 @@ pub fn run_jobs(
             .build_plant()
             .expect("cell plants are checked before a sweep starts");
         let seed = config.seed + job.seed_index as u64;
-        let start = Instant::now();
+        // The run stays on this worker thread from start to end: the thread's CPU clock is
+        // the run's.
+        let watch = Stopwatch::start(CpuClock::Thread);
         let outcome = run(
             config,
             plant.as_mut(),
@@ -124,9 +126,10 @@ pub fn run_jobs(
             spec.init.as_ref(),
             &mut Silent,
         )?;
-        let seconds = start.elapsed().as_secs_f64();
-        let timing = Timing::new(seconds, outcome.metrics.steps as u64);
+        let took = watch.stop();
+        let timing = Timing::of_run(&took, outcome.metrics.steps);
         let mut run: RunRecord = outcome.into();
+        run.timing = Some(took);
         run.lqr_cost = yardsticks.cost(config, plant.as_mut(), seed);
         let done = Finished {
             job: *job,

@@ -252,7 +252,8 @@ pub struct Aggregate {
     pub without_redraw_share: f64,
     /// Wilson 95 % interval of that share, over the successes (`[0, 1]` without successes).
     pub without_redraw_ci95: [f64; 2],
-    /// Summaries, keyed by metric name, over the runs that did not diverge.
+    /// Summaries, keyed by metric name, over the runs that did not diverge; and
+    /// [`STEPS_TO_SUCCESS`], over the runs that succeeded.
     pub metrics: std::collections::BTreeMap<String, Summary>,
 }
 
@@ -264,6 +265,22 @@ pub const SINCE_SCHEMA_3: [&str; 4] = [
     "actor_cycles",
     "cycles_per_step",
 ];
+
+/// The summary of [`Aggregate::metrics`] over the runs that succeeded (not the runs that did
+/// not diverge): their `steps`, the environment steps a success took
+/// ([`steps_to_success`]). Computed from the runs when a file of schema 3 or older is read.
+pub const STEPS_TO_SUCCESS: &str = "steps_to_success";
+
+/// The summary of the steps (over all trials, [`RunMetrics::steps`]) of the runs of `runs` that
+/// succeeded, its bootstrap drawn with [`AGGREGATE_SEED`]; `None` without successes.
+pub fn steps_to_success(runs: &[&RunMetrics]) -> Option<Summary> {
+    let steps: Vec<f64> = runs
+        .iter()
+        .filter(|r| r.success)
+        .map(|r| r.steps as f64)
+        .collect();
+    Summary::of(&steps, AGGREGATE_SEED)
+}
 
 /// The share of `successes` that needed no re-draw (`without` of them) and its Wilson 95 %
 /// interval: `(0, [0, 1])` without successes.
@@ -323,6 +340,11 @@ impl Aggregate {
             if let Some(s) = Summary::with_interval(&columns[i], AGGREGATE_SEED, ci) {
                 metrics.insert(fields[i].0.to_string(), s);
             }
+        }
+        // Over other runs (the successes), with a bootstrap of its own: the others' are what
+        // they were before it.
+        if let Some(s) = steps_to_success(runs) {
+            metrics.insert(STEPS_TO_SUCCESS.to_string(), s);
         }
         let diverged = runs.len() - ok.len();
         let successes = runs.iter().filter(|r| r.success).count();

@@ -25,6 +25,12 @@ pub struct Row<'a> {
     pub trials: Option<f64>,
     /// Mean environment steps per run.
     pub steps: Option<f64>,
+    /// Median environment steps of the runs that succeeded (the aggregate's
+    /// `steps_to_success`).
+    pub steps_to_success: Option<f64>,
+    /// CPU seconds of all the cell's runs over its successes: the compute one success costs,
+    /// where the runs recorded their CPU time (a file of schema 4) and some succeeded.
+    pub cpu_per_success: Option<f64>,
 }
 
 /// The row of `cell` of the file `file`.
@@ -46,6 +52,12 @@ pub fn row<'a>(file: &'a str, cell: &'a Cell) -> Row<'a> {
         cycles_per_step: point.cycles_per_step,
         trials: mean(&ok),
         steps: mean(&steps),
+        steps_to_success: cell
+            .aggregate
+            .metrics
+            .get(crate::experiment::metrics::STEPS_TO_SUCCESS)
+            .map(|s| s.median),
+        cpu_per_success: cell.cpu_seconds_per_success(),
     }
 }
 
@@ -130,6 +142,8 @@ pub fn plant_table(files: &[Named], plant: &str) -> String {
             s.push_str(&num_td(a.diverged as f64));
             s.push_str(&opt_td(r.trials));
             s.push_str(&opt_td(r.steps));
+            s.push_str(&opt_td(r.steps_to_success));
+            s.push_str(&opt_td(r.cpu_per_success));
             s.push_str(&num_td(r.updates_per_step));
             s.push_str(&opt_td(r.cycles_per_step));
             s.push_str(&opt_td(r.cell.yardstick.as_ref().map(|y| y.median_ratio)));
@@ -151,6 +165,8 @@ pub fn plant_table(files: &[Named], plant: &str) -> String {
         "diverged",
         "trials to succeed (mean)",
         "steps per run (mean)",
+        "steps to success (median)",
+        "CPU seconds per success",
         "updates per step",
         "cycles per step",
         "J / J_LQR (median)",
@@ -159,10 +175,13 @@ pub fn plant_table(files: &[Named], plant: &str) -> String {
     s.push_str(
         "<p class=\"note\">Success: runs in which a trial lasted the configured steps, with \
          its Wilson 95 % interval; trials: the mean over the runs that succeeded, counted \
-         from each run's start; steps: environment steps per run, every trial counted; \
-         updates and cycles per step: all updates, and all critic and actor training cycles, \
-         over all steps of the cell; J / J_LQR: the median over runs of each run's cost over \
-         the LQR yardstick's on the same seed. Click a header to sort; click a configuration \
+         from each run's start; steps: environment steps per run, every trial counted, and \
+         the median of those of the runs that succeeded; CPU seconds per success: the CPU \
+         time of all the cell's runs over its successes (machine-dependent; absent for a file \
+         of schema 3 or older, which did not record it); updates and cycles per step: all \
+         updates, and all critic and actor training cycles, over all steps of the cell; \
+         J / J_LQR: the median over runs of each run's cost over the LQR yardstick's on the \
+         same seed. Click a header to sort; click a configuration \
          for its settings.</p>\n",
     );
     s

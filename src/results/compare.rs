@@ -20,6 +20,13 @@ const FIGURES: &[(&str, Figure)] = &[
         c.aggregate.metrics.get("cost").map(|s| s.median)
     }),
     ("trials (mean)", |c| mean(c, "trials")),
+    // Computed from the runs when a file of schema 3 or older is read: in every file.
+    ("steps to success (median)", |c| {
+        c.aggregate
+            .metrics
+            .get(crate::experiment::metrics::STEPS_TO_SUCCESS)
+            .map(|s| s.median)
+    }),
     ("eta (mean)", |c| mean(c, "eta")),
     ("successes without a re-draw", |c| {
         Some(c.aggregate.successes_without_redraw as f64)

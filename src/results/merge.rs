@@ -37,9 +37,13 @@ fn merge_text(files: &[(String, ResultsFile)], meta: Meta) -> Result<ResultsFile
                     }
                     for run in &cell.runs {
                         match into.runs.iter_mut().find(|r| r.seed == run.seed) {
-                            // The same run; the record with its training cycles is kept.
+                            // The same run; the record with its training cycles (then its
+                            // timing) is kept.
                             Some(r) if r.same_measurements(run) => {
-                                if r.metrics.critic_cycles.is_none() {
+                                let cycles = run.metrics.critic_cycles.is_some();
+                                if r.metrics.critic_cycles.is_none()
+                                    || (cycles && r.timing.is_none())
+                                {
                                     *r = run.clone();
                                 }
                             }
@@ -62,7 +66,7 @@ fn merge_text(files: &[(String, ResultsFile)], meta: Meta) -> Result<ResultsFile
         .into_iter()
         .map(|mut c| {
             c.runs.sort_by_key(|r| r.seed);
-            let timing = Timing::new(c.timing.seconds, c.timing.steps);
+            let timing = Timing::new(c.timing.seconds, c.timing.cpu_seconds, c.timing.steps);
             Cell::new(c.plant, c.config, c.runs, timing)
         })
         .collect();

@@ -20,7 +20,7 @@ use std::path::Path;
 pub use crate::results::files::write_atomic;
 
 /// The version of the results schema; it changes whenever a field changes meaning or goes away.
-pub const SCHEMA_VERSION: u32 = 3;
+pub const SCHEMA_VERSION: u32 = 4;
 
 /// One physical parameter of the plant.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -170,6 +170,17 @@ impl Cell {
                 .iter()
                 .zip(&other.runs)
                 .all(|(x, y)| x.same_measurements(y))
+    }
+
+    /// The CPU seconds of all the cell's runs over its successes: the compute one success
+    /// costs (machine-dependent). `None` without successes or where the runs did not record
+    /// their CPU time (a file of schema 3 or older).
+    pub fn cpu_seconds_per_success(&self) -> Option<f64> {
+        let successes = self.aggregate.successes;
+        self.timing
+            .cpu_seconds
+            .filter(|_| successes > 0)
+            .map(|cpu| cpu / successes as f64)
     }
 
     /// Whether the cell holds a run for every configured seed.
@@ -351,13 +362,31 @@ fn upgrade_v2(v: &mut serde_json::Value) -> Result<(), String> {
             }
         }
     }
-    v["schema_version"] = Value::from(SCHEMA_VERSION);
+    v["schema_version"] = Value::from(3);
     Ok(())
 }
 
-/// Reads a results file, checking its schema version first (files of schema 1 and 2 are read
-/// as schema 3: β becomes the trigger `paper:β`, and what schema 3 added is derived from the
-/// runs where they imply it, absent where they do not); every error names the file.
+/// Schema 3 → 4, on the file read: each aggregate's summary of the steps to success
+/// ([`crate::experiment::metrics::STEPS_TO_SUCCESS`]) comes from its runs, as a file of
+/// schema 4 computes it. The runs' timing (and the cells' CPU seconds) stay absent: a file of
+/// schema 3 did not record them.
+fn upgrade_v3(file: &mut ResultsFile) {
+    use crate::experiment::metrics::{steps_to_success, STEPS_TO_SUCCESS};
+    for cell in &mut file.cells {
+        let runs: Vec<&crate::experiment::metrics::RunMetrics> =
+            cell.runs.iter().map(|r| &r.metrics).collect();
+        match steps_to_success(&runs) {
+            Some(s) => cell.aggregate.metrics.insert(STEPS_TO_SUCCESS.into(), s),
+            None => cell.aggregate.metrics.remove(STEPS_TO_SUCCESS),
+        };
+    }
+    file.schema_version = SCHEMA_VERSION;
+}
+
+/// Reads a results file, checking its schema version first (files of schema 1, 2 and 3 are
+/// read as schema 4: β becomes the trigger `paper:β`, and what schemas 3 and 4 added is
+/// derived from the runs where they imply it, absent where they do not); every error names
+/// the file.
 pub fn read(path: &Path) -> Result<ResultsFile, Error> {
     let bytes = read_input(path)?;
     parse(path, &bytes)
@@ -456,12 +485,14 @@ pub fn parse(path: &Path, bytes: &[u8]) -> Result<ResultsFile, Error> {
     let v: serde_json::Value =
         serde_json::from_str(text).map_err(|e| Error::input(path, format!("not JSON: {e}")))?;
     let mut v = v;
-    match v.get("schema_version").and_then(serde_json::Value::as_u64) {
+    let version = v.get("schema_version").and_then(serde_json::Value::as_u64);
+    match version {
         Some(n) if n == u64::from(SCHEMA_VERSION) => {}
         Some(1) => upgrade_v1(&mut v)
             .and_then(|()| upgrade_v2(&mut v))
             .map_err(|e| Error::input(path, e))?,
         Some(2) => upgrade_v2(&mut v).map_err(|e| Error::input(path, e))?,
+        Some(3) => {}
         Some(n) => {
             return Err(Error::input(
                 path,
@@ -470,8 +501,11 @@ pub fn parse(path: &Path, bytes: &[u8]) -> Result<ResultsFile, Error> {
         }
         None => return Err(Error::input(path, "no schema_version: not a results file")),
     }
-    let file: ResultsFile = serde_json::from_value(v)
+    let mut file: ResultsFile = serde_json::from_value(v)
         .map_err(|e| Error::input(path, format!("not a results file: {e}")))?;
+    if version.is_some_and(|n| n < 4) {
+        upgrade_v3(&mut file);
+    }
     check(&file).map_err(|e| Error::input(path, e.to_string()))?;
     Ok(file)
 }

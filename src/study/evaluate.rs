@@ -5,13 +5,13 @@
 
 use crate::algorithm::learner::{self, Learner};
 use crate::error::Error;
+use crate::experiment::clock::{CpuClock, Stopwatch};
 use crate::experiment::config::Config;
 use crate::experiment::jobs::lqr_cost;
 use crate::experiment::record::{RunRecord, Timing};
 use crate::experiment::runner::{run_learner, Silent};
 use crate::results::meta::Meta;
 use crate::results::{Cell, PlantRecord, ResultsFile};
-use std::time::Instant;
 
 /// A learner from outside the registry: a [`Learner`] that can start a run afresh from a seed,
 /// and may have failed in a way its steps could not say (an exception in Python).
@@ -49,15 +49,17 @@ pub fn evaluate<L: External>(config: &Config, learner: &mut L) -> Result<Results
     for i in 0..config.seeds {
         let seed = config.seed + i as u64;
         learner.reset(seed)?;
-        let start = Instant::now();
+        // The process's CPU clock: the learner may compute on threads of its own (torch).
+        let watch = Stopwatch::start(CpuClock::Process);
         let outcome = run_learner(config, plant.as_mut(), seed, learner, &mut Silent);
-        let seconds = start.elapsed().as_secs_f64();
+        let took = watch.stop();
         if let Some(e) = learner.take_error() {
             return Err(e);
         }
         let outcome = outcome?;
-        timing = timing.plus(&Timing::new(seconds, outcome.metrics.steps as u64));
+        timing = timing.plus(&Timing::of_run(&took, outcome.metrics.steps));
         let mut run: RunRecord = outcome.into();
+        run.timing = Some(took);
         run.lqr_cost = lqr_cost(config, plant.as_mut(), seed);
         runs.push(run);
     }

@@ -201,7 +201,7 @@ fn every_bad_input_gets_one_line_and_its_exit_code() {
         ("bad-notjson.json", "hello".to_string(), "not JSON"),
         (
             "bad-version.json",
-            text.replacen("\"schema_version\": 3", "\"schema_version\": 7", 1),
+            text.replacen("\"schema_version\": 4", "\"schema_version\": 7", 1),
             "schema_version 7",
         ),
         (

@@ -1,7 +1,7 @@
 //! `compare`: a file against itself, a changed configuration and moved summaries (exit 3),
 //! unusable files named (exit 2).
 
-use super::{edhdp, edhdp_line, edhdp_ok, json, sweep, tmp};
+use super::{edhdp, edhdp_line, edhdp_ok, json, s, sweep, tmp};
 
 use std::path::Path;
 
@@ -77,7 +77,7 @@ fn compare_refuses_unusable_files_naming_them() {
     let other = tmp("other-version.json");
     std::fs::write(
         &other,
-        text.replacen("\"schema_version\": 3", "\"schema_version\": 99", 1),
+        text.replacen("\"schema_version\": 4", "\"schema_version\": 99", 1),
     )
     .unwrap();
     check(&other, "schema_version 99");
@@ -203,4 +203,71 @@ fn a_schema_2_file_compares_with_its_rerun_on_the_fields_both_hold() {
     let text = String::from_utf8_lossy(&o.stdout);
     assert_eq!(o.status.code(), Some(3), "{text}");
     assert!(text.contains("runs differ"), "{text}");
+}
+
+#[test]
+fn a_schema_3_file_compares_with_its_rerun_and_is_reported_and_plotted() {
+    // tests/data/sweep-v3.json was written by schema 3, without the runs' timing and the
+    // steps to success: the same sweep rerun (schema 4) is no change, either way round, since
+    // the reader computes the steps to success from the old file's runs and never compares
+    // timing. `report` and `plot` take the old file.
+    let v3 = Path::new(crate::SWEEP_V3);
+    let text = std::fs::read_to_string(v3).unwrap();
+    assert!(text.contains("\"schema_version\": 3"));
+    assert!(!text.contains("steps_to_success") && !text.contains("wall_seconds"));
+    let head = tmp("rerun-of-v3.json");
+    edhdp_ok(
+        "sweep --plant cartpole --seeds 4 --steps 300 --force",
+        &["--triggers", "paper:0 periodic:2", "--out", s(&head)],
+    );
+    let h = json(&head);
+    assert!(h["cells"][0]["runs"][0]["timing"]["wall_seconds"].as_f64() > Some(0.0));
+    assert!(h["cells"][0]["aggregate"]["metrics"]["steps_to_success"]["n"].as_u64() > Some(0));
+    for (a, b) in [(v3, head.as_path()), (head.as_path(), v3)] {
+        let o = edhdp_line("compare --time-threshold inf", &[s(a), s(b)]);
+        let text = String::from_utf8_lossy(&o.stdout);
+        assert_eq!(o.status.code(), Some(0), "{text}");
+        assert!(text.contains("no change in 2 common cell(s)"), "{text}");
+    }
+    let page = tmp("sweep-v3.html");
+    edhdp_ok("report", &[s(v3), "--out", s(&page)]);
+    let html = std::fs::read_to_string(&page).unwrap();
+    assert!(html.contains("steps to success (median)"), "no column");
+    let dir = tmp("plots-v3");
+    edhdp_ok("plot", &[s(v3), "--out-dir", s(&dir)]);
+    assert!(dir.join("sweep-v3-cartpole-frontier.svg").exists());
+}
+
+#[test]
+fn timing_is_never_a_change() {
+    // The runs' wall and CPU seconds and the cells' CPU seconds are the machine's: however
+    // far they move (or if they go missing), compare says no change; only a cell's time per
+    // step counts, and only beyond --time-threshold.
+    let a = tmp("timed-base.json");
+    sweep(&a, &[]);
+    let mut v = json(&a);
+    for c in v["cells"].as_array_mut().unwrap() {
+        assert!(
+            c["timing"]["cpu_seconds"].as_f64().is_some(),
+            "{}",
+            c["timing"]
+        );
+        c["timing"]["cpu_seconds"] = serde_json::json!(1e6);
+        for (i, r) in c["runs"].as_array_mut().unwrap().iter_mut().enumerate() {
+            if i == 0 {
+                r.as_object_mut().unwrap().remove("timing");
+            } else {
+                r["timing"]["wall_seconds"] = serde_json::json!(1e5);
+                r["timing"]["cpu_seconds"] = serde_json::json!(1e5);
+            }
+        }
+    }
+    let b = tmp("timed-head.json");
+    std::fs::write(&b, serde_json::to_string_pretty(&v).unwrap()).unwrap();
+    for (x, y) in [(&a, &b), (&b, &a)] {
+        let o = edhdp(&["compare", s(x), s(y)]);
+        let text = String::from_utf8_lossy(&o.stdout);
+        assert_eq!(o.status.code(), Some(0), "{text}");
+        assert!(text.contains("no change in 6 common cell(s)"), "{text}");
+    }
 }

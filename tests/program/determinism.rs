@@ -1,16 +1,18 @@
 //! The same command gives the same results file, bit for bit in every deterministic field,
 //! whatever `--threads`; `--init` weights reproduce the runs they were drawn for.
 
-use super::{bench, cell, cells, json, sweep, tmp};
+use super::{bench, cell, cells, json, sweep, tmp, untimed};
 
 use std::path::Path;
 
-/// A results file without its machine-dependent parts (`meta`, and every cell's `timing`).
+/// A results file without its machine-dependent parts (`meta`, and every cell's and run's
+/// `timing`).
 fn deterministic(path: &Path) -> serde_json::Value {
     let mut v = json(path);
     v.as_object_mut().unwrap().remove("meta");
     for c in v["cells"].as_array_mut().unwrap() {
         c.as_object_mut().unwrap().remove("timing");
+        c["runs"] = untimed(&c["runs"]);
     }
     v
 }
@@ -33,6 +35,7 @@ fn same_command_same_file_bit_for_bit() {
     // Every field but the machine's (meta, timing) is the same, bit for bit.
     assert_eq!(deterministic(&a), deterministic(&b));
     assert_ne!(json(&a)["cells"][0]["timing"]["seconds"], 0.0);
+    assert!(json(&a)["cells"][0]["runs"][0]["timing"]["wall_seconds"].as_f64() > Some(0.0));
 }
 
 #[test]

@@ -98,13 +98,24 @@ fn cell(path: &Path) -> serde_json::Value {
     json(path)["cells"][0].clone()
 }
 
-/// The cells without their timings: every deterministic field of a results file.
+/// The cells without their timings (the cells' and the runs'): every deterministic field of a
+/// results file.
 fn cells(path: &Path) -> serde_json::Value {
     let mut v = json(path)["cells"].clone();
     for c in v.as_array_mut().unwrap() {
         c.as_object_mut().unwrap().remove("timing");
+        c["runs"] = untimed(&c["runs"]);
     }
     v
+}
+
+/// A cell's `runs` without their timings, which are the machine's.
+fn untimed(runs: &serde_json::Value) -> serde_json::Value {
+    let mut runs = runs.clone();
+    for r in runs.as_array_mut().unwrap() {
+        r.as_object_mut().unwrap().remove("timing");
+    }
+    runs
 }
 
 /// Asserts an exit status, and that stderr names `needle` without a panic; returns stderr.

@@ -2,7 +2,7 @@
 //! consistent counts; the reader refuses files that are inconsistent; `cli::results` returns
 //! the file it writes.
 
-use super::{bench, cell, edhdp, edhdp_ok, json, s, status, tmp};
+use super::{bench, cell, edhdp, edhdp_ok, json, s, status, tmp, untimed};
 
 use std::path::Path;
 
@@ -12,7 +12,7 @@ fn bench_writes_the_documented_fields() {
     let o = bench(&out, &["--beta", "0.01", "--seeds", "3", "--steps", "200"]);
     assert!(String::from_utf8_lossy(&o.stdout).contains("events"));
     let file = json(&out);
-    assert_eq!(file["schema_version"], 3);
+    assert_eq!(file["schema_version"], 4);
     assert_eq!(file["kind"], "bench");
     for key in [
         "generator",
@@ -239,7 +239,10 @@ fn the_library_bench_is_the_programs() {
         "bench --plant linear --beta 0.01 --seeds 2 --steps 50 --out",
         &[program.to_str().unwrap()],
     );
-    assert_eq!(cell(&out)["runs"], cell(&program)["runs"]);
+    assert_eq!(
+        untimed(&cell(&out)["runs"]),
+        untimed(&cell(&program)["runs"])
+    );
 
     // Without an output the same file is only returned: nothing is written.
     let (config, init) = settings
@@ -367,4 +370,50 @@ fn a_results_file_larger_than_the_memory_limit_is_a_clean_error() {
     assert!(err.contains("memory-big.json"), "{err}");
     assert_eq!(err.trim_end().lines().count(), 1, "{err}");
     let _ = std::fs::remove_file(&big);
+}
+
+#[test]
+fn a_bench_records_its_steps_to_success_and_each_run_s_time() {
+    // The aggregate's steps to success is the median (and the rest of the summary) of the
+    // steps of the runs that succeeded; each run records its wall and CPU seconds, and the
+    // cell's CPU seconds add them up. The terminal summary prints both measures.
+    let out = tmp("steps-to-success.json");
+    let o = edhdp_ok(
+        "bench --plant cartpole --seeds 4 --steps 300 --out",
+        &[s(&out)],
+    );
+    let v = cell(&out);
+    let runs = v["runs"].as_array().unwrap();
+    let mut steps: Vec<f64> = runs
+        .iter()
+        .filter(|r| r["metrics"]["success"] == true)
+        .map(|r| r["metrics"]["steps"].as_f64().unwrap())
+        .collect();
+    assert!(steps.len() >= 2, "{} successes", steps.len());
+    steps.sort_by(f64::total_cmp);
+    let n = steps.len();
+    let median = if n % 2 == 1 {
+        steps[n / 2]
+    } else {
+        0.5 * (steps[n / 2 - 1] + steps[n / 2])
+    };
+    let summary = &v["aggregate"]["metrics"]["steps_to_success"];
+    assert_eq!(summary["n"], n);
+    assert_eq!(summary["median"].as_f64(), Some(median));
+    assert_eq!(summary["min"].as_f64(), Some(steps[0]));
+    assert_eq!(summary["max"].as_f64(), Some(steps[n - 1]));
+    let mut cpu = 0.0;
+    for r in runs {
+        let wall = r["timing"]["wall_seconds"].as_f64().unwrap();
+        let c = r["timing"]["cpu_seconds"].as_f64().unwrap();
+        assert!(wall > 0.0 && c >= 0.0, "{}", r["timing"]);
+        // The thread's CPU time cannot much exceed the run's wall time.
+        assert!(c <= wall + 0.05, "{}", r["timing"]);
+        cpu += c;
+    }
+    assert_eq!(v["timing"]["cpu_seconds"].as_f64(), Some(cpu));
+    let text = String::from_utf8_lossy(&o.stdout);
+    let shown = format!("steps to success: median {median}");
+    assert!(text.contains(&shown), "{text}");
+    assert!(text.contains("CPU seconds per success: "), "{text}");
 }
