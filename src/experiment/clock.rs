@@ -29,7 +29,7 @@ impl CpuClock {
         };
         // SAFETY: `t` is a valid, writable timespec for the call's duration.
         let rc = unsafe { libc::clock_gettime(id, &mut t) };
-        (rc == 0).then(|| t.tv_sec as f64 + t.tv_nsec as f64 * 1e-9)
+        (rc == 0).then_some(t.tv_sec as f64 + t.tv_nsec as f64 * 1e-9)
     }
 }
 

@@ -260,8 +260,8 @@ fn the_library_bench_is_the_programs() {
     )
     .unwrap();
     assert_eq!(
-        serde_json::to_value(&unwritten.cells[0].runs).unwrap(),
-        cell(&out)["runs"]
+        untimed(&serde_json::to_value(&unwritten.cells[0].runs).unwrap()),
+        untimed(&cell(&out)["runs"])
     );
 
     let bad = Settings {
