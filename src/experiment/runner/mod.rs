@@ -18,7 +18,7 @@ use std::fmt;
 
 mod trials;
 
-use self::trials::{After, Buffers, Trials};
+use self::trials::{After, Buffers, Restarts, Trials};
 
 /// The independent random streams of a run, each seeded from the run's seed.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -370,7 +370,7 @@ impl<'c> Loop<'c> {
             config,
             seed,
             initial_weights,
-            noise,
+            mut noise,
             resets,
             spread,
             mut x_now,
@@ -387,14 +387,8 @@ impl<'c> Loop<'c> {
             u_applied: &mut u_applied,
         };
         let redraw = config.redraw.filter(|_| initial_weights.is_some());
-        let mut run = Trials::new(
-            config,
-            noise,
-            (resets, spread, x_start),
-            buffers,
-            redraw,
-            seed,
-        );
+        let mut restarts = Restarts::new(config, (resets, spread, x_start), seed);
+        let mut run = Trials::new(config, &mut noise, &mut restarts, buffers, redraw);
         // Without action or actuator noise and with an actuator that passes the control as it
         // is, the plant takes the agent's control directly.
         run.direct = !run.action && !run.actuator && agent.actuates_as_is();

@@ -73,8 +73,9 @@ pub(super) struct Trials<'c, 'b> {
     config: &'c Config,
     /// Its divergence limit.
     limit: f64,
-    /// The noise samples.
-    noise: Noise,
+    /// The noise samples (borrowed, as is everything of the run that a call outside the step's
+    /// inlined code takes by reference: the tally and the flags stay in registers).
+    noise: &'b mut Noise,
     /// Whether noise perturbs the sensor.
     sensor: bool,
     /// Whether noise perturbs the action.
@@ -85,34 +86,61 @@ pub(super) struct Trials<'c, 'b> {
     process: bool,
     /// Whether the plant takes the learner's control as it is.
     pub(super) direct: bool,
+    /// Where the trials after a failure start, and Si & Wang's re-draw (borrowed).
+    restarts: &'b mut Restarts,
+    /// `x(k)`, `x(k+1)` and the rest.
+    x: Buffers<'b>,
+    /// Si & Wang's re-draw, for a learner with weights.
+    redraw: Option<Redraw>,
+    /// What the run has counted.
+    pub(super) tally: Tally,
+}
+
+/// What a run needs between trials: their starts and Si & Wang's re-draw.
+pub(super) struct Restarts {
     /// The trial starts after a failure.
     resets: Xoshiro256PlusPlus,
     /// The configuration's trial spread, if it overrides the plant's seeded starts.
     spread: Option<Vec<f64>>,
     /// The start of the next trial.
     x_start: Vec<f64>,
-    /// `x(k)`, `x(k+1)` and the rest.
-    x: Buffers<'b>,
-    /// Si & Wang's re-draw, for a learner with weights.
-    redraw: Option<Redraw>,
     /// The lengths of the latest failed trials, oldest first (at most `failures` of them, and
     /// never more than the run's trials).
     recent: Vec<usize>,
     /// The re-draws' stream, seeded from [`Stream::Redraws`].
     redraw_rng: Xoshiro256PlusPlus,
-    /// What the run has counted.
-    pub(super) tally: Tally,
+}
+
+impl Restarts {
+    /// The trial starts of `config`'s run seeded `seed`, from `resets` or `spread`, and its
+    /// re-draw stream.
+    pub(super) fn new(
+        config: &Config,
+        (resets, spread, x_start): (Xoshiro256PlusPlus, Option<Vec<f64>>, Vec<f64>),
+        seed: u64,
+    ) -> Self {
+        Self {
+            resets,
+            spread,
+            x_start,
+            recent: Vec::with_capacity(
+                config
+                    .redraw
+                    .map_or(0, |r| r.failures.min(config.max_trials)),
+            ),
+            redraw_rng: Xoshiro256PlusPlus::seed_from_u64(stream_seed(seed, Stream::Redraws)),
+        }
+    }
 }
 
 impl<'c, 'b> Trials<'c, 'b> {
     /// The run of `config` seeded `seed` before its first trial, the plant at `config.x0`.
     pub(super) fn new(
         config: &'c Config,
-        noise: Noise,
-        (resets, spread, x_start): (Xoshiro256PlusPlus, Option<Vec<f64>>, Vec<f64>),
+        noise: &'b mut Noise,
+        restarts: &'b mut Restarts,
         x: Buffers<'b>,
         redraw: Option<Redraw>,
-        seed: u64,
     ) -> Self {
         Self {
             config,
@@ -123,17 +151,9 @@ impl<'c, 'b> Trials<'c, 'b> {
             process: noise.has(Site::Process),
             direct: false,
             noise,
-            resets,
-            spread,
-            x_start,
+            restarts,
             x,
             redraw,
-            recent: Vec::with_capacity(
-                config
-                    .redraw
-                    .map_or(0, |r| r.failures.min(config.max_trials)),
-            ),
-            redraw_rng: Xoshiro256PlusPlus::seed_from_u64(stream_seed(seed, Stream::Redraws)),
             tally: Tally {
                 k: 0,
                 trials: 0,
@@ -152,7 +172,7 @@ impl<'c, 'b> Trials<'c, 'b> {
 
     /// Starts a trial: the first from `config.x0`, every later one from the plant's own
     /// seeded start or the configuration's spread, the learner told.
-    #[inline]
+    #[inline(always)]
     pub(super) fn start_trial<L: Learner>(
         &mut self,
         plant: &mut dyn Plant,
@@ -160,11 +180,12 @@ impl<'c, 'b> Trials<'c, 'b> {
     ) -> Result<(), RunError> {
         self.tally.trials += 1;
         if self.tally.trials > 1 {
-            match &self.spread {
-                Some(h) => edhdp_plants::uniform_start(h, &mut self.resets, &mut self.x_start),
-                None => plant.sample_initial_state(&mut self.resets, &mut self.x_start),
+            let r = &mut *self.restarts;
+            match &r.spread {
+                Some(h) => edhdp_plants::uniform_start(h, &mut r.resets, &mut r.x_start),
+                None => plant.sample_initial_state(&mut r.resets, &mut r.x_start),
             }
-            plant.reset(&self.x_start).map_err(RunError::Plant)?;
+            plant.reset(&r.x_start).map_err(RunError::Plant)?;
             Learner::new_trial(agent);
         }
         copy_short(self.x.x_now, plant.state());
@@ -277,7 +298,7 @@ impl<'c, 'b> Trials<'c, 'b> {
     }
 
     /// The run diverged at `d`, after the plant moved (`moving`) or before.
-    #[cold]
+    #[inline(always)]
     fn diverge(&mut self, d: Divergence, moving: bool) -> After {
         self.tally.divergence = Some(d);
         self.tally.diverged_moving = moving;
@@ -287,6 +308,7 @@ impl<'c, 'b> Trials<'c, 'b> {
     /// A failure at the end of the `t`-th step of the trial: the failed state `x(k+1)` ends the
     /// trial; the learner learns that its last step led there (at the failure cost), and a
     /// re-draw may follow. Whether the run goes on (its weights stayed within the limit).
+    #[inline(always)]
     pub(super) fn failure<L: Learner>(&mut self, agent: &mut L, t: usize) -> bool {
         let k = self.tally.k - 1;
         let info = agent.fail(self.config.failure_cost, self.x.x_next);
@@ -301,24 +323,26 @@ impl<'c, 'b> Trials<'c, 'b> {
     /// Si & Wang's re-draw after a failed trial of `steps` steps: when the last `failures`
     /// failed trials' lengths lie within `within` steps of each other, every weight is drawn
     /// afresh.
+    #[inline(always)]
     fn redraw<L: Learner>(&mut self, agent: &mut L, steps: usize) {
         let Some(rule) = self.redraw else {
             return;
         };
-        if self.recent.len() == rule.failures {
-            self.recent.remove(0);
+        let r = &mut *self.restarts;
+        if r.recent.len() == rule.failures {
+            r.recent.remove(0);
         }
-        self.recent.push(steps);
-        let (lo, hi) = self
+        r.recent.push(steps);
+        let (lo, hi) = r
             .recent
             .iter()
             .fold((usize::MAX, 0), |(lo, hi), &n| (lo.min(n), hi.max(n)));
-        if self.recent.len() == rule.failures && hi - lo <= rule.within {
-            if agent.redraw(&mut self.redraw_rng, self.config.agent.init_range) {
+        if r.recent.len() == rule.failures && hi - lo <= rule.within {
+            if agent.redraw(&mut r.redraw_rng, self.config.agent.init_range) {
                 self.tally.redraws += 1;
             }
             self.tally.redraw_trial = self.tally.trials as u64;
-            self.recent.clear();
+            r.recent.clear();
         }
     }
 
