@@ -41,6 +41,7 @@ pub const FIELDS: &[&str] = &[
     "seed",
     "steps",
     "max_trials",
+    "step_budget",
     "failure_cost",
     "init",
     "noise",

@@ -164,6 +164,7 @@ class Config(_ConfigRequired, total=False):
     plant_parameters: Dict[str, float]
     trial_spread: List[float]
     redraw: Redraw
+    step_budget: int
     init_file: str
     grhdp: GrhdpConfig
 

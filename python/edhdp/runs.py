@@ -123,6 +123,7 @@ class RunSettings(TypedDict, total=False):
     seed: int
     steps: Optional[int]
     max_trials: Optional[int]
+    step_budget: Optional[int]
     failure_cost: Optional[float]
     init: Optional[Path]
     noise: Sequence[str]

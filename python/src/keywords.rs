@@ -361,6 +361,7 @@ pub(crate) fn settings(kw: &Keywords<'_>) -> PyResult<Settings> {
         seed: kw.int::<u64>("seed")?.unwrap_or(0),
         steps: kw.usize("steps")?,
         max_trials: kw.usize("max_trials")?,
+        step_budget: kw.usize("step_budget")?,
         failure_cost: kw.f64("failure_cost")?,
         init,
         noise: kw

@@ -104,6 +104,40 @@ def test_under_the_physics_protocol_failures_reach_learn():
     assert learner.failures == 3
 
 
+def test_a_step_budget_caps_a_python_learner_s_steps():
+    class Weak(Counting):
+        def act(self, x):
+            return [0.0]  # never pushes: the pole falls, trial after trial
+
+    def falls(learner, **options):
+        got = edhdp.evaluate(learner, plant="cartpole", seeds=1, steps=500, **options)
+        return got["cells"][0]
+
+    # Three failed trials take `spent` steps: a budget of `spent` ends the run at the third
+    # failure as a limit of three trials does; one step more starts a fourth trial and stops it.
+    three = falls(Weak(m=4), max_trials=3)
+    m3 = three["runs"][0]["metrics"]
+    spent = m3["steps"]
+    assert m3["trials"] == 3 and not m3["success"] and "step_budget" not in three["config"]
+    capped = falls(Weak(m=4), max_trials=100, step_budget=spent)
+    assert capped["config"]["step_budget"] == spent
+    assert capped["runs"][0]["metrics"] == m3
+    learner = Weak(m=4)
+    m = falls(learner, max_trials=100, step_budget=spent + 1)["runs"][0]["metrics"]
+    assert (m["steps"], m["trials"], m["last_trial_steps"]) == (spent + 1, 4, 1)
+    assert not m["success"] and not m["diverged"] and learner.failures == 3
+
+    # On the linear plant (one trial): a budget the runs do not reach changes none of their
+    # measurements; a smaller one cuts every run at it, without success.
+    def metrics(**options):
+        got = edhdp.evaluate(LqrPolicy("linear"), plant="linear", seeds=2, steps=400, **options)
+        return [r["metrics"] for r in got["cells"][0]["runs"]]
+
+    assert metrics(step_budget=400) == metrics()
+    for m in metrics(step_budget=100):
+        assert (m["steps"], m["trials"], m["success"]) == (100, 1, False)
+
+
 def test_bad_learners_and_options_are_named():
     class Raises:
         def act(self, x):

@@ -52,6 +52,7 @@ def cases(tmp: pathlib.Path):
         "seed": lambda: edhdp.bench(seed=2**64 - 1, seeds=2),
         "steps": lambda: edhdp.bench(steps=0),
         "max_trials": lambda: edhdp.bench(max_trials=0),
+        "step_budget": lambda: edhdp.bench(step_budget=0),
         "failure_cost": lambda: edhdp.bench(failure_cost=-1),
         "init": lambda: edhdp.bench(learner="lqr", init=init),
         "noise": lambda: edhdp.bench(noise="nowhere:gauss:0,1"),

@@ -35,6 +35,10 @@ pub struct RunArgs {
     /// On a plant that can fail: the most trials per run. [default: the protocol's]
     #[arg(long, allow_hyphen_values = true)]
     pub max_trials: Option<usize>,
+    /// A cap on each run's steps over all its trials: the run ends, without success, once they
+    /// have taken this many steps in all (equal environment steps per run). [default: none]
+    #[arg(long, allow_hyphen_values = true)]
+    pub step_budget: Option<usize>,
     /// On a plant that can fail: extra cost on the step that ends a trial. [default: the protocol's]
     #[arg(long, allow_hyphen_values = true)]
     pub failure_cost: Option<f64>,
@@ -144,6 +148,7 @@ impl RunArgs {
             seed: self.seed,
             steps: self.steps,
             max_trials: self.max_trials,
+            step_budget: self.step_budget,
             failure_cost: self.failure_cost,
             init: match &self.init {
                 None => None,

@@ -48,6 +48,12 @@ pub struct Config {
     /// `initial_spread`) and learning goes on with the same weights. Default: the protocol's
     /// (paper 100, physics 1000).
     pub max_trials: usize,
+    /// A cap on the run's plant steps over all its trials: once its trials have taken this many
+    /// steps in all, the run ends, without success unless the trial that took the last step
+    /// lasted `steps` steps (deep-RL comparisons give every run the same number of environment
+    /// steps). Default: none, no cap; written only when set.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub step_budget: Option<usize>,
     /// Extra cost added to `r` of the step that ends a trial in failure. Default: the
     /// protocol's (paper 0, physics 1).
     pub failure_cost: f64,
@@ -86,6 +92,9 @@ pub struct Config {
 
 /// Most trials a run may have.
 pub const MAX_TRIALS: usize = 1_000_000;
+/// Largest step budget: the most steps a run may take in all, [`MAX_TRIALS`] trials of
+/// [`MAX_STEPS`] steps.
+pub const MAX_STEP_BUDGET: usize = MAX_STEPS.saturating_mul(MAX_TRIALS);
 /// Default number of seeds.
 pub const DEFAULT_SEEDS: usize = 10;
 /// Default divergence limit.
@@ -117,6 +126,7 @@ impl Config {
             idhp: None,
             steps: preset.steps,
             max_trials: preset.max_trials,
+            step_budget: None,
             failure_cost: preset.failure_cost,
             seeds: DEFAULT_SEEDS,
             seed: 0,
@@ -312,8 +322,8 @@ impl Config {
         Ok(())
     }
 
-    /// The run's own numbers (the weights' range, steps, trials, the failure cost, seeds), each
-    /// error naming its field.
+    /// The run's own numbers (the weights' range, steps, trials, the step budget, the failure
+    /// cost, seeds), each error naming its field.
     fn check_run(&self) -> Result<(), Error> {
         if self.agent.init_range > MAX_INIT_RANGE {
             return Err(invalid(
@@ -341,6 +351,14 @@ impl Config {
                     self.max_trials
                 ),
             ));
+        }
+        if let Some(budget) = self.step_budget {
+            if budget == 0 || budget > MAX_STEP_BUDGET {
+                return Err(invalid(
+                    "step_budget",
+                    format!("step_budget must be between 1 and {MAX_STEP_BUDGET}, got {budget}"),
+                ));
+            }
         }
         if !self.failure_cost.is_finite() || self.failure_cost < 0.0 {
             return Err(invalid(

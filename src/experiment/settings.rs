@@ -43,6 +43,8 @@ pub struct Settings {
     pub steps: Option<usize>,
     /// On a plant that can fail: the most trials per run.
     pub max_trials: Option<usize>,
+    /// A cap on each run's plant steps over all its trials (default: none).
+    pub step_budget: Option<usize>,
     /// On a plant that can fail: extra cost on the step that ends a trial.
     pub failure_cost: Option<f64>,
     /// Initial weights for every run, instead of weights drawn from each seed.
@@ -141,6 +143,7 @@ impl Settings {
         set(&mut c.seeds, self.seeds);
         set(&mut c.steps, self.steps);
         set(&mut c.max_trials, self.max_trials);
+        c.step_budget = self.step_budget;
         set(&mut c.failure_cost, self.failure_cost);
         self.set_agent(&mut c.agent);
         for (name, value) in &self.plant_parameters {

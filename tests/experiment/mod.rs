@@ -1,5 +1,6 @@
 //! Closed-loop runs of the library's runner.
 
 mod allocation;
+mod budget;
 mod counts;
 mod runner;

@@ -146,6 +146,15 @@ fn every_bad_input_gets_one_line_and_its_exit_code() {
         (vec!["bench", "--seeds", absurd], "seeds"),
         (vec!["bench", "--seeds", "-3"], "--seeds"),
         (vec!["bench", "--max-trials", "0"], "max_trials"),
+        (vec!["bench", "--step-budget", "0"], "--step-budget"),
+        (
+            vec!["sweep", "--plant", "linear", "--step-budget", "0"],
+            "--step-budget",
+        ),
+        (
+            vec!["bench", "--step-budget", "1000000000000000"],
+            "step_budget",
+        ),
         (vec!["bench", "--threads", "100000"], "--threads"),
         (vec!["bench", "--divergence-limit", "0"], "divergence_limit"),
         (vec!["bench", "--input-scale", "1,2"], "input_scale"),

@@ -271,3 +271,32 @@ fn timing_is_never_a_change() {
         assert!(text.contains("no change in 6 common cell(s)"), "{text}");
     }
 }
+
+#[test]
+fn a_step_budget_is_recorded_and_a_changed_one_is_a_change_of_configuration() {
+    // Every run of `--step-budget 400` ends by the 400th step, at it unless a trial lasted
+    // its 300 steps first; the file records the budget, and `compare` against the same bench
+    // without one (which records none) names it.
+    let (free, capped) = (tmp("budget-free.json"), tmp("budget-capped.json"));
+    let line = "bench --plant cartpole --seeds 4 --steps 300";
+    edhdp_ok(line, &["--out", s(&free)]);
+    edhdp_ok(line, &["--step-budget", "400", "--out", s(&capped)]);
+    let (a, b) = (json(&free), json(&capped));
+    assert!(a["cells"][0]["config"].get("step_budget").is_none());
+    assert_eq!(b["cells"][0]["config"]["step_budget"], 400);
+    let mut cut = 0;
+    for run in b["cells"][0]["runs"].as_array().unwrap() {
+        let m = &run["metrics"];
+        let steps = m["steps"].as_u64().unwrap();
+        assert!(steps <= 400, "{m}");
+        if m["success"] == false {
+            assert_eq!((steps, &m["diverged"]), (400, &false.into()), "{m}");
+            cut += 1;
+        }
+    }
+    assert!(cut > 0, "no run was cut by the budget");
+    let o = edhdp(&["compare", s(&free), s(&capped)]);
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert_eq!(o.status.code(), Some(3), "{text}");
+    assert!(text.contains("config.step_budget"), "{text}");
+}

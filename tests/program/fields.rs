@@ -12,6 +12,7 @@ const BENCH: &[(&str, &str, &str)] = &[
     ("seeds", "--seeds", "0"),
     ("steps", "--steps", "0"),
     ("max_trials", "--max-trials", "0"),
+    ("step_budget", "--step-budget", "0"),
     ("failure_cost", "--failure-cost", "-1"),
     ("noise", "--noise", "nowhere:gauss:0,1"),
     ("x0", "--x0", "1,2,3"),

@@ -137,7 +137,8 @@ impl From<RunError> for crate::error::Error {
 
 /// Runs `config` on `plant` with the seed `seed`, from `init` or from weights drawn with the
 /// seed, trial after trial until one lasts `config.steps` steps, `config.max_trials` have
-/// failed, or the run diverges: [`Episode::new`] then [`Episode::run`].
+/// failed, the trials have taken `config.step_budget` steps in all, or the run diverges:
+/// [`Episode::new`] then [`Episode::run`].
 pub fn run<O: Observer>(
     config: &Config,
     plant: &mut dyn Plant,
@@ -357,7 +358,8 @@ impl<'c> Loop<'c> {
     /// The run, trial after trial (`docs/algorithm.md`: one step; the protocol's trials):
     /// [`Trials::start_trial`], then [`Trials::one_step`] until the trial lasts
     /// `config.steps` steps (a success), ends in [`Trials::failure`] (and the next trial
-    /// starts) or the run diverges; [`Trials::end`] makes the outcome.
+    /// starts), spends the rest of the step budget (the run ends without success) or the run
+    /// diverges; [`Trials::end`] makes the outcome.
     #[inline(always)]
     fn run_with<L: Learner, O: Observer>(
         self,
@@ -399,8 +401,16 @@ impl<'c> Loop<'c> {
         // is, the plant takes the agent's control directly.
         run.direct = !run.action && !run.actuator && agent.actuates_as_is();
         'trials: while run.tally.trials < config.max_trials {
+            // The steps this trial may take: `steps`, or what is left of the step budget.
+            let left = config
+                .step_budget
+                .map_or(usize::MAX, |b| b.saturating_sub(run.tally.steps()));
+            if left == 0 {
+                break;
+            }
+            let limit = config.steps.min(left);
             run.start_trial(plant, &mut agent)?;
-            for t in 0..config.steps {
+            for t in 0..limit {
                 match run.one_step(&mut agent, plant, observer, t)? {
                     After::Step => {}
                     After::Failure => {
@@ -412,7 +422,7 @@ impl<'c> Loop<'c> {
                     After::End => break 'trials,
                 }
             }
-            run.tally.success = true;
+            run.tally.success = limit == config.steps;
             break;
         }
         Ok(run.end(agent, plant, seed, initial_weights))

@@ -66,6 +66,14 @@ pub(super) struct Tally {
     redraw_trial: u64,
 }
 
+impl Tally {
+    /// Plant steps over all trials so far.
+    #[inline]
+    pub(super) fn steps(&self) -> usize {
+        self.k
+    }
+}
+
 /// A run under way: its trials' starts, the noise, the step's buffers, the re-draw rule and
 /// the tally.
 pub(super) struct Trials<'c, 'b> {
