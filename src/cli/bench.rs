@@ -149,7 +149,7 @@ fn summary(cell: &Cell) -> String {
     let mut s = String::new();
     let _ = writeln!(
         s,
-        "bench {}: {}{}, {} steps, seeds {}..{}",
+        "bench {}: {}{}, {} steps{}, seeds {}..{}",
         config.plant,
         if config.learner == edhdp::algorithm::learner::DEFAULT {
             String::new()
@@ -158,6 +158,9 @@ fn summary(cell: &Cell) -> String {
         },
         describe(&config.agent.trigger),
         config.steps,
+        config
+            .step_budget
+            .map_or(String::new(), |b| format!(", step budget {b}")),
         config.seed,
         config.seed + config.seeds as u64 - 1
     );

@@ -75,7 +75,10 @@ fn a_step_budget_counts_the_steps_of_every_trial() {
     assert_eq!(three.metrics.trials, 3);
     assert!(!three.metrics.success && !three.metrics.diverged);
     let spent = three.metrics.steps;
-    assert!(spent > three.metrics.last_trial_steps, "several trials' steps");
+    assert!(
+        spent > three.metrics.last_trial_steps,
+        "several trials' steps"
+    );
 
     let (mut plant, mut c) = falling_cartpole(7);
     c.step_budget = Some(spent);
