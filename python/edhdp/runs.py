@@ -273,6 +273,7 @@ def evaluate(
     trigger: Optional[str] = None,
     out: Optional[Path] = None,
     force: bool = False,
+    shard: Optional[str] = None,
     **settings: Unpack[RunSettings],
 ) -> ResultsFile:
     """Your own learner under the suite's protocol; returns a results file (a bench).
@@ -292,7 +293,10 @@ def evaluate(
     off-policy learner's replay buffer needs (``edhdp.baselines``). The options are
     :func:`bench`'s but ``learner`` (a name),
     ``trace`` and ``threads``: the runs go one after the other in this thread. ``out`` (with
-    ``force``) writes the file. The file's learner is the object's ``learner_name``
+    ``force``) writes the file. ``shard="I/N"`` runs every N-th seed from the I-th, as
+    :func:`sweep`'s shards (``seeds=5, shard="3/5"`` runs the seed ``seed + 2`` alone): run
+    the shards in separate processes, then ``edhdp merge`` their files into the whole bench
+    (it names a shard that is missing). The file's learner is the object's ``learner_name``
     (``python:<name>`` or ``sb3:<name>``) or else ``python:<module.Class>``; each run
     carries the LQR yardstick's cost, so ``edhdp compare`` and ``edhdp plot`` read it beside
     a Rust run. An exception the learner raises is raised again, as it was.

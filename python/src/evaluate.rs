@@ -9,6 +9,7 @@ use edhdp::algorithm::learner::frame::EventFrame;
 use edhdp::algorithm::learner::held::HeldControl;
 use edhdp::algorithm::learner::{self, is_external, Counters, Learner, StepInfo, EXTERNAL_PREFIX};
 use edhdp::error::Error;
+use edhdp::experiment::jobs::Shard;
 use edhdp::plants;
 use edhdp::results::files::Output;
 use edhdp::study::{evaluate, External};
@@ -341,7 +342,7 @@ fn has_method(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<bool> {
 /// `observe` and `setup`) under the suite's protocol on one plant, one run per seed on this
 /// thread with the GIL held (the learner is Python). `options` are `bench`'s keyword arguments
 /// (`plant`, `beta` or `trigger`, `out` and `force`, and every run setting; no `trace` or
-/// `threads`), all checked and `out` prepared (`Output::prepare`, as a bench's) before the
+/// `threads`) and a sweep's `shard` (every `N`-th seed), all checked and `out` prepared (`Output::prepare`, as a bench's) before the
 /// first run; then `setup(plant, params)`, when the object has it, is called once with the
 /// plant's name and its parameters set (a dict, name to value). Returns the results file as
 /// JSON text, its learner [`learner_name`], written to `out` when given. An exception the
@@ -357,6 +358,7 @@ pub(crate) fn run_evaluate(
     let (trigger, source) = bench_trigger(&kw)?;
     let out = kw.path("out")?;
     let force = kw.bool("force")?.unwrap_or(false);
+    let shard = kw.parsed("shard", |s| s.parse::<Shard>())?;
     let settings = settings(&kw)?;
     kw.finish()?;
     if settings.learner.is_some() {
@@ -412,7 +414,7 @@ pub(crate) fn run_evaluate(
         counters: Counters::default(),
         error: None,
     };
-    let file = evaluate(&config, &mut adapter);
+    let file = evaluate(&config, &mut adapter, shard);
     if let Some(e) = adapter.error.take() {
         return Err(e);
     }

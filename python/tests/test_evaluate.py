@@ -269,3 +269,34 @@ def test_an_sb3_named_result_compares_with_a_rust_run(edhdp_bin, tmp_path):
         text=True,
     )
     assert o.returncode == 0, o.stderr
+
+
+def test_shards_run_their_seeds_and_merge_into_the_whole_bench(edhdp_bin, tmp_path):
+    whole = edhdp.evaluate(Counting(m=4), plant="cartpole", seeds=3, seed=5, steps=200,
+                           max_trials=3)
+    files = []
+    for index in (1, 2, 3):
+        learner = Counting(m=4)
+        path = tmp_path / f"shard-{index}.json"
+        got = edhdp.evaluate(learner, plant="cartpole", seeds=3, seed=5, steps=200,
+                             max_trials=3, shard=f"{index}/3", out=str(path))
+        # Shard I/3 of seeds 5, 6, 7 is the seed 4 + I alone, recorded as a shard.
+        assert learner.resets == [4 + index]
+        assert [r["seed"] for r in got["cells"][0]["runs"]] == [4 + index]
+        assert got["shard"] == {"index": index, "count": 3} and not got["complete"]
+        files.append(path)
+    merged = tmp_path / "merged.json"
+    o = subprocess.run([edhdp_bin, "merge", *map(str, files[:2]), "--out", str(merged)],
+                       capture_output=True, text=True)
+    assert o.returncode != 0 and "shard 3/3 is missing" in o.stderr, o.stderr
+    subprocess.run([edhdp_bin, "merge", *map(str, files), "--out", str(merged)], check=True,
+                   capture_output=True)
+    [cell] = json.loads(merged.read_text())["cells"]
+    for mine, theirs in zip(cell["runs"], whole["cells"][0]["runs"], strict=True):
+        assert mine["seed"] == theirs["seed"] and mine["metrics"] == theirs["metrics"]
+
+
+def test_a_bad_shard_is_named():
+    with pytest.raises(edhdp.OptionError) as e:
+        edhdp.evaluate(Counting(), plant="linear", seeds=2, shard="3/2")
+    assert e.value.argument == "shard"

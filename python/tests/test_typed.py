@@ -53,8 +53,9 @@ def test_the_signatures_take_every_flag_of_the_command_line(edhdp_bin):
     bench = flags(edhdp_bin, "bench")
     assert keywords(edhdp.bench) == bench
     assert keywords(edhdp.sweep) == flags(edhdp_bin, "sweep")
-    # evaluate: bench's but the learner's name, the trace and the threads; its learner an object.
-    assert keywords(edhdp.evaluate) == bench - {"trace", "threads"}
+    # evaluate: bench's but the learner's name, the trace and the threads, and sweep's shard;
+    # its learner an object.
+    assert keywords(edhdp.evaluate) == (bench - {"trace", "threads"}) | {"shard"}
     # The options the three share are typed alike, with the same defaults.
     signatures = [inspect.signature(f).parameters for f in (edhdp.bench, edhdp.sweep, edhdp.evaluate)]
     for name in keywords(edhdp.bench) & keywords(edhdp.sweep) - {"plant", "learner"}:

@@ -7,7 +7,7 @@ use crate::algorithm::learner::{self, Learner};
 use crate::error::Error;
 use crate::experiment::clock::{CpuClock, Stopwatch};
 use crate::experiment::config::Config;
-use crate::experiment::jobs::lqr_cost;
+use crate::experiment::jobs::{jobs, lqr_cost, CellSpec, Shard};
 use crate::experiment::record::{RunRecord, Timing};
 use crate::experiment::runner::{run_learner, Silent};
 use crate::results::meta::Meta;
@@ -29,8 +29,15 @@ pub trait External: Learner {
 /// `sb3:<algorithm>`) over the configuration's seeds, one after the other on this thread,
 /// each run with the same plant starts and noise as a bench's run of that seed, and its LQR
 /// yardstick beside it. Returns a results file of kind `bench` (one cell), its learner
-/// recorded in the configuration.
-pub fn evaluate<L: External>(config: &Config, learner: &mut L) -> Result<ResultsFile, Error> {
+/// recorded in the configuration. With `shard` `I/N` only every `N`-th seed runs, from the
+/// `I`-th, as a sweep's shard (`experiment::jobs::jobs`), and the file records the shard, so
+/// that `results::merge` joins the shards' files into the whole bench and refuses a missing
+/// one.
+pub fn evaluate<L: External>(
+    config: &Config,
+    learner: &mut L,
+    shard: Option<Shard>,
+) -> Result<ResultsFile, Error> {
     if !learner::is_external(&config.learner) {
         return Err(Error::bad(
             "learner",
@@ -44,10 +51,15 @@ pub fn evaluate<L: External>(config: &Config, learner: &mut L) -> Result<Results
     let mut plant = config.build_plant()?;
     config.check(plant.as_ref())?;
     let record = PlantRecord::of(plant.as_ref());
-    let mut runs = Vec::with_capacity(config.seeds);
+    let spec = CellSpec {
+        config: config.clone(),
+        init: None,
+    };
+    let seeds = jobs(std::slice::from_ref(&spec), shard);
+    let mut runs = Vec::with_capacity(seeds.len());
     let mut timing = Timing::default();
-    for i in 0..config.seeds {
-        let seed = config.seed + i as u64;
+    for job in seeds {
+        let seed = config.seed + job.seed_index as u64;
         learner.reset(seed)?;
         // The process's CPU clock: the learner may compute on threads of its own (torch).
         let watch = Stopwatch::start(CpuClock::Process);
@@ -66,7 +78,7 @@ pub fn evaluate<L: External>(config: &Config, learner: &mut L) -> Result<Results
     Ok(ResultsFile::new(
         "bench",
         Meta::now(1),
-        None,
+        shard,
         vec![Cell::new(record, config.clone(), runs, timing)],
     ))
 }
