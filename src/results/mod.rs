@@ -496,7 +496,7 @@ pub fn parse(path: &Path, bytes: &[u8]) -> Result<ResultsFile, Error> {
         Some(n) => {
             return Err(Error::input(
                 path,
-                format!("schema_version {n}, this program reads {SCHEMA_VERSION}"),
+                format!("schema_version {n}, this program reads 1 to {SCHEMA_VERSION}"),
             ))
         }
         None => return Err(Error::input(path, "no schema_version: not a results file")),
