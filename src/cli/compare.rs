@@ -6,7 +6,7 @@ use super::exit::{EXIT_OK, EXIT_REGRESSION};
 use clap::{Args, ValueEnum};
 use edhdp::error::Error;
 use edhdp::results;
-use edhdp::results::compare::{compare, Change, Comparison};
+use edhdp::results::compare::{check_time_threshold, compare, Change, Comparison};
 use edhdp::results::verdict::{Call, ALPHA, COMPARED};
 use std::fmt::Write as _;
 use std::path::PathBuf;
@@ -52,15 +52,7 @@ pub struct CompareArgs {
 
 /// Runs the comparison; returns the exit status (0, or [`EXIT_REGRESSION`]).
 pub fn run(args: CompareArgs) -> Result<u8, Error> {
-    if args.time_threshold.is_nan() || args.time_threshold < 0.0 {
-        return Err(Error::bad(
-            "time_threshold",
-            format!(
-                "must be a number of percent >= 0, got {}",
-                args.time_threshold
-            ),
-        ));
-    }
+    check_time_threshold(args.time_threshold)?;
     let base = results::read(&args.base)?;
     let head = results::read(&args.head)?;
     let c = compare(&base, &head, args.time_threshold);

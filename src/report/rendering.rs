@@ -5,6 +5,7 @@ use crate::error::Error;
 use crate::report::page;
 use crate::report::Report;
 use crate::report::{charts, compare, header, tables};
+use crate::results::compare::check_time_threshold;
 use crate::results::files::Output;
 use std::path::{Path, PathBuf};
 
@@ -26,15 +27,7 @@ fn check(report: &Report) -> Result<(), Error> {
     if report.files.is_empty() {
         return Err(Error::bad("files", "give at least one results file"));
     }
-    if report.time_threshold.is_nan() || report.time_threshold < 0.0 {
-        return Err(Error::bad(
-            "time_threshold",
-            format!(
-                "must be a number of percent >= 0, got {}",
-                report.time_threshold
-            ),
-        ));
-    }
+    check_time_threshold(report.time_threshold)?;
     if !report.base.is_empty() && report.base.len() != report.files.len() {
         return Err(Error::bad(
             "base",

@@ -1,5 +1,6 @@
 //! What changed between two results files: configurations, deterministic metrics, timings.
 
+use crate::error::Error;
 use crate::experiment::metrics::Aggregate;
 use crate::results::verdict::{verdicts, Call, Verdicts};
 use crate::results::{Cell, CellKey, ResultsFile};
@@ -170,6 +171,18 @@ pub fn config_diff(
         (a, b) if a != b => out.push((at.to_string(), a.to_string(), b.to_string())),
         _ => {}
     }
+}
+
+/// That `time_threshold`, the percent a time per step may move before it counts, is a
+/// number of percent `>= 0` (`inf`: timings never count); the error names it.
+pub fn check_time_threshold(time_threshold: f64) -> Result<(), Error> {
+    if time_threshold.is_nan() || time_threshold < 0.0 {
+        return Err(Error::bad(
+            "time_threshold",
+            format!("must be a number of percent >= 0, got {time_threshold}"),
+        ));
+    }
+    Ok(())
 }
 
 /// Compares `head` against `base`; timings count only beyond `time_threshold` percent.
