@@ -5,7 +5,7 @@ time-driven (``paper:0``) and under one event rule (``absolute:0.003``, a state 
 learner answers).
 
     python python/benches/baselines.py                 # run what is missing, merge, print
-    python python/benches/baselines.py --table         # print the table of what is there
+    python python/benches/baselines.py --table         # merge what is there, print it
 
 It needs the extra ``baselines`` (``pip install "./python[baselines]"``) for the SB3 rows, and
 the ``edhdp`` command (``cargo build --release``; ``--edhdp`` names it) to merge their shards.
@@ -175,6 +175,11 @@ def number(v: Optional[float], digits: int = 1) -> str:
     return f"{v:.{digits}f}"
 
 
+def rate(v: float) -> str:
+    """A share of the steps: three decimals, or two figures below 0.01."""
+    return f"{v:.3f}" if v == 0 or v >= 0.01 else f"{v:.2g}"
+
+
 def row(cell: dict[str, Any], budget: int) -> list[str]:
     """The table's row of one cell."""
     config, runs = cell["config"], cell["runs"]
@@ -200,7 +205,7 @@ def row(cell: dict[str, Any], budget: int) -> list[str]:
         f"{within}/{len(runs)}",
         trials,
         number(statistics.median(m["steps"] for m in wins), 0) if wins else "–",
-        f"{statistics.mean(m['updates'] / m['steps'] for m in metrics if m['steps']):.3f}",
+        rate(statistics.mean(m["updates"] / m["steps"] for m in metrics if m["steps"])),
         ratio,
         number(cpu / len(wins), 3 if cpu / len(wins) < 1 else 1) if wins and cpu else "–",
     ]
@@ -248,7 +253,9 @@ def main(argv: Optional[list[str]] = None) -> int:
         "--only", default="rust,ppo,sac", help="which rows to run: rust, ppo, sac (comma-separated)"
     )
     parser.add_argument("--edhdp", default=os.environ.get("EDHDP_BIN", "target/release/edhdp"))
-    parser.add_argument("--table", action="store_true", help="only print the table")
+    parser.add_argument(
+        "--table", action="store_true", help="run nothing: merge the finished cells, print the table"
+    )
     args = parser.parse_args(argv)
     for name in ("rust_seeds", "sb3_seeds", "budget", "jobs"):
         if getattr(args, name) < 1:
@@ -264,7 +271,8 @@ def main(argv: Optional[list[str]] = None) -> int:
             run_rust(args.out, args.rust_seeds, args.jobs)
         if algorithms:
             run_sb3(args.work, args.sb3_seeds, args.budget, args.jobs, algorithms)
-            merge_sb3(args.work, args.out, args.sb3_seeds, algorithms, args.edhdp)
+    if algorithms:
+        merge_sb3(args.work, args.out, args.sb3_seeds, algorithms, args.edhdp)
     print(table(args.out, args.budget))
     return 0
 
