@@ -7,8 +7,7 @@ learner answers).
     python python/benches/baselines.py                 # run what is missing, merge, print
     python python/benches/baselines.py --table         # merge what is there, print it
 
-It needs the extra ``baselines`` (``pip install "./python[baselines]"``) for the SB3 rows, and
-the ``edhdp`` command (``cargo build --release``; ``--edhdp`` names it) to merge their shards.
+It needs the extra ``baselines`` (``pip install "./python[baselines]"``) for the SB3 rows.
 
 - The suite's learners: one ``edhdp.sweep`` per learner, ``--rust-seeds`` seeds (100) per
   cell, into ``OUT/LEARNER.json`` (resumed: finished cells are kept). Their runs have the
@@ -18,8 +17,8 @@ the ``edhdp`` command (``cargo build --release``; ``--edhdp`` names it) to merge
   ``WORK`` (``target/baselines``); a file that is there is not run again, so a stopped
   script resumes where it stopped. ``--jobs`` processes (2) run them, each with one torch
   thread, cell by cell: PPO before SAC, the pendulum before the cart-pole, the event rule
-  before time-driven learning (the cheaper first). ``edhdp merge`` joins the cells whose
-  every shard is in into ``OUT/sb3-ALGORITHM.json``; the others are named and left out.
+  before time-driven learning (the cheaper first). The library's merge joins the cells whose
+  every shard is in into ``OUT/sb3-ALGORITHM.json`` (the library's merge); the others are named and left out.
 - The table: for every (plant, learner, rule) cell, the success rate with its Wilson 95 %
   interval (the library's), how many runs succeed within the deep-RL rows' step budget (a
   run without a step budget that succeeds within it would have under it: the budget only
@@ -34,9 +33,7 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
 import statistics
-import subprocess
 import sys
 import time
 from concurrent.futures import ProcessPoolExecutor, as_completed
@@ -134,7 +131,7 @@ def run_sb3(work: Path, seeds: int, budget: int, jobs: int, algorithms: list[str
             print(f"[{done}/{len(todo)}] {path} ({seconds:.0f} s)", flush=True)
 
 
-def merge_sb3(work: Path, out: Path, seeds: int, algorithms: list[str], edhdp_bin: str) -> None:
+def merge_sb3(work: Path, out: Path, seeds: int, algorithms: list[str]) -> None:
     """Each algorithm's finished cells (every shard in) into ``OUT/sb3-ALGORITHM.json``;
     the cells still missing runs are named, and left out."""
     for algorithm in algorithms:
@@ -150,12 +147,12 @@ def merge_sb3(work: Path, out: Path, seeds: int, algorithms: list[str], edhdp_bi
             print(f"sb3:{algorithm}: not yet in the table: {'; '.join(missing)}")
         if not files:
             continue
+        from edhdp import _edhdp
+
+        # The library's merge (shards checked) and its atomic write, as edhdp.distributed uses.
         target = out / f"sb3-{algorithm.lower()}.json"
-        subprocess.run(
-            [edhdp_bin, "merge", *map(str, files), "--out", str(target), "--force"],
-            check=True,
-            stdout=subprocess.DEVNULL,
-        )
+        merged = _edhdp.merge([f.read_text() for f in files])
+        _edhdp.write_results(merged, str(target), True)
         print(f"sb3:{algorithm}: {target}", flush=True)
 
 
@@ -252,7 +249,6 @@ def main(argv: Optional[list[str]] = None) -> int:
     parser.add_argument(
         "--only", default="rust,ppo,sac", help="which rows to run: rust, ppo, sac (comma-separated)"
     )
-    parser.add_argument("--edhdp", default=os.environ.get("EDHDP_BIN", "target/release/edhdp"))
     parser.add_argument(
         "--table", action="store_true", help="run nothing: merge the finished cells, print the table"
     )
@@ -272,7 +268,7 @@ def main(argv: Optional[list[str]] = None) -> int:
         if algorithms:
             run_sb3(args.work, args.sb3_seeds, args.budget, args.jobs, algorithms)
     if algorithms:
-        merge_sb3(args.work, args.out, args.sb3_seeds, algorithms, args.edhdp)
+        merge_sb3(args.work, args.out, args.sb3_seeds, algorithms)
     print(table(args.out, args.budget))
     return 0
 
