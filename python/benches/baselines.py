@@ -108,10 +108,11 @@ def sb3_cells(algorithms: Iterable[str]) -> list[tuple[str, str, str]]:
     return [(a, p, r) for a in algorithms for p in reversed(PLANTS) for r in reversed(RULES)]
 
 
-def sb3_jobs(work: Path, seeds: int, budget: int, algorithms: Iterable[str]) -> list[Any]:
-    """The SB3 runs whose files are not there yet, cell by cell."""
+def sb3_jobs(work: Path, seeds: int, budget: int, cells: Iterable[tuple[str, str, str]]) -> list[Any]:
+    """The SB3 runs of ``cells`` (algorithm, plant, rule) whose files are not there yet, cell
+    by cell."""
     todo = []
-    for algorithm, plant, rule in sb3_cells(algorithms):
+    for algorithm, plant, rule in cells:
         for index in range(seeds):
             path = shard_path(work, algorithm, plant, rule, index, seeds)
             if not path.exists():
@@ -119,41 +120,53 @@ def sb3_jobs(work: Path, seeds: int, budget: int, algorithms: Iterable[str]) -> 
     return todo
 
 
-def run_sb3(work: Path, seeds: int, budget: int, jobs: int, algorithms: list[str]) -> None:
-    """The SB3 runs that are missing, on ``jobs`` processes."""
-    todo = sb3_jobs(work, seeds, budget, algorithms)
+def run_sb3(
+    work: Path, seeds: int, budget: int, jobs: int, cells: list[tuple[str, str, str]]
+) -> None:
+    """The SB3 runs of ``cells`` that are missing, on ``jobs`` processes."""
+    todo = sb3_jobs(work, seeds, budget, cells)
     for job in todo:
         Path(job[-1]).parent.mkdir(parents=True, exist_ok=True)
     print(f"stable-baselines3: {len(todo)} run(s) to go on {jobs} process(es)", flush=True)
+    if not todo:
+        return
     with ProcessPoolExecutor(max_workers=jobs) as pool:
         for done, future in enumerate(as_completed([pool.submit(run_one, j) for j in todo]), 1):
             path, seconds = future.result()
             print(f"[{done}/{len(todo)}] {path} ({seconds:.0f} s)", flush=True)
 
 
-def merge_sb3(work: Path, out: Path, seeds: int, algorithms: list[str]) -> None:
-    """Each algorithm's finished cells (every shard in) into ``OUT/sb3-ALGORITHM.json``;
-    the cells still missing runs are named, and left out."""
-    for algorithm in algorithms:
-        files, missing = [], []
-        for _, plant, rule in sb3_cells([algorithm]):
-            cell = [shard_path(work, algorithm, plant, rule, i, seeds) for i in range(seeds)]
-            lacking = sum(1 for f in cell if not f.exists())
-            if lacking:
-                missing.append(f"{plant} {rule} ({lacking} of {seeds} runs to go)")
-            else:
-                files += cell
-        if missing:
-            print(f"sb3:{algorithm}: not yet in the table: {'; '.join(missing)}")
-        if not files:
-            continue
-        from edhdp import _edhdp
+def merge_cells(
+    work: Path, seeds: int, cells: list[tuple[str, str, str]], target: Path, name: str
+) -> bool:
+    """The finished ones of ``cells`` (every shard in) into ``target`` with the library's merge
+    (shards checked) and its atomic write, as ``edhdp.distributed`` uses them; the cells still
+    missing runs are named, and left out. Whether any cell was written."""
+    files, missing = [], []
+    for algorithm, plant, rule in cells:
+        cell = [shard_path(work, algorithm, plant, rule, i, seeds) for i in range(seeds)]
+        lacking = sum(1 for f in cell if not f.exists())
+        if lacking:
+            missing.append(f"{plant} {rule} ({lacking} of {seeds} runs to go)")
+        else:
+            files += cell
+    if missing:
+        print(f"{name}: not yet in: {'; '.join(missing)}")
+    if not files:
+        return False
+    from edhdp import _edhdp
 
-        # The library's merge (shards checked) and its atomic write, as edhdp.distributed uses.
+    merged = _edhdp.merge([f.read_text() for f in files])
+    _edhdp.write_results(merged, str(target), True)
+    print(f"{name}: {target}", flush=True)
+    return True
+
+
+def merge_sb3(work: Path, out: Path, seeds: int, algorithms: list[str]) -> None:
+    """Each algorithm's finished cells into ``OUT/sb3-ALGORITHM.json``."""
+    for algorithm in algorithms:
         target = out / f"sb3-{algorithm.lower()}.json"
-        merged = _edhdp.merge([f.read_text() for f in files])
-        _edhdp.write_results(merged, str(target), True)
-        print(f"sb3:{algorithm}: {target}", flush=True)
+        merge_cells(work, seeds, sb3_cells([algorithm]), target, f"sb3:{algorithm}")
 
 
 def wilson(cell: dict[str, Any]) -> str:
@@ -208,10 +221,10 @@ def row(cell: dict[str, Any], budget: int) -> list[str]:
     ]
 
 
-def table(out: Path, budget: int) -> str:
-    """The markdown table of every results file in ``out``."""
+def table(files: Iterable[Path], budget: int) -> str:
+    """The markdown table of the cells of ``files``."""
     cells = []
-    for path in sorted(out.glob("*.json")):
+    for path in files:
         cells.extend(json.loads(path.read_text())["cells"])
     order = {name: i for i, name in enumerate(RUST_LEARNERS + tuple(f"sb3:{a}" for a in SB3_ALGORITHMS))}
     cells.sort(
@@ -266,10 +279,10 @@ def main(argv: Optional[list[str]] = None) -> int:
         if "rust" in only:
             run_rust(args.out, args.rust_seeds, args.jobs)
         if algorithms:
-            run_sb3(args.work, args.sb3_seeds, args.budget, args.jobs, algorithms)
+            run_sb3(args.work, args.sb3_seeds, args.budget, args.jobs, sb3_cells(algorithms))
     if algorithms:
         merge_sb3(args.work, args.out, args.sb3_seeds, algorithms)
-    print(table(args.out, args.budget))
+    print(table(sorted(args.out.glob("*.json")), args.budget))
     return 0
 
 

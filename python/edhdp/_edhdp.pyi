@@ -16,7 +16,8 @@ _Path = Union[str, os.PathLike[str]]
 
 class _Learner(Protocol):
     # act is required; setup(plant, params), reset(seed), learn(x, u, r, x_next, failed) ->
-    # bool, observe(x, u, r, x_next, failed) and learner_name are optional (edhdp.runs.Learner,
+    # bool, observe(x, u, r, x_next, failed), value(x, u) -> float and learner_name are
+    # optional (edhdp.runs.Learner,
     # edhdp.runs.FullLearner), looked up by name.
     def act(self, x: list[float]) -> Union[Sequence[float], float]: ...
 

@@ -31,6 +31,11 @@ results is one event's gradient steps). The trigger's events take the place of S
 ``train_freq``: under ``periodic:1`` this is SB3's default schedule, one gradient step per
 environment step; under a state rule it is an event-triggered SAC, which updates only when
 the rule fires. ``gradient_steps=-1`` takes as many as the steps since the last event.
+Their ``value(x, u)`` is the algorithm's own critic at the normalised action ``u / L``: the
+smaller of the twin Q estimates (SAC's and TD3's ``critic`` without its target), which is the
+estimate their actor follows. With it the ``value`` rule runs on them: an event when
+``Q(x(k), u(δ))`` has moved by more than ``ρ |Q(x(δ), u(δ))|`` (Q is the return of the
+reward, the negative of the cost, so it is mostly negative; the rule reads magnitudes).
 
 On-policy (:class:`PPO`): a rollout is made of decisions, one per event: the observation, the
 sampled action (clipped to ``[-1, 1]`` for the plant, stored unclipped, as SB3 does), its value
@@ -40,6 +45,8 @@ within the hold; under ``periodic:1`` one step, SB3's own rollout). When the rol
 from the value of the state it sees, unless the last step failed) and runs PPO's update:
 ``learn`` returns True there and only there, so a PPO run has one update every ``n_steps``
 events and none in a run shorter than that.
+Its ``value(x, u)`` is its critic's state value ``V(x)``, whatever ``u``: under the ``value``
+rule a PPO decision lasts until ``V`` has moved.
 
 Learning-rate and clip-range schedules stay at their start (progress 1): a run has no total
 step count to schedule against. What Stable-Baselines3 does not make deterministic: a run is
@@ -164,6 +171,18 @@ class _OffPolicy(_Adapter):
         if failed and model.action_noise is not None:
             model.action_noise.reset()
 
+    def value(self, x: list[float], u: list[float]) -> float:
+        """The critic's ``min(Q_1, Q_2)`` at ``x`` and the normalised action ``u / L``."""
+        torch = _sb3("torch")
+
+        model = self.model
+        obs, _ = model.policy.obs_to_tensor(np.asarray([x], dtype=np.float64))
+        action = np.asarray([u], dtype=np.float64) / self._scale
+        action = torch.as_tensor(action, dtype=torch.float32, device=model.device)
+        with torch.no_grad():
+            q = torch.cat(model.critic(obs, action), dim=1)
+        return float(q.min())
+
     def learn(
         self, x: list[float], u: list[float], r: float, x_next: list[float], failed: bool
     ) -> bool:
@@ -219,6 +238,17 @@ class PPO(_Adapter):
         self._reward = 0.0
         box = model.action_space
         return self._command(np.clip(actions[0], box.low, box.high))
+
+    def value(self, x: list[float], u: list[float]) -> float:
+        """The critic's state value ``V(x)`` (``u`` does not enter it)."""
+        torch, obs_as_tensor = _sb3("torch"), _sb3("stable_baselines3.common.utils").obs_as_tensor
+
+        model = self.model
+        with torch.no_grad():
+            v = model.policy.predict_values(
+                obs_as_tensor(np.asarray([x], dtype=np.float64), model.device)
+            )
+        return float(v.item())
 
     def observe(
         self, x: list[float], u: list[float], r: float, x_next: list[float], failed: bool

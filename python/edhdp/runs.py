@@ -83,6 +83,10 @@ class Learner(Protocol):
       the cost ``r`` a float, ``failed`` a bool; true when it updated);
     * ``observe(x, u, r, x_next, failed) -> None`` at every step, events or not, before
       ``learn`` (an object without it costs nothing more per step);
+    * ``value(x, u) -> float``, the learner's value of a state under a control (its critic's,
+      a Q-function's): the ``value`` rule needs it, and asks it twice a step, at ``x(k)`` and
+      at the last event's ``x(δ)``, both under the control held (a rule of another kind never
+      asks; a learner without it cannot run under ``value``);
     * ``learner_name: str``, the name results record: ``python:<name>`` or ``sb3:<name>``
       (default ``python:<module.Class>``).
     """
@@ -107,6 +111,8 @@ class FullLearner(Learner, Protocol):
     def observe(
         self, x: list[float], u: list[float], r: float, x_next: list[float], failed: bool
     ) -> None: ...
+
+    def value(self, x: list[float], u: list[float]) -> float: ...
 
 
 class RunSettings(TypedDict, total=False):

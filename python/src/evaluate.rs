@@ -8,6 +8,7 @@ use crate::runs::{bench_plant, bench_trigger, json, trigger_error};
 use edhdp::algorithm::learner::frame::EventFrame;
 use edhdp::algorithm::learner::held::HeldControl;
 use edhdp::algorithm::learner::{self, is_external, Counters, Learner, StepInfo, EXTERNAL_PREFIX};
+use edhdp::algorithm::trigger::Internal;
 use edhdp::error::Error;
 use edhdp::experiment::jobs::Shard;
 use edhdp::plants;
@@ -22,7 +23,9 @@ use pyo3::types::{PyBytes, PyDict, PyFloat, PyInt, PyString};
 /// from the last step's transition (as dHDP does, from `x(k-1)`, `u(k-1)`, `r(k-1)` to
 /// `x(k)`), then acts; the control is held in between. At a failure it learns from the failed
 /// transition (its cost plus the failure cost). An object with `observe` is shown every
-/// step's transition, events or not, before `learn`; one without it costs nothing more.
+/// step's transition, events or not, before `learn`; one without it costs nothing more. An
+/// object with `value(x, u) -> float` answers the value rule: at every step after a trial's
+/// first, `value(x(k), u(δ))` and `value(x(δ), u(δ))` with the control held.
 struct PyLearner<'py> {
     /// The Python learner.
     obj: Bound<'py, PyAny>,
@@ -30,6 +33,8 @@ struct PyLearner<'py> {
     learns: bool,
     /// Whether it has `observe` (called at every step).
     observes: bool,
+    /// Whether it has `value` (called twice a step, only when the rule needs values).
+    values: bool,
     /// The trigger rule and the trial's memory.
     frame: EventFrame,
     /// `u(k)`, held between events, and the cost (eq. 7).
@@ -83,6 +88,32 @@ impl<'py> PyLearner<'py> {
             Err(e) => {
                 self.error = Some(e);
                 false
+            }
+        }
+    }
+
+    /// `value(x, u)` as a float; a failure (an exception, a value that is not a real number)
+    /// is kept for the caller and gives NaN, which makes the step an event (the value rule's
+    /// answer to a NaN), so that the run goes on to the error.
+    fn value(&mut self, x: &[f64], u: &[f64]) -> f64 {
+        if !self.values || self.error.is_some() {
+            return f64::NAN;
+        }
+        let got = self
+            .obj
+            .call_method1("value", (x.to_vec(), u.to_vec()))
+            .and_then(|v| match number(&v) {
+                Some(Some(value)) => Ok(value),
+                _ => Err(option_type_error(
+                    "learner",
+                    format!("value: expected a number, got {}", short_repr(&v)),
+                )),
+            });
+        match got {
+            Ok(value) => value,
+            Err(e) => {
+                self.error = Some(e);
+                f64::NAN
             }
         }
     }
@@ -216,7 +247,14 @@ fn updated(v: &Bound<'_, PyAny>) -> PyResult<bool> {
 impl Learner for PyLearner<'_> {
     fn step(&mut self, x: &[f64]) -> StepInfo {
         let first = self.frame.k() == 0;
-        let verdict = self.frame.step(x, (0.0, 0.0));
+        let values = if self.frame.needs_values() {
+            let held = self.held.u().to_vec();
+            let x_event = self.frame.x_event().to_vec();
+            (self.value(x, &held), self.value(&x_event, &held))
+        } else {
+            (0.0, 0.0)
+        };
+        let verdict = self.frame.step(x, values);
         let mut info = StepInfo::of(verdict);
         if !first && (verdict.event || self.observes) {
             let r = self.held.cost(&self.x_prev, &self.u_prev);
@@ -373,13 +411,14 @@ pub(crate) fn run_evaluate(
             format!(
                 "learner: expected an object with act(x) -> u (and optionally reset(seed), \
                  learn(x, u, r, x_next, failed) -> bool, observe(x, u, r, x_next, failed), \
-                 setup(plant, params)), got {}",
+                 value(x, u) -> float, setup(plant, params)), got {}",
                 short_repr(&learner)
             ),
         ));
     }
     let learns = has_method(&learner, "learn")?;
     let observes = has_method(&learner, "observe")?;
+    let values = has_method(&learner, "value")?;
     let sets_up = has_method(&learner, "setup")?;
     has_method(&learner, "reset")?;
     let (mut config, _) = settings
@@ -389,6 +428,17 @@ pub(crate) fn run_evaluate(
     config
         .check(plant.as_ref())
         .map_err(|e| trigger_error(&kw, e, source))?;
+    let trigger = &config.agent.trigger;
+    if !values && !trigger.is_time_driven() && trigger.row().needs.contains(&Internal::Value) {
+        return Err(option_error(
+            Some(source),
+            format!(
+                "{source}: rule {trigger} needs a value V̂(x, u) of a state and a control: give \
+                 the learner a value(x, u) -> float method, or use a rule that needs only the \
+                 state"
+            ),
+        ));
+    }
     let out = out
         .map(|o| py.detach(|| Output::prepare(&o, force)))
         .transpose()
@@ -405,6 +455,7 @@ pub(crate) fn run_evaluate(
     let mut adapter = PyLearner {
         learns,
         observes,
+        values,
         obj: learner,
         frame: EventFrame::new(&config.agent.trigger, &cost, m, config.agent.dead_band)
             .map_err(|e| kw.error(e))?,

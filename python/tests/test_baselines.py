@@ -166,6 +166,28 @@ def test_time_driven_sac_takes_one_gradient_step_per_step_past_learning_starts()
 
 
 @needs_sb3
+def test_the_value_rule_runs_on_the_adapters_own_critics():
+    torch = pytest.importorskip("torch")
+    torch.set_num_threads(1)
+    sac = edhdp.baselines.SAC(learning_starts=20)
+    got = edhdp.evaluate(sac, trigger="value:0.05", **SHORT)
+    m = got["cells"][0]["runs"][0]["metrics"]
+    assert 1 < m["events"] < m["steps"] and m["updates"] > 0
+    # SAC's value is the smaller of its twin Q at the normalised action.
+    model, x, u = sac.model, [0.01, 0.0, 0.02, 0.0], [3.0]
+    obs = torch.as_tensor([x], dtype=torch.float32)
+    a = torch.as_tensor([[u[0] / sac._scale[0]]], dtype=torch.float32)
+    with torch.no_grad():
+        q1, q2 = model.critic(obs, a)
+    assert sac.value(x, u) == pytest.approx(min(q1.item(), q2.item()), rel=1e-6)
+    # PPO's is its state value, whatever the action.
+    ppo = edhdp.baselines.PPO(n_steps=16, batch_size=16, n_epochs=1)
+    got = edhdp.evaluate(ppo, trigger="value:0.05", **SHORT)
+    assert 1 < got["cells"][0]["runs"][0]["metrics"]["events"]
+    assert ppo.value(x, [1.0]) == ppo.value(x, [-1.0])
+
+
+@needs_sb3
 def test_ppo_updates_when_its_rollout_is_full():
     torch = pytest.importorskip("torch")
     torch.set_num_threads(1)

@@ -211,6 +211,68 @@ def test_observe_sees_the_failed_transition_before_learn():
     assert sum(c[0] == "observe" for c in learner.calls) == m["steps"]
 
 
+class Valued(Observing):
+    """Observing, with a value of its own: records every call of value."""
+
+    def __init__(self, m=2):
+        super().__init__(m)
+        self.values = []
+
+    @staticmethod
+    def of(x, u):
+        return 1.0 + x[0] ** 2 + 2.0 * x[1] ** 2 + u[0] ** 2
+
+    def value(self, x, u):
+        self.values.append((x, u))
+        return self.of(x, u)
+
+
+def test_the_value_rule_asks_the_learner_s_value_at_the_state_and_the_last_event():
+    rho = 0.5
+    learner = Valued()
+    got = edhdp.evaluate(learner, plant="linear", trigger=f"value:{rho}", seeds=1, steps=200)
+    m = got["cells"][0]["runs"][0]["metrics"]
+    observed = [c for c in learner.calls if c[0] == "observe"]
+    xs = [observed[0][1]] + [c[4] for c in observed]  # x(0) .. x(199)
+    us = [c[2] for c in observed]  # u(0) .. u(198): at step k the control held is u(k - 1)
+    # The rule replayed: at k > 0, value(x(k), u(k-1)) then value(x(delta), u(k-1)), and an
+    # event when they differ by more than rho |value(x(delta), u(k-1))|.
+    asked, events, x_event = [], 1, xs[0]
+    for k in range(1, 200):
+        asked += [(xs[k], us[k - 1]), (x_event, us[k - 1])]
+        now, then = (Valued.of(*a) for a in asked[-2:])
+        if abs(now - then) > rho * abs(then):
+            events, x_event = events + 1, xs[k]
+    assert learner.values[: len(asked)] == asked
+    assert m["events"] == events and 1 < events < 100
+    # A rule of another kind, and value at 0 (time-driven), never ask.
+    for trigger in ("periodic:4", "value:0", "absolute:0.1"):
+        learner = Valued()
+        edhdp.evaluate(learner, plant="linear", trigger=trigger, seeds=1, steps=50)
+        assert learner.values == [], trigger
+
+
+def test_a_learner_without_a_usable_value_is_named_under_the_value_rule():
+    with pytest.raises(ValueError, match=r"rule value:0.5 needs a value .*value\(x, u\)"):
+        edhdp.evaluate(Counting(), plant="linear", trigger="value:0.5", seeds=1, steps=10)
+    # Time-driven, the rule asks nothing: a learner without value runs.
+    edhdp.evaluate(Counting(), plant="linear", trigger="value:0", seeds=1, steps=10)
+
+    class Text(Counting):
+        def value(self, x, u):
+            return "high"
+
+    with pytest.raises(ValueError, match="value: expected a number, got 'high'"):
+        edhdp.evaluate(Text(), plant="linear", trigger="value:0.5", seeds=1, steps=10)
+
+    class Raises(Counting):
+        def value(self, x, u):
+            raise ArithmeticError("inside value")
+
+    with pytest.raises(ArithmeticError, match="inside value"):
+        edhdp.evaluate(Raises(), plant="linear", trigger="value:0.5", seeds=1, steps=10)
+
+
 def test_setup_is_told_the_plant_and_its_parameters_once():
     class Setup(Counting):
         def __init__(self):

@@ -150,6 +150,13 @@ pub fn run(args: PlotArgs) -> Result<(), Error> {
             .map_err(|e| Error::input(&path, format!("cannot draw: {e}")))?;
             edhdp::results::write_atomic(&path, svg.as_bytes())?;
             report.push_str(&format!("wrote {}\n", path.display()));
+            // The verdict at matched budgets, when a periodic rule is there to match.
+            let verdict = fig.verdict_markdown();
+            if !verdict.is_empty() {
+                let md = path.with_extension("md");
+                edhdp::results::write_atomic(&md, verdict.as_bytes())?;
+                report.push_str(&format!("wrote {}\n", md.display()));
+            }
         }
     }
     aggregates(&file, &dir, &stem, &mut report)?;

@@ -148,6 +148,17 @@ fn plot_draws_the_frontier_at_either_budget() {
         let svg = read(&dir.join(format!("budgets-linear-{name}.svg")));
         assert!(svg.starts_with("<svg") && svg.contains(axis), "{budget}");
         assert!(svg.contains("periodic"), "{budget}");
+        // Beside it, the verdict at matched budgets: a row per periodic point.
+        let md = read(&dir.join(format!("budgets-linear-{name}.md")));
+        assert!(
+            md.starts_with("| budget (periodic) | periodic | paper |"),
+            "{md}"
+        );
+        assert_eq!(
+            md.lines().filter(|l| l.contains("periodic:")).count(),
+            2,
+            "{md}"
+        );
     }
     let v2 = crate::SWEEP_V2;
     let old = tmp("budget-plots-v2");

@@ -252,13 +252,15 @@ pub fn is_external(name: &str) -> bool {
 }
 
 /// The row of every learner from outside the registry (`python:…`, `sb3:…`): it answers the
-/// rules that need only the state, and has no weights the suite knows of.
+/// rules that need only the state, and the value rule through its own `value(x, u)` (the
+/// bindings refuse the value rule for an object without that method); it has no weights the
+/// suite knows of.
 pub const EXTERNAL: LearnerRow = LearnerRow {
     name: "python",
-    doc: "a learner from Python (edhdp.evaluate): reset(seed), act(x) -> u, learn(x, u, r, x_next, failed) -> bool, observe(x, u, r, x_next, failed)",
+    doc: "a learner from Python (edhdp.evaluate): reset(seed), act(x) -> u, learn(x, u, r, x_next, failed) -> bool, observe(x, u, r, x_next, failed), value(x, u) -> float",
     parameters: "its own",
     sources: "its author's",
-    provides: &[],
+    provides: &[Internal::Value],
     has_weights: false,
 };
 
