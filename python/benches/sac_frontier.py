@@ -40,24 +40,24 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 import baselines  # noqa: E402  (the table's runner, beside this script)
 
 ALGORITHM = "SAC"
-#: The frontier's rules on each plant: ``periodic:h`` at the budgets, and each state rule and
-#: the value rule at the threshold whose pilot share is nearest each budget (the pilot's
-#: command: the module's ``--pilot``; its shares in docs/findings.md).
+#: The frontier's rules on each plant: ``periodic:2``, half the gradient steps of time-driven
+#: SAC, and each state rule and the value rule at the threshold whose pilot share of updates
+#: is nearest one half (the pilot's command: the module's ``--pilot``; its shares in
+#: docs/findings.md); ``paper:0``, time-driven, is the table's cell.
 RULES = {
     "cartpole": (
         "paper:0",
         "periodic:2",
-        "periodic:4",
-        "relative:0.1",
-        "absolute:0.03",
+        "relative:0.3",
+        "absolute:0.15",
         "etdhp:0.2",
-        "value:0.01",
+        "value:0.1",
     ),
 }
 #: The pilot's candidate thresholds of every rule.
 PILOT = {
     "relative": (0.1, 0.3, 1.0),
-    "absolute": (0.03, 0.1, 0.3),
+    "absolute": (0.03, 0.1, 0.15, 0.3),
     "etdhp": (0.1, 0.2, 0.3, 0.4),
     "value": (0.003, 0.01, 0.03, 0.1),
 }
