@@ -78,8 +78,12 @@ def run_rust(out: Path, seeds: int, jobs: int) -> None:
 
 
 def run_one(job: tuple[str, str, str, int, int, int, str]) -> tuple[str, float]:
-    """One SB3 run (in a worker process): its shard file, written atomically by evaluate."""
+    """One SB3 run (in a worker process): its shard file, written atomically by evaluate; none
+    when the file is there by now (another script's run of the same cell: the frontier's
+    time-driven cell is the table's)."""
     algorithm, plant, rule, index, count, budget, path = job
+    if Path(path).exists():
+        return path, 0.0
     import torch
 
     import edhdp
