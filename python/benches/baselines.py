@@ -255,6 +255,13 @@ def table(files: Iterable[Path], budget: int) -> str:
     return "\n".join(lines)
 
 
+def at_least_one(parser: argparse.ArgumentParser, args: Any, names: Iterable[str]) -> None:
+    """The options ``names`` each at least 1, or the parser's one-line error naming it."""
+    for name in names:
+        if getattr(args, name) < 1:
+            parser.error(f"--{name.replace('_', '-')} must be at least 1")
+
+
 def main(argv: Optional[list[str]] = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--out", type=Path, default=Path("results/learners/table"))
@@ -270,9 +277,7 @@ def main(argv: Optional[list[str]] = None) -> int:
         "--table", action="store_true", help="run nothing: merge the finished cells, print the table"
     )
     args = parser.parse_args(argv)
-    for name in ("rust_seeds", "sb3_seeds", "budget", "jobs"):
-        if getattr(args, name) < 1:
-            parser.error(f"--{name.replace('_', '-')} must be at least 1")
+    at_least_one(parser, args, ("rust_seeds", "sb3_seeds", "budget", "jobs"))
     only = [w.strip().lower() for w in args.only.split(",") if w.strip()]
     unknown = sorted(set(only) - {"rust", "ppo", "sac"})
     if unknown:

@@ -112,9 +112,7 @@ def main(argv: Optional[list[str]] = None) -> int:
         "--table", action="store_true", help="run nothing: merge the finished cells, plot them"
     )
     args = parser.parse_args(argv)
-    for name in ("seeds", "budget", "jobs", "pilot_steps"):
-        if getattr(args, name) < 1:
-            parser.error(f"--{name.replace('_', '-')} must be at least 1")
+    baselines.at_least_one(parser, args, ("seeds", "budget", "jobs", "pilot_steps"))
     if args.pilot:
         pilot(args.work, args.plant, args.pilot_steps, args.jobs)
         return 0

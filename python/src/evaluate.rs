@@ -92,30 +92,39 @@ impl<'py> PyLearner<'py> {
         }
     }
 
-    /// `value(x, u)` as a float; a failure (an exception, a value that is not a real number)
-    /// is kept for the caller and gives NaN, which makes the step an event (the value rule's
-    /// answer to a NaN), so that the run goes on to the error.
-    fn value(&mut self, x: &[f64], u: &[f64]) -> f64 {
-        if !self.values || self.error.is_some() {
-            return f64::NAN;
+    /// `value(x(k), u(δ))` and `value(x(δ), u(δ))` as floats, under the control held; a
+    /// failure (an exception, a value that is not a real number) is kept for the caller and
+    /// gives NaN, which makes the step an event (the value rule's answer to a NaN), so that
+    /// the run goes on to the error.
+    fn values(&mut self, x: &[f64]) -> (f64, f64) {
+        if !self.values {
+            return (f64::NAN, f64::NAN);
         }
-        let got = self
-            .obj
-            .call_method1("value", (x.to_vec(), u.to_vec()))
-            .and_then(|v| match number(&v) {
-                Some(Some(value)) => Ok(value),
-                _ => Err(option_type_error(
-                    "learner",
-                    format!("value: expected a number, got {}", short_repr(&v)),
-                )),
-            });
-        match got {
-            Ok(value) => value,
-            Err(e) => {
-                self.error = Some(e);
-                f64::NAN
+        let (obj, u, x_event, error) = (
+            &self.obj,
+            self.held.u(),
+            self.frame.x_event(),
+            &mut self.error,
+        );
+        let mut ask = |at: &[f64]| {
+            if error.is_some() {
+                return f64::NAN;
             }
-        }
+            let got = obj
+                .call_method1("value", (at.to_vec(), u.to_vec()))
+                .and_then(|v| match number(&v) {
+                    Some(Some(value)) => Ok(value),
+                    _ => Err(option_type_error(
+                        "learner",
+                        format!("value: expected a number, got {}", short_repr(&v)),
+                    )),
+                });
+            got.unwrap_or_else(|e| {
+                *error = Some(e);
+                f64::NAN
+            })
+        };
+        (ask(x), ask(x_event))
     }
 
     /// `act(x)` into the held control; a failure (an exception, a value that is not `n`
@@ -248,9 +257,7 @@ impl Learner for PyLearner<'_> {
     fn step(&mut self, x: &[f64]) -> StepInfo {
         let first = self.frame.k() == 0;
         let values = if self.frame.needs_values() {
-            let held = self.held.u().to_vec();
-            let x_event = self.frame.x_event().to_vec();
-            (self.value(x, &held), self.value(&x_event, &held))
+            self.values(x)
         } else {
             (0.0, 0.0)
         };
