@@ -22,14 +22,16 @@ It needs the extra ``baselines`` (``pip install "./python[baselines]"``) and ``e
   from it (the pilot's files stay in ``WORK/pilot``). A pilot is short: the share over a whole
   run differs, and the results say what it was (``updates per step``).
 - The merged file, ``OUT/sac.json`` (``results/learners/sac-frontier``: every plant's finished
-  cells), is drawn by ``edhdp plot``, which writes each plant's frontier and its verdict at
-  matched budgets beside it (``sac-PLANT-frontier.svg``, ``.md``).
+  cells), is drawn by ``edhdp plot`` (into ``WORK/plot``), and each plant's frontier and its
+  verdict at matched budgets are copied beside it (``sac-PLANT-frontier.svg``, ``.md``): the
+  committed figures, which a test draws again from the committed file.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import shutil
 import subprocess
 import sys
 from concurrent.futures import ProcessPoolExecutor
@@ -92,9 +94,23 @@ def pilot(work: Path, plant: str, steps: int, jobs: int) -> None:
         print(f"| `{trigger}` | {share:.3f} | {updates:.3f} | {m['steps']:,} |")
 
 
-def plot(edhdp: str, target: Path) -> None:
-    """``edhdp plot`` of the merged file, its output beside it."""
-    subprocess.run([edhdp, "plot", str(target), "--out-dir", str(target.parent)], check=True)
+def plot(edhdp: str, target: Path, work: Path) -> list[Path]:
+    """``edhdp plot`` of the merged file into ``WORK/plot``, and each plant's frontier and its
+    verdict (``STEM-PLANT-frontier.svg``, ``.md``) copied beside the file: what is committed.
+    The rest of what ``plot`` draws (the events of the one ``paper`` rule, the aggregates across
+    plants) stays in ``WORK``. The copies, in order."""
+    drawn = work / "plot"
+    drawn.mkdir(parents=True, exist_ok=True)
+    subprocess.run(
+        [edhdp, "plot", str(target), "--out-dir", str(drawn)], check=True, stdout=subprocess.DEVNULL
+    )
+    copies = []
+    for figure in sorted(drawn.glob(f"{target.stem}-*-frontier.*")):
+        copy = target.parent / figure.name
+        shutil.copyfile(figure, copy)
+        copies.append(copy)
+        print(f"wrote {copy}", flush=True)
+    return copies
 
 
 def main(argv: Optional[list[str]] = None) -> int:
@@ -122,7 +138,7 @@ def main(argv: Optional[list[str]] = None) -> int:
     target = args.out / "sac.json"
     every = [c for plant in RULES for c in cells(plant)]
     if baselines.merge_cells(args.work, args.seeds, every, target, f"sb3:{ALGORITHM}"):
-        plot(args.edhdp, target)
+        plot(args.edhdp, target, args.work)
         print(baselines.table([target], args.budget))
     return 0
 

@@ -40,11 +40,11 @@ class Damped:
         return -1.0 - sum(v * v for v in x)
 
 
-def run(path, trigger, index, count):
+def run(path, trigger, index, count, plant="pendulum"):
     """One run of the cheap learner into ``path``, as the scripts' runs write theirs."""
     path.parent.mkdir(parents=True, exist_ok=True)
     edhdp.evaluate(
-        Damped(), "pendulum", trigger=trigger, protocol="physics", seeds=count,
+        Damped(), plant, trigger=trigger, protocol="physics", seeds=count,
         shard=f"{index + 1}/{count}", steps=200, step_budget=1000, out=path,
     )
 
@@ -94,3 +94,30 @@ def test_the_sac_frontier_runs_every_rule_it_names(tmp_path):
         capture_output=True, text=True,
     )
     assert o.returncode == 2 and "--seeds must be at least 1" in o.stderr
+
+
+def test_the_sac_frontier_merges_and_draws_its_cells(tmp_path, edhdp_bin):
+    # Every cell of the frontier at one seed (the cheap learner), merged and drawn: beside the
+    # merged file only each plant's frontier and its verdict, as committed.
+    frontier, baselines = script("sac_frontier"), script("baselines")
+    work, out = tmp_path / "work", tmp_path / "out"
+    for _, plant, rule in frontier.cells("cartpole"):
+        run(baselines.shard_path(work, "SAC", plant, rule, 0, 1), rule, 0, 1, plant)
+    o = subprocess.run(
+        [
+            sys.executable, str(BENCHES / "sac_frontier.py"), "--table", "--seeds", "1",
+            "--work", str(work), "--out", str(out), "--budget", "1000", "--edhdp", edhdp_bin,
+        ],
+        capture_output=True, text=True, cwd=tmp_path,
+    )
+    assert o.returncode == 0, o.stderr
+    names = sorted(p.name for p in out.iterdir())
+    assert names == ["sac-cartpole-frontier.md", "sac-cartpole-frontier.svg", "sac.json"]
+    verdict = (out / "sac-cartpole-frontier.md").read_text()
+    header = verdict.splitlines()[0]
+    assert header.startswith("| budget (periodic) | periodic |"), verdict
+    for rule in ("relative", "absolute", "etdhp", "value", "paper"):
+        assert f"| {rule} |" in header, verdict
+    assert "| periodic:2 " in verdict, verdict
+    # The table of the merged file, a row per rule.
+    assert o.stdout.count("| cartpole | sb3:SAC |") == len(frontier.RULES["cartpole"])
