@@ -108,7 +108,7 @@ def test_the_sac_frontier_merges_and_draws_its_cells(tmp_path, edhdp_bin):
             sys.executable, str(BENCHES / "sac_frontier.py"), "--table", "--seeds", "1",
             "--work", str(work), "--out", str(out), "--budget", "1000", "--edhdp", edhdp_bin,
         ],
-        capture_output=True, text=True, cwd=tmp_path,
+        capture_output=True, text=True,
     )
     assert o.returncode == 0, o.stderr
     names = sorted(p.name for p in out.iterdir())
