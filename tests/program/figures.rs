@@ -2,7 +2,7 @@
 //! the same files (so the committed SVGs are the ones `reproduce` produces). The drawing as a
 //! library is tested in `figures`.
 
-use super::{edhdp, edhdp_ok, s, tmp};
+use super::{edhdp, edhdp_in, edhdp_ok, s, tmp};
 
 use std::path::Path;
 
@@ -171,6 +171,56 @@ fn plot_draws_the_frontier_at_either_budget() {
     assert!(!old.join("sweep-v2-cartpole-frontier-cycles.svg").exists());
     let o = edhdp(&["plot", s(&out), "--budget", "steps"]);
     assert_eq!(o.status.code(), Some(2));
+}
+
+#[test]
+fn committed_plots_are_what_plot_draws() {
+    // A results file under results/learners drawn by `plot` (`DIR/X.json`, its frontier's
+    // verdict `X-PLANT-frontier.md` beside it) is drawn again from the checkout's root, as its
+    // script does, and every committed `X-*.svg` and `X-*.md` is what `plot` writes now: the
+    // verdict the docs quote is the code's.
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut checked = Vec::new();
+    for dir in std::fs::read_dir(root.join("results/learners")).unwrap() {
+        let dir = dir.unwrap().path();
+        if !dir.is_dir() {
+            continue;
+        }
+        let names: Vec<String> = std::fs::read_dir(&dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        for json in names.iter().filter(|n| n.ends_with(".json")) {
+            let stem = json.trim_end_matches(".json");
+            let drawn: Vec<&String> = names
+                .iter()
+                .filter(|n| n.starts_with(&format!("{stem}-")))
+                .filter(|n| n.ends_with(".svg") || n.ends_with(".md"))
+                .collect();
+            if !drawn.iter().any(|n| n.ends_with("-frontier.md")) {
+                continue;
+            }
+            let file = dir.join(json);
+            let rel = file.strip_prefix(root).unwrap();
+            let out = tmp(&format!("committed-plot-{stem}"));
+            edhdp_in(root, &["plot", s(rel), "--out-dir", s(&out)]);
+            for name in drawn {
+                assert_eq!(
+                    read(&dir.join(name)),
+                    read(&out.join(name)),
+                    "{}: rerun `edhdp plot {} --out-dir {}`",
+                    name,
+                    rel.display(),
+                    rel.parent().unwrap().display()
+                );
+                checked.push(name.clone());
+            }
+        }
+    }
+    assert!(
+        checked.iter().any(|n| n == "sac-cartpole-frontier.md"),
+        "{checked:?}"
+    );
 }
 
 #[test]
