@@ -143,9 +143,8 @@ def run_sb3(
 def merge_cells(
     work: Path, seeds: int, cells: list[tuple[str, str, str]], target: Path, name: str
 ) -> bool:
-    """The finished ones of ``cells`` (every shard in) into ``target`` with the library's merge
-    (shards checked) and its atomic write, as ``edhdp.distributed`` uses them; the cells still
-    missing runs are named, and left out. Whether any cell was written."""
+    """The finished ones of ``cells`` (every shard in) into ``target`` (``write_merged``); the
+    cells still missing runs are named, and left out. Whether any cell was written."""
     files, missing = [], []
     for algorithm, plant, rule in cells:
         cell = [shard_path(work, algorithm, plant, rule, i, seeds) for i in range(seeds)]
@@ -158,12 +157,18 @@ def merge_cells(
         print(f"{name}: not yet in: {'; '.join(missing)}")
     if not files:
         return False
+    write_merged(files, target)
+    print(f"{name}: {target}", flush=True)
+    return True
+
+
+def write_merged(files: list[Path], target: Path) -> None:
+    """``files`` merged into ``target`` (replaced) with the library's merge (shards checked)
+    and its atomic write, as ``edhdp.distributed`` uses them."""
     from edhdp import _edhdp
 
     merged = _edhdp.merge([f.read_text() for f in files])
     _edhdp.write_results(merged, str(target), True)
-    print(f"{name}: {target}", flush=True)
-    return True
 
 
 def merge_sb3(work: Path, out: Path, seeds: int, algorithms: list[str]) -> None:

@@ -19,7 +19,7 @@ It needs the extra ``baselines`` (``pip install "./python[baselines]"``) and ``e
   step per step), skipped when it is there, so a stopped script resumes.
 - ``--pilot`` runs each candidate threshold on the first seed for ``--pilot-steps`` (3,000)
   steps and prints the share of steps that were events: the thresholds of ``RULES`` come
-  from it (the pilot's files stay in ``WORK/pilot``). A pilot is short: the share over a whole
+  from it (a file per run in ``WORK/pilot``, merged into ``OUT/pilot.json``). A pilot is short: the share over a whole
   run differs, and the results say what it was (``updates per step``).
 - The merged file, ``OUT/sac.json`` (``results/learners/sac-frontier``: every plant's finished
   cells), is drawn by ``edhdp plot`` (into ``WORK/plot``), and each plant's frontier and its
@@ -72,26 +72,33 @@ def cells(plant: str) -> list[tuple[str, str, str]]:
     return [(ALGORITHM, plant, r) for r in rules]
 
 
-def pilot(work: Path, plant: str, steps: int, jobs: int) -> None:
-    """Every candidate threshold on the first seed for ``steps`` steps; their shares printed."""
-    todo, shown = [], []
+def pilot(work: Path, out: Path, plant: str, steps: int, jobs: int) -> Path:
+    """Every candidate threshold on the first seed for ``steps`` steps (a file per run in
+    ``WORK/pilot``), merged into ``OUT/pilot.json`` (committed: the thresholds' source), and
+    their shares printed from it. The merged file."""
+    todo, files = [], []
     for rule, thresholds in PILOT.items():
         for t in thresholds:
             trigger = f"{rule}:{t}"
             path = work / "pilot" / f"{plant}-{baselines.slug(trigger)}-{steps}.json"
-            shown.append((trigger, path))
+            files.append(path)
             if not path.exists():
                 todo.append((ALGORITHM, plant, trigger, 0, 1, steps, str(path)))
     (work / "pilot").mkdir(parents=True, exist_ok=True)
     print(f"pilot: {len(todo)} run(s) of {steps} steps to go on {jobs} process(es)", flush=True)
-    with ProcessPoolExecutor(max_workers=jobs) as pool:
-        for path, seconds in pool.map(baselines.run_one, todo):
-            print(f"{path} ({seconds:.0f} s)", flush=True)
+    if todo:
+        with ProcessPoolExecutor(max_workers=jobs) as pool:
+            for path, seconds in pool.map(baselines.run_one, todo):
+                print(f"{path} ({seconds:.0f} s)", flush=True)
+    out.mkdir(parents=True, exist_ok=True)
+    target = out / "pilot.json"
+    baselines.write_merged(files, target)
     print("| rule | events per step | updates per step | steps |\n|---|---|---|---|")
-    for trigger, path in shown:
-        m = json.loads(path.read_text())["cells"][0]["runs"][0]["metrics"]
+    for cell in json.loads(target.read_text())["cells"]:
+        m = cell["runs"][0]["metrics"]
         share, updates = m["events"] / m["steps"], m["updates"] / m["steps"]
-        print(f"| `{trigger}` | {share:.3f} | {updates:.3f} | {m['steps']:,} |")
+        print(f"| `{cell['config']['trigger']}` | {share:.3f} | {updates:.3f} | {m['steps']:,} |")
+    return target
 
 
 def plot(edhdp: str, target: Path, work: Path) -> list[Path]:
@@ -130,7 +137,7 @@ def main(argv: Optional[list[str]] = None) -> int:
     args = parser.parse_args(argv)
     baselines.at_least_one(parser, args, ("seeds", "budget", "jobs", "pilot_steps"))
     if args.pilot:
-        pilot(args.work, args.plant, args.pilot_steps, args.jobs)
+        pilot(args.work, args.out, args.plant, args.pilot_steps, args.jobs)
         return 0
     if not args.table:
         baselines.run_sb3(args.work, args.seeds, args.budget, args.jobs, cells(args.plant))

@@ -121,3 +121,29 @@ def test_the_sac_frontier_merges_and_draws_its_cells(tmp_path, edhdp_bin):
     assert "| periodic:2 " in verdict, verdict
     # The table of the merged file, a row per rule.
     assert o.stdout.count("| cartpole | sb3:SAC |") == len(frontier.RULES["cartpole"])
+
+
+def test_the_sac_frontier_pilot_merges_its_runs_into_one_file(tmp_path, capsys):
+    # The pilot's runs (here the cheap learner's, already there, so none is run) are merged
+    # into OUT/pilot.json, and each candidate's share of steps is printed from it.
+    frontier, baselines = script("sac_frontier"), script("baselines")
+    work, out = tmp_path / "work", tmp_path / "out"
+    (work / "pilot").mkdir(parents=True)
+    triggers = [f"{rule}:{t}" for rule, ts in frontier.PILOT.items() for t in ts]
+    for trigger in triggers:
+        path = work / "pilot" / f"cartpole-{baselines.slug(trigger)}-200.json"
+        edhdp.evaluate(
+            Damped(), "cartpole", trigger=trigger, protocol="physics", seeds=1,
+            step_budget=200, out=path,
+        )
+    target = frontier.pilot(work, out, "cartpole", 200, 1)
+    assert target == out / "pilot.json"
+    merged = json.loads(target.read_text())["cells"]
+    assert len(merged) == len(triggers)
+    printed = capsys.readouterr().out
+    assert "pilot: 0 run(s) of 200 steps to go" in printed
+    for cell in merged:
+        m = cell["runs"][0]["metrics"]
+        assert m["steps"] == 200
+        row = f"| `{cell['config']['trigger']}` | {m['events'] / 200:.3f} | {m['updates'] / 200:.3f} | 200 |"
+        assert row in printed, printed
