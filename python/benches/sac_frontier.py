@@ -19,8 +19,9 @@ It needs the extra ``baselines`` (``pip install "./python[baselines]"``) and ``e
   step per step), skipped when it is there, so a stopped script resumes.
 - ``--pilot`` runs each candidate threshold on the first seed for ``--pilot-steps`` (3,000)
   steps and prints the share of steps that were events: the thresholds of ``RULES`` come
-  from it (a file per run in ``WORK/pilot``, merged into ``OUT/pilot.json``). A pilot is short: the share over a whole
-  run differs, and the results say what it was (``updates per step``).
+  from it (a file per run in ``WORK/pilot``, merged into ``OUT/pilot.json``). A pilot is
+  short: the share over a whole run differs, and the results say what it was (``updates per
+  step``).
 - The merged file, ``OUT/sac.json`` (``results/learners/sac-frontier``: every plant's finished
   cells), is drawn by ``edhdp plot`` (into ``WORK/plot``), and each plant's frontier and its
   verdict at matched budgets are copied beside it (``sac-PLANT-frontier.svg``, ``.md``): the
@@ -101,23 +102,20 @@ def pilot(work: Path, out: Path, plant: str, steps: int, jobs: int) -> Path:
     return target
 
 
-def plot(edhdp: str, target: Path, work: Path) -> list[Path]:
+def plot(edhdp: str, target: Path, work: Path) -> None:
     """``edhdp plot`` of the merged file into ``WORK/plot``, and each plant's frontier and its
     verdict (``STEM-PLANT-frontier.svg``, ``.md``) copied beside the file: what is committed.
     The rest of what ``plot`` draws (the events of the one ``paper`` rule, the aggregates across
-    plants) stays in ``WORK``. The copies, in order."""
+    plants) stays in ``WORK``."""
     drawn = work / "plot"
     drawn.mkdir(parents=True, exist_ok=True)
     subprocess.run(
         [edhdp, "plot", str(target), "--out-dir", str(drawn)], check=True, stdout=subprocess.DEVNULL
     )
-    copies = []
     for figure in sorted(drawn.glob(f"{target.stem}-*-frontier.*")):
         copy = target.parent / figure.name
         shutil.copyfile(figure, copy)
-        copies.append(copy)
         print(f"wrote {copy}", flush=True)
-    return copies
 
 
 def main(argv: Optional[list[str]] = None) -> int:

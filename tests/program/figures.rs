@@ -202,7 +202,8 @@ fn committed_plots_are_what_plot_draws() {
             }
             let file = dir.join(json);
             let rel = file.strip_prefix(root).unwrap();
-            let out = tmp(&format!("committed-plot-{stem}"));
+            let folder = dir.file_name().unwrap().to_string_lossy();
+            let out = tmp(&format!("committed-plot-{folder}-{stem}"));
             edhdp_in(root, &["plot", s(rel), "--out-dir", s(&out)]);
             for name in drawn {
                 assert_eq!(
